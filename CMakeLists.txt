@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(tricert VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Certifies the state-constrained flight controller of a tilt-rotor tricopter")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRICERT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TRICERT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TRICERT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Floating-point contraction is pinned everywhere (doc 05: the firmware comparison needs it).
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(TRICERT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+
+# Version and git revision for provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE TRICERT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE _git_rc)
+if(NOT _git_rc EQUAL 0 OR TRICERT_GIT_REVISION STREQUAL "")
+  set(TRICERT_GIT_REVISION "unknown")
+endif()
+
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(common)
+add_subdirectory(model)
+add_subdirectory(controller)
+add_subdirectory(verify)
+add_subdirectory(reports)
+add_subdirectory(tools/tricert)
+
+if(TRICERT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TRICERT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

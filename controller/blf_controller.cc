@@ -1,0 +1,211 @@
+#include "controller/blf_controller.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "common/config_reader.h"
+#include "common/errors.h"
+#include "common/scalars.h"
+#include "model/control_plant.h"
+
+namespace tricert::controller {
+
+namespace {
+void Check(double v, const Range& r, std::string_view where, const std::string& field) {
+  if (!r.Contains(v)) {
+    throw ConfigError(std::string(where) + "." + field + " = " + FormatNumber(v) +
+                      ": expected a number in " + r.ToString());
+  }
+}
+}  // namespace
+
+void ValidateOrThrow(const ControllerConfig& c, std::string_view where) {
+  for (int i = 0; i < 6; ++i) {
+    const std::string ch = std::string(where) + ".channel." + model::ChannelName(i);
+    ValidateOrThrow(c.channels[i].gains, ch);
+    Check(c.channels[i].kb, Range::Positive(), ch, "kb");
+    Check(c.channels[i].a, Range::Any(), ch, "a");
+    Check(c.channels[i].barrier_clamp_fraction, Range::Open(0, 1), ch, "barrier_clamp_fraction");
+  }
+  Check(c.mass_kg, Range::Positive(), where, "mass_kg");
+  Check(c.gravity_m_s2, Range::Positive(), where, "gravity_m_s2");
+  for (int i = 0; i < 3; ++i) {
+    Check(c.inertia_kg_m2[i], Range::Positive(), where, "inertia_kg_m2[" + std::to_string(i) + "]");
+    Check(c.moment_limit_Nm[i], Range::Positive(), where, "moment_limit_Nm[" + std::to_string(i) + "]");
+  }
+  Check(c.attitude_limit_rad, Range::Open(0, std::numbers::pi / 2), where, "attitude_limit_rad");
+  Check(c.command_filter_wn_rad_s, Range::Positive(), where, "command_filter_wn_rad_s");
+  Check(c.command_filter_zeta, Range::Positive(), where, "command_filter_zeta");
+  Check(c.thrust_min_N, Range::NonNegative(), where, "thrust_min_N");
+  Check(c.thrust_max_N, Range::Open(c.thrust_min_N, 1e308), where, "thrust_max_N");
+  Check(c.tilt_cos_guard, Range::LeftOpen(0, 1), where, "tilt_cos_guard");
+  Check(c.thrust_floor_fraction, Range::LeftOpen(0, 1), where, "thrust_floor_fraction");
+}
+
+template <typename T>
+BlfController<T>::BlfController(const ControllerConfig& c)
+    : channels_{BlfChannel<T>(c.channels[0]), BlfChannel<T>(c.channels[1]),
+                BlfChannel<T>(c.channels[2]), BlfChannel<T>(c.channels[3]),
+                BlfChannel<T>(c.channels[4]), BlfChannel<T>(c.channels[5])},
+      filter_(c.command_filter_wn_rad_s, c.command_filter_zeta),
+      m_(Cast<T>(c.mass_kg)),
+      g_(Cast<T>(c.gravity_m_s2)),
+      sin_limit_(Cast<T>(std::sin(c.attitude_limit_rad))),
+      thrust_min_(Cast<T>(c.thrust_min_N)),
+      thrust_max_(Cast<T>(c.thrust_max_N)),
+      tilt_guard_(Cast<T>(c.tilt_cos_guard)),
+      thrust_floor_(Cast<T>(c.thrust_floor_fraction * c.mass_kg * c.gravity_m_s2)),
+      j_{Cast<T>(c.inertia_kg_m2[0]), Cast<T>(c.inertia_kg_m2[1]), Cast<T>(c.inertia_kg_m2[2])},
+      moment_limit_{Cast<T>(c.moment_limit_Nm[0]), Cast<T>(c.moment_limit_Nm[1]),
+                    Cast<T>(c.moment_limit_Nm[2])},
+      ideal_attitude_(c.ideal_attitude) {}
+
+template <typename T>
+ControllerState<T> BlfController<T>::InitialState(const Measurement<T>& y,
+                                                  const Reference<T>& ref) const noexcept {
+  ControllerState<T> s;
+  for (int i = 0; i < 3; ++i) {
+    s.channel[i] = channels_[i].InitialState({y[2 * i], y[2 * i + 1], ref.pos[i], ref.pos_dot[i]});
+    s.attitude_filter[i] = {y[6 + 2 * i], T(0)};
+    s.channel[3 + i] = channels_[3 + i].InitialState({y[6 + 2 * i], y[7 + 2 * i], y[6 + 2 * i], T(0)});
+  }
+  return s;
+}
+
+template <typename T>
+void BlfController<T>::AttitudeReference(const T& ux, const T& uy, const T& yaw,
+                                         ControllerOutput<T>* out) const noexcept {
+  using std::asin;
+  using std::cos;
+  using std::sin;
+  // Heading-frame components: a_right = sin(phi_d), a_fwd = cos(phi_d) sin(theta_d)
+  // (invert doc 01 s4: sin(phi_d) = -ux sin(psi_d) + uy cos(psi_d), ...).
+  const T sy = sin(yaw), cy = cos(yaw);
+  const T a_right = -ux * sy + uy * cy;
+  const T a_fwd = -(ux * cy + uy * sy);
+  bool sat = false;
+  const T s_phi = Clamp(a_right, T(-sin_limit_), sin_limit_, &sat);
+  const T phi = asin(s_phi);
+  const T s_theta = Clamp(a_fwd / cos(phi), T(-sin_limit_), sin_limit_, &sat);
+  out->attitude_cmd = {phi, asin(s_theta), yaw};
+  if (sat) out->status |= kAttitudeRefSaturated;
+}
+
+template <typename T>
+ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const Reference<T>& ref,
+                                                 const ControllerState<T>& state) const noexcept {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  ControllerOutput<T> out;
+  // Position channels (altitude, x, y): v = the input terms of doc 01 s4.
+  for (int i = 0; i < 3; ++i) {
+    out.input[i] = {y[2 * i], y[2 * i + 1], ref.pos[i], ref.pos_dot[i]};
+    out.channel[i] = channels_[i].CalcOutput(out.input[i], state.channel[i]);
+  }
+  const T v_h = out.channel[0].v, v_x = out.channel[1].v, v_y = out.channel[2].v;
+  bool sat = false;
+
+  if (ideal_attitude_) {
+    // Ideal attitude: invert the thrust vector m (v_x, v_y, v_h + g) exactly.
+    T tz = m_ * (v_h + g_);
+    if (IsLess(tz, thrust_floor_)) {
+      tz = thrust_floor_;
+      out.status |= kThrustFloor;
+    }
+    const T tx = m_ * v_x, ty = m_ * v_y;
+    const T norm = sqrt(tx * tx + ty * ty + tz * tz);
+    AttitudeReference(tx / norm, ty / norm, ref.yaw, &out);
+    const T cphi = cos(out.attitude_cmd[0]), sphi = sin(out.attitude_cmd[0]);
+    const T cth = cos(out.attitude_cmd[1]), sth = sin(out.attitude_cmd[1]);
+    const T cy = cos(ref.yaw), sy = sin(ref.yaw);
+    out.ux = -(cphi * sth * cy + sphi * sy);
+    out.uy = -(cphi * sth * sy - sphi * cy);
+    const T c = cphi * cth;
+    out.u1_N = Clamp(T(m_ * (v_h + g_) / c), thrust_min_, thrust_max_, &sat);
+    if (sat) out.status |= kThrustSaturated;
+    out.v_applied[0] = c * out.u1_N / m_ - g_;
+    out.v_applied[1] = out.u1_N * out.ux / m_;
+    out.v_applied[2] = out.u1_N * out.uy / m_;
+    for (const auto& ch : out.channel) out.status |= ch.status;
+    return out;
+  }
+
+  // Cascade (the paper's law): u1 from the measured attitude, then ux, uy.
+  const T c_meas = cos(y[6]) * cos(y[8]);
+  T c = c_meas;
+  if (IsLess(c, tilt_guard_)) {
+    c = tilt_guard_;
+    out.status |= kTiltGuard;
+  }
+  out.u1_N = Clamp(T(m_ * (v_h + g_) / c), thrust_min_, thrust_max_, &sat);
+  if (sat) out.status |= kThrustSaturated;
+  T u1_dir = out.u1_N;
+  if (IsLess(u1_dir, thrust_floor_)) {
+    u1_dir = thrust_floor_;
+    out.status |= kThrustFloor;
+  }
+  out.ux = m_ * v_x / u1_dir;
+  out.uy = m_ * v_y / u1_dir;
+  AttitudeReference(out.ux, out.uy, ref.yaw, &out);
+
+  // Attitude channels track the filtered references.
+  for (int i = 0; i < 3; ++i) {
+    const int k = 3 + i;
+    out.input[k] = {y[6 + 2 * i], y[7 + 2 * i], state.attitude_filter[i].q,
+                    state.attitude_filter[i].q_dot};
+    out.channel[k] = channels_[k].CalcOutput(out.input[k], state.channel[k]);
+    bool msat = false;
+    out.moment_Nm[i] = Clamp(T(j_[i] * out.channel[k].v), T(-moment_limit_[i]), moment_limit_[i], &msat);
+    if (msat) out.status |= kMomentSaturated;
+    out.v_applied[k] = out.moment_Nm[i] / j_[i];
+  }
+  // Observers' known part: the thrust as applied, its direction from the measured attitude.
+  const T cphi = cos(y[6]), sphi = sin(y[6]), sth = sin(y[8]);
+  const T cpsi = cos(y[10]), spsi = sin(y[10]);
+  const T ux_meas = -(cphi * sth * cpsi + sphi * spsi);
+  const T uy_meas = -(cphi * sth * spsi - sphi * cpsi);
+  out.v_applied[0] = c_meas * out.u1_N / m_ - g_;
+  out.v_applied[1] = out.u1_N * ux_meas / m_;
+  out.v_applied[2] = out.u1_N * uy_meas / m_;
+  for (const auto& ch : out.channel) out.status |= ch.status;
+  return out;
+}
+
+template <typename T>
+ControllerState<T> BlfController<T>::CalcStateDerivative(const ControllerOutput<T>& out,
+                                                         const ControllerState<T>& state) const noexcept {
+  ControllerState<T> d;
+  const int n = num_active_channels();
+  for (int i = 0; i < n; ++i) {
+    d.channel[i] = channels_[i].CalcStateDerivative(out.input[i], out.channel[i], out.v_applied[i]);
+  }
+  if (!ideal_attitude_) {
+    for (int i = 0; i < 3; ++i) {
+      d.attitude_filter[i] = filter_.CalcDerivative(state.attitude_filter[i], out.attitude_cmd[i]);
+    }
+  }
+  return d;
+}
+
+template <typename T>
+ControllerOutput<T> BlfController<T>::Step(const T& dt, const Measurement<T>& y,
+                                           const Reference<T>& ref,
+                                           ControllerState<T>* state) const noexcept {
+  ControllerOutput<T> out = CalcOutput(y, ref, *state);
+  const ControllerState<T> d = CalcStateDerivative(out, *state);
+  for (int i = 0; i < 6; ++i) {
+    state->channel[i].xc += dt * d.channel[i].xc;
+    state->channel[i].p += dt * d.channel[i].p;
+  }
+  for (int i = 0; i < 3; ++i) {
+    state->attitude_filter[i].q += dt * d.attitude_filter[i].q;
+    state->attitude_filter[i].q_dot += dt * d.attitude_filter[i].q_dot;
+  }
+  return out;
+}
+
+TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class BlfController)
+
+}  // namespace tricert::controller

@@ -1,0 +1,117 @@
+#pragma once
+/// @file
+/// The six-channel BLF backstepping controller (doc 01 s4-6): altitude, x and y channels
+/// give the thrust and the attitude references (position-to-attitude conversion with
+/// saturation), a second-order command filter smooths the references, and the roll, pitch
+/// and yaw channels give the body moments. Written once for every scalar T; the step is
+/// noexcept and allocation-free.
+///
+/// Two forms: continuous (CalcOutput + CalcStateDerivative; the controller's states are ODE
+/// states, the setting of the paper's theorem) and sampled-data (Step: output at the sample,
+/// states advanced by one forward-Euler step of the control period, output held).
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "controller/blf_channel.h"
+#include "controller/command_filter.h"
+#include "controller/status.h"
+
+namespace tricert::controller {
+
+/// Host-side configuration; validated by ValidateOrThrow before a controller is built.
+struct ControllerConfig {
+  /// Channels in model::Channel order: altitude, x, y, roll, pitch, yaw.
+  std::array<ChannelConfig, 6> channels{};
+  double mass_kg{9.0};                ///< the controller's mass [kg], > 0
+  double gravity_m_s2{9.8};           ///< [m/s^2], > 0
+  /// The controller's model inertia (Jx, Jy, Jz) [kg m^2], > 0; doc 01 s7: rotor mode.
+  std::array<double, 3> inertia_kg_m2{2.1653, 2.5376, 0.6027};
+  double attitude_limit_rad{0.4};     ///< |phi_d|, |theta_d| limit [rad], (0, pi/2); doc01 s7
+  double command_filter_wn_rad_s{20.0};  ///< attitude command filter wn [rad/s], > 0; doc01 s7
+  double command_filter_zeta{1.0};    ///< its damping ratio, > 0; doc01 s7
+  double thrust_min_N{0.0};           ///< total thrust limits [N], 0 <= min < max
+  double thrust_max_N{225.0};         ///< 3 rotors x 75 N (doc01 s8)
+  std::array<double, 3> moment_limit_Nm{1e6, 1e6, 1e6};  ///< |Mx|, |My|, |Mz| [N m], > 0
+  /// Floor on cos(phi) cos(theta) in u1 = m (v + g) / (cos(phi) cos(theta)), (0, 1].
+  double tilt_cos_guard{0.5};
+  /// Floor on the thrust used in ux = m v_x / u1, as a fraction of m g, (0, 1].
+  double thrust_floor_fraction{0.1};
+  /// Position-only plant (Case 2): the attitude is ideal, the thrust vector is inverted
+  /// exactly (u1 = m (v_h + g) / (cos(phi_d) cos(theta_d))) and no attitude channel runs.
+  bool ideal_attitude{false};
+};
+
+/// Throws tricert::ConfigError naming the field under `where`, its value and the range.
+void ValidateOrThrow(const ControllerConfig& config, std::string_view where);
+
+template <typename T>
+struct ControllerState {
+  std::array<ChannelState<T>, 6> channel{};
+  std::array<CommandFilterState<T>, 3> attitude_filter{};  ///< phi_d, theta_d, psi_d
+};
+
+/// The measured plant state in model::PlantState order (h, h', x, x', y, y', phi, phi',
+/// theta, theta', psi, psi').
+template <typename T>
+using Measurement = std::array<T, 12>;
+
+/// The position and heading reference.
+template <typename T>
+struct Reference {
+  std::array<T, 3> pos{};      ///< h_d, x_d, y_d [m]
+  std::array<T, 3> pos_dot{};  ///< their derivatives [m/s]
+  T yaw{0};                    ///< psi_d [rad]
+};
+
+template <typename T>
+struct ControllerOutput {
+  T u1_N{0};                       ///< total thrust command [N] (after limits)
+  T ux{0};                         ///< thrust direction command (ideal-attitude plant)
+  T uy{0};
+  std::array<T, 3> moment_Nm{};    ///< Mx, My, Mz commands [N m] (after limits)
+  std::array<T, 3> attitude_cmd{}; ///< phi_d, theta_d, psi_d before the command filter
+  std::array<ChannelInput<T>, 6> input{};
+  std::array<ChannelOutput<T>, 6> channel{};
+  std::array<T, 6> v_applied{};    ///< each channel's input term as applied (observers)
+  std::uint32_t status{0};
+};
+
+template <typename T>
+class BlfController {
+ public:
+  /// @pre ValidateOrThrow(config) passed.
+  explicit BlfController(const ControllerConfig& config);
+
+  /// Initial controller state (doc 01 s7): the attitude command filter starts at the
+  /// measured attitude with zero rate; each filter at alpha(0); each observer at dhat = 0.
+  ControllerState<T> InitialState(const Measurement<T>& y, const Reference<T>& ref) const noexcept;
+
+  /// Continuous form: the output at one instant.
+  ControllerOutput<T> CalcOutput(const Measurement<T>& y, const Reference<T>& ref,
+                                 const ControllerState<T>& state) const noexcept;
+  /// Continuous form: the states' derivative given that output.
+  ControllerState<T> CalcStateDerivative(const ControllerOutput<T>& out,
+                                         const ControllerState<T>& state) const noexcept;
+
+  /// Sampled-data form: output at this sample, then the states advanced by dt (forward
+  /// Euler, as the firmware does). The output is held until the next sample.
+  ControllerOutput<T> Step(const T& dt, const Measurement<T>& y, const Reference<T>& ref,
+                           ControllerState<T>* state) const noexcept;
+
+  const BlfChannel<T>& channel(int i) const { return channels_[i]; }
+  int num_active_channels() const { return ideal_attitude_ ? 3 : 6; }
+
+ private:
+  /// Attitude references from the thrust direction with the attitude limit (doc 01 s4).
+  void AttitudeReference(const T& ux, const T& uy, const T& yaw, ControllerOutput<T>* out) const noexcept;
+
+  std::array<BlfChannel<T>, 6> channels_;
+  CommandFilter<T> filter_;
+  T m_, g_, sin_limit_, thrust_min_, thrust_max_, tilt_guard_, thrust_floor_;
+  std::array<T, 3> j_, moment_limit_;
+  bool ideal_attitude_;
+};
+
+}  // namespace tricert::controller

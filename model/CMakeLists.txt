@@ -1,0 +1,2 @@
+add_library(tricert_model control_plant.cc)
+target_link_libraries(tricert_model PUBLIC tricert_common)

@@ -1,0 +1,83 @@
+#pragma once
+/// @file
+/// The control-oriented plant (doc 01 section 4; the paper's eq. (2) in NED with h = -z):
+/// the model the controller is designed on, integrated as a plant of its own.
+
+#include <array>
+#include <string>
+
+#include "model/vehicle_params.h"
+
+namespace tricert::model {
+
+/// The six channels, in the order used everywhere (arrays, CSV columns, JSON keys).
+enum Channel : int { kAltitude = 0, kX = 1, kY = 2, kRoll = 3, kPitch = 4, kYaw = 5 };
+inline constexpr int kNumChannels = 6;
+/// "altitude", "x", "y", "roll", "pitch", "yaw".
+const char* ChannelName(int channel);
+/// Unit of the channel's x1: "m" or "rad".
+const char* ChannelUnit(int channel);
+
+/// Plant state: (x1, x2) of each channel in channel order:
+/// h, h', x, x', y, y' [m, m/s] (NED position with h = -z), phi, phi', theta, theta', psi,
+/// psi' [rad, rad/s] (Z-Y-X Euler angles and their rates).
+inline constexpr int kPlantStateSize = 12;
+using PlantState = std::array<double, kPlantStateSize>;
+
+/// How the attitude is produced.
+enum class PlantKind {
+  kCascade,       ///< all six channels integrated; the thrust direction is the attitude's
+  kPositionOnly,  ///< Case 2: altitude, x, y only, attitude ideal (the thrust direction is
+                  ///< the commanded (ux, uy)); attitude states are not integrated
+};
+
+/// Front tilt schedule: linear from start to end angle between two times (doc 01 s7),
+/// constant outside. The control-oriented plant uses it only for the inertia.
+struct TiltSchedule {
+  double start_rad{0.0};   ///< tilt before t_start [rad], in [0, pi/2]
+  double end_rad{0.0};     ///< tilt after t_end [rad], in [0, pi/2]
+  double t_start_s{0.0};   ///< [s], >= 0
+  double t_end_s{0.0};     ///< [s], >= t_start_s
+
+  double TiltAt(double t) const;
+};
+
+/// The plant's inputs. Cascade: u1 and the three moments; ux, uy are ignored (the attitude
+/// sets them). Position-only: u1, ux, uy; the moments are ignored.
+struct PlantInput {
+  double u1_N{0.0};                 ///< total thrust [N]
+  double ux{0.0};                   ///< thrust direction, NED x component (doc 01 s4)
+  double uy{0.0};                   ///< thrust direction, NED y component
+  std::array<double, 3> moment_Nm{};///< body moments Mx, My, Mz [N m]
+};
+
+/// ux, uy of doc 01 s4 from the attitude (thrust along -z_b, expressed in NED).
+void ThrustDirection(double phi, double theta, double psi, double* ux, double* uy);
+
+class ControlPlant {
+ public:
+  ControlPlant(const VehicleParams& params, const TiltSchedule& tilt, PlantKind kind);
+
+  /// Inertia (Jx, Jy, Jz) at time t, interpolated with the front tilt (doc 01 s3).
+  std::array<double, 3> InertiaAt(double t) const;
+
+  /// State derivative, doc 01 s4:
+  ///   h''   = a4 h' + (cos(phi) cos(theta)/m) u1 - g + d4,   a4 = -G3/m
+  ///   x''   = a5 x' + (u1/m) ux + d5,                        a5 = -G1/m
+  ///   y''   = a6 y' + (u1/m) uy + d6,                        a6 = -G2/m
+  ///   phi'' = a1 phi' + Mx/Jx + d1,                          a1 = -G4/Jx   (and so on)
+  /// with J = J(t). Position-only: cos(phi) cos(theta) = sqrt(1 - ux^2 - uy^2).
+  /// @param d  the injected disturbances d1..d6 in channel order (altitude first).
+  void CalcDerivative(double t, const PlantState& x, const PlantInput& u,
+                      const std::array<double, 6>& d, PlantState* xdot) const;
+
+  PlantKind kind() const { return kind_; }
+  const VehicleParams& params() const { return params_; }
+
+ private:
+  VehicleParams params_;
+  TiltSchedule tilt_;
+  PlantKind kind_;
+};
+
+}  // namespace tricert::model

@@ -1,0 +1,167 @@
+#include "reports/run_writer.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "controller/gains.h"
+#include "model/control_plant.h"
+#include "reports/version.h"
+#include "verify/integrators.h"
+
+namespace tricert::reports {
+
+using model::ChannelName;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+void Num(std::string* out, double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out->append(buf, res.ptr);
+}
+
+json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+/// A stable hash of the scenario file's bytes (FNV-1a 64), for provenance.
+std::string FileHash(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string s = ss.str();
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return std::string("fnv1a64:") + buf;
+}
+
+}  // namespace
+
+std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r) {
+  const int n = r.num_channels;
+  static const char* kState[12] = {"h_m", "h_rate_m_s", "x_m", "x_rate_m_s", "y_m", "y_rate_m_s",
+                                   "roll_rad", "roll_rate_rad_s", "pitch_rad", "pitch_rate_rad_s",
+                                   "yaw_rad", "yaw_rate_rad_s"};
+  std::string out;
+  out.reserve(r.samples.size() * 600 + 1024);
+  out += "t_s";
+  for (const char* k : kState) out += std::string(",") + k;
+  for (int i = 0; i < n; ++i) out += std::string(",ref_") + ChannelName(i);
+  out += ",roll_cmd_rad,pitch_cmd_rad,yaw_cmd_rad";
+  for (int i = 0; i < n; ++i) {
+    const std::string c = ChannelName(i);
+    out += ",e1_" + c + ",e1_ratio_" + c + ",e1_meas_" + c + ",e1_meas_ratio_" + c;
+  }
+  out += ",u1_N,ux,uy,mx_Nm,my_Nm,mz_Nm";
+  for (int i = 0; i < n; ++i) {
+    const std::string c = ChannelName(i);
+    out += ",d_" + c + ",dhat_" + c + ",d_eff_" + c;
+  }
+  out += ",status\n";
+  for (const auto& p : r.samples) {
+    Num(&out, p.t);
+    for (double v : p.x) out += ',', Num(&out, v);
+    for (int i = 0; i < n; ++i) out += ',', Num(&out, p.ref[i]);
+    for (double v : p.attitude_cmd) out += ',', Num(&out, v);
+    for (int i = 0; i < n; ++i) {
+      out += ',', Num(&out, p.e1_true[i]);
+      out += ',', Num(&out, p.e1_true[i] / s.kb[i]);
+      out += ',', Num(&out, p.e1_meas[i]);
+      out += ',', Num(&out, p.e1_meas[i] / s.kb[i]);
+    }
+    for (double v : {p.u1_N, p.ux, p.uy, p.moment_Nm[0], p.moment_Nm[1], p.moment_Nm[2]}) out += ',', Num(&out, v);
+    for (int i = 0; i < n; ++i) {
+      out += ',', Num(&out, p.d_injected[i]);
+      out += ',', Num(&out, p.d_hat[i]);
+      out += ',', Num(&out, p.d_effective[i]);
+    }
+    out += ',' + std::to_string(p.status) + '\n';
+  }
+  return out;
+}
+
+json Provenance() {
+  return {{"tool", "tricert"},
+          {"version", kVersion},
+          {"git_revision", kGitRevision},
+          {"compiler", kCompiler},
+          {"dependencies", {{"sundials", verify::SundialsVersion()}, {"boost", kBoostVersion}, {"tomlplusplus", kTomlVersion},
+                            {"nlohmann_json", kJsonVersion}}}};
+}
+
+json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
+  json j;
+  j["schema"] = kResultSchema;
+  j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", FileHash(s.file)},
+                   {"description", s.description},
+                   {"plant", s.plant == model::PlantKind::kCascade ? "cascade" : "position_only"},
+                   {"duration_s", s.duration_s}};
+  j["gains"] = r.gains;
+  j["mode"] = verify::ModeName(r.mode);
+  j["seed"] = r.seed;
+  j["verdict"] = r.verdict;
+  j["reasons"] = r.reasons;
+  const auto& gs = s.Gains(r.gains);
+  json ch = json::object();
+  for (int i = 0; i < r.num_channels; ++i) {
+    const auto& c = r.channels[i];
+    const auto& g = gs.channel[i];
+    const auto an = controller::AnalyzeGains(g);
+    ch[ChannelName(i)] = {
+        {"kb", s.kb[i]},
+        {"unit", model::ChannelUnit(i)},
+        {"max_barrier_ratio", c.max_barrier_ratio},
+        {"first_violation_s", Opt(c.first_violation_s)},
+        {"max_measured_barrier_ratio", c.max_measured_barrier_ratio},
+        {"first_measured_crossing_s", Opt(c.first_measured_crossing_s)},
+        {"margin", s.kb[i] - c.max_abs_error},
+        {"rms_error", c.rms_error},
+        {"rms_error_steady", c.rms_error_steady},
+        {"max_abs_error", c.max_abs_error},
+        {"final_abs_error", c.final_abs_error},
+        {"barrier_clamp_count", c.barrier_clamp_count},
+        {"observer_rms_error_vs_injected", c.observer_rms_vs_injected},
+        {"observer_rms_error_vs_effective", c.observer_rms_vs_effective},
+        {"gains", {{"c_a", g.c_a}, {"c_b", g.c_b}, {"l", g.l}, {"tau_s", g.tau_s}}},
+        {"rho", an.rho},
+        {"rho_binding", an.binding}};
+  }
+  j["channels"] = ch;
+  j["metrics_windows"] = {{"steady_state_after_s", s.steady_state_after_s},
+                          {"observer_after_s", s.observer_after_s}};
+  j["actuators"] = {{"peak_thrust_N", r.peak_thrust_N},
+                    {"thrust_limits_N", {s.controller.thrust_min_N, s.controller.thrust_max_N}},
+                    {"peak_moment_Nm", r.peak_moment_Nm},
+                    {"moment_limits_Nm", s.controller.moment_limit_Nm},
+                    {"thrust_saturated_s", r.thrust_saturated_s},
+                    {"moment_saturated_s", r.moment_saturated_s},
+                    {"attitude_ref_saturated_s", r.attitude_ref_saturated_s}};
+  j["integration"] = {{"method", r.integrator},
+                      {"rtol", s.integration.rtol},
+                      {"atol", s.integration.atol},
+                      {"sample_period_s", s.integration.sample_period_s},
+                      {"ok", r.integration_ok},
+                      {"message", r.integration_message},
+                      {"t_end_s", r.t_end},
+                      {"steps", r.stats.steps},
+                      {"rhs_evals", r.stats.rhs_evals},
+                      {"error_test_failures", r.stats.error_test_failures},
+                      {"solver_failures", r.stats.solver_failures},
+                      {"restarts", r.stats.restarts}};
+  j["wall_time_s"] = r.wall_time_s;
+  j["provenance"] = Provenance();
+  return j;
+}
+
+void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& s,
+                     const verify::SimulationResult& r) {
+  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r));
+  WriteFileAtomically(dir / "result.json", ResultJson(s, r).dump(2) + "\n");
+}
+
+}  // namespace tricert::reports

@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// The outputs of `tricert simulate`: DIR/trajectory.csv (every recorded sample) and
+/// DIR/result.json (schema-versioned summary, verdict and provenance). Both are written
+/// atomically.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "verify/scenario.h"
+#include "verify/simulate.h"
+
+namespace tricert::reports {
+
+inline constexpr const char* kResultSchema = "tricert.simulate/1";
+
+/// The CSV text: a header line, then one row per sample (SI units; names carry units).
+std::string TrajectoryCsv(const verify::Scenario& scenario, const verify::SimulationResult& r);
+/// The result document.
+nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify::SimulationResult& r);
+/// Writes both into `dir` (created if needed).
+void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& scenario,
+                     const verify::SimulationResult& r);
+
+/// Tool version, git revision and dependency versions.
+nlohmann::ordered_json Provenance();
+
+}  // namespace tricert::reports

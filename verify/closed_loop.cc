@@ -1,0 +1,105 @@
+#include "verify/closed_loop.h"
+
+namespace tricert::verify {
+
+namespace {
+constexpr std::uint64_t kMeasurementStream = 100;  // + state index
+constexpr std::uint64_t kInputStream = 200;        // + input index
+
+template <std::size_t N>
+std::array<CounterRng, N> Streams(std::uint64_t seed, std::uint64_t base) {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<CounterRng, N>{CounterRng(seed, base + I)...};
+  }(std::make_index_sequence<N>{});
+}
+}  // namespace
+
+ClosedLoop::ClosedLoop(const Scenario& s, const GainSet& gains, std::uint64_t seed)
+    : scenario_(s),
+      plant_(s.vehicle, s.tilt, s.plant),
+      controller_(s.ControllerFor(gains)),
+      meas_rng_(Streams<12>(seed, kMeasurementStream)),
+      input_rng_(Streams<4>(seed, kInputStream)) {
+  const auto& n = s.noise;
+  for (int i = 0; i < 3; ++i) {
+    meas_std_[2 * i] = n.position_std_m;
+    meas_std_[2 * i + 1] = n.velocity_std_m_s;
+    meas_std_[6 + 2 * i] = n.attitude_std_rad;
+    meas_std_[7 + 2 * i] = n.rate_std_rad_s;
+  }
+  if (s.plant == model::PlantKind::kCascade) {
+    input_std_ = {n.u1_std_N, n.moment_std_Nm[0], n.moment_std_Nm[1], n.moment_std_Nm[2]};
+  } else {
+    input_std_ = {n.u1_std_N, n.ux_std, n.uy_std, 0.0};
+  }
+}
+
+controller::Reference<double> ClosedLoop::ReferenceAt(double t) const {
+  controller::Reference<double> r;
+  scenario_.reference.At(t, &r.pos, &r.pos_dot);
+  r.yaw = scenario_.reference.yaw_rad;
+  return r;
+}
+
+controller::Measurement<double> ClosedLoop::Measure(std::int64_t k, const model::PlantState& x) const {
+  controller::Measurement<double> y = x;
+  const auto idx = static_cast<std::uint64_t>(k);
+  for (int i = 0; i < 12; ++i) {
+    if (meas_std_[i] > 0) y[i] += meas_std_[i] * meas_rng_[i].Normal(idx);
+  }
+  for (int i = 0; i < 3; ++i) y[2 * i] += scenario_.noise.position_bias_m;
+  return y;
+}
+
+model::PlantInput ClosedLoop::AppliedInput(std::int64_t k, const controller::ControllerOutput<double>& out) const {
+  const auto idx = static_cast<std::uint64_t>(k);
+  auto noise = [&](int i) { return input_std_[i] > 0 ? input_std_[i] * input_rng_[i].Normal(idx) : 0.0; };
+  model::PlantInput u;
+  u.u1_N = out.u1_N + noise(0);
+  if (scenario_.plant == model::PlantKind::kCascade) {
+    for (int i = 0; i < 3; ++i) u.moment_Nm[i] = out.moment_Nm[i] + noise(1 + i);
+  } else {
+    u.ux = out.ux + noise(1);
+    u.uy = out.uy + noise(2);
+  }
+  return u;
+}
+
+void ClosedLoop::Pack(const model::PlantState& x, const controller::ControllerState<double>& c, double* z) {
+  for (int i = 0; i < 12; ++i) z[i] = x[i];
+  for (int i = 0; i < 6; ++i) {
+    z[12 + 2 * i] = c.channel[i].xc;
+    z[13 + 2 * i] = c.channel[i].p;
+  }
+  for (int i = 0; i < 3; ++i) {
+    z[24 + 2 * i] = c.attitude_filter[i].q;
+    z[25 + 2 * i] = c.attitude_filter[i].q_dot;
+  }
+}
+
+void ClosedLoop::Unpack(const double* z, model::PlantState* x, controller::ControllerState<double>* c) {
+  for (int i = 0; i < 12; ++i) (*x)[i] = z[i];
+  for (int i = 0; i < 6; ++i) c->channel[i] = {z[12 + 2 * i], z[13 + 2 * i]};
+  for (int i = 0; i < 3; ++i) c->attitude_filter[i] = {z[24 + 2 * i], z[25 + 2 * i]};
+}
+
+void ClosedLoop::ContinuousRhs(double t, const double* z, double* zdot) const {
+  model::PlantState x;
+  controller::ControllerState<double> c;
+  Unpack(z, &x, &c);
+  const auto y = Measure(held_sample_, x);
+  const auto out = controller_.CalcOutput(y, ReferenceAt(t), c);
+  const auto dc = controller_.CalcStateDerivative(out, c);
+  model::PlantState dx;
+  plant_.CalcDerivative(t, x, AppliedInput(held_sample_, out), scenario_.disturbance.At(t), &dx);
+  Pack(dx, dc, zdot);
+}
+
+void ClosedLoop::PlantRhs(double t, const double* x, const model::PlantInput& u, double* xdot) const {
+  model::PlantState xs, dx;
+  for (int i = 0; i < 12; ++i) xs[i] = x[i];
+  plant_.CalcDerivative(t, xs, u, scenario_.disturbance.At(t), &dx);
+  for (int i = 0; i < 12; ++i) xdot[i] = dx[i];
+}
+
+}  // namespace tricert::verify

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// The closed loop of one scenario: the plant, the double-precision controller, the
+/// disturbances and the held noise, as right-hand sides for the integrators.
+///
+/// Continuous mode integrates z = [plant (12) | per channel xc, p (12) | command filter q,
+/// q' (6)] (30 states). Sampled-data mode integrates the plant alone with the controller's
+/// output held over each sample interval. Noise is drawn per sample index from counter-based
+/// streams and held over the interval, so a run depends only on its seed.
+
+#include <array>
+#include <cstdint>
+
+#include "common/rng.h"
+#include "controller/blf_controller.h"
+#include "model/control_plant.h"
+#include "verify/integrators.h"
+#include "verify/scenario.h"
+
+namespace tricert::verify {
+
+inline constexpr int kContinuousStateSize = 30;
+
+class ClosedLoop {
+ public:
+  ClosedLoop(const Scenario& scenario, const GainSet& gains, std::uint64_t seed);
+
+  const Scenario& scenario() const { return scenario_; }
+  const model::ControlPlant& plant() const { return plant_; }
+  const controller::BlfController<double>& controller() const { return controller_; }
+
+  /// Reference (position, heading) at time t.
+  controller::Reference<double> ReferenceAt(double t) const;
+  /// The measured state at sample k: true state + bias + the noise of sample k.
+  controller::Measurement<double> Measure(std::int64_t k, const model::PlantState& x) const;
+  /// The plant input applied over sample k: the command plus the input noise of sample k.
+  model::PlantInput AppliedInput(std::int64_t k, const controller::ControllerOutput<double>& out) const;
+
+  /// Continuous-mode packing of the controller state.
+  static void Pack(const model::PlantState& x, const controller::ControllerState<double>& c, double* z);
+  static void Unpack(const double* z, model::PlantState* x, controller::ControllerState<double>* c);
+
+  /// The continuous-mode closed loop dz/dt with the noise of sample `held_sample_`.
+  void ContinuousRhs(double t, const double* z, double* zdot) const;
+  /// The plant with a held input.
+  void PlantRhs(double t, const double* x, const model::PlantInput& u, double* xdot) const;
+
+  /// The right-hand sides as OdeRhs objects for the integrators.
+  class ContinuousSystem final : public OdeRhs {
+   public:
+    explicit ContinuousSystem(const ClosedLoop& loop) : loop_(loop) {}
+    void operator()(double t, const double* y, double* ydot) override { loop_.ContinuousRhs(t, y, ydot); }
+   private:
+    const ClosedLoop& loop_;
+  };
+  class SampledPlant final : public OdeRhs {
+   public:
+    explicit SampledPlant(const ClosedLoop& loop) : loop_(loop) {}
+    void operator()(double t, const double* y, double* ydot) override { loop_.PlantRhs(t, y, held_input, ydot); }
+    model::PlantInput held_input;
+   private:
+    const ClosedLoop& loop_;
+  };
+
+  /// Which sample's noise the continuous right-hand side holds.
+  void set_held_sample(std::int64_t k) { held_sample_ = k; }
+
+ private:
+  const Scenario& scenario_;
+  model::ControlPlant plant_;
+  controller::BlfController<double> controller_;
+  std::array<CounterRng, 12> meas_rng_;
+  std::array<CounterRng, 4> input_rng_;
+  std::array<double, 12> meas_std_{};
+  std::array<double, 4> input_std_{};
+  std::int64_t held_sample_{0};
+};
+
+}  // namespace tricert::verify

@@ -1,0 +1,114 @@
+#pragma once
+/// @file
+/// A scenario: the vehicle, the reference, the initial state, the controller settings and
+/// gain sets, disturbances, noise and integration settings of one run, loaded from TOML
+/// (the format is documented in scenarios/README.md; every field is range-checked and an
+/// error names the file, line, column, field and the accepted range).
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "controller/blf_controller.h"
+#include "model/control_plant.h"
+
+namespace tricert::verify {
+
+enum class Mode { kContinuous, kSampled };
+const char* ModeName(Mode m);
+
+struct IntegrationConfig {
+  Mode mode{Mode::kSampled};
+  std::string continuous_method{"bdf"};          ///< CVODE: "bdf" | "adams"
+  std::string sampled_method{"dormand_prince"};  ///< ARKODE ERK table (see integrators.h)
+  double rtol{1e-8};                             ///< (0, 1)
+  double atol{1e-10};                            ///< > 0
+  double sample_period_s{0.01};  ///< control period = recording period [s], > 0
+  std::int64_t max_steps{100000};///< per sample interval (per run without restarts)
+};
+
+/// x_d = R sin(w t), y_d = R (1 - cos(w t)), h_d = altitude, w = 2 pi / period (doc 01 s7);
+/// "hover" holds (x0_ref, y0_ref, altitude).
+struct ReferenceConfig {
+  std::string type{"circle"};  ///< "circle" | "hover"
+  double radius_m{5.0};
+  double period_s{12.0};
+  double altitude_m{10.0};
+  double x_m{0.0};             ///< hover only
+  double y_m{0.0};             ///< hover only
+  double yaw_rad{0.0};
+
+  /// Position reference and its derivative at t (h_d, x_d, y_d).
+  void At(double t, std::array<double, 3>* pos, std::array<double, 3>* pos_dot) const;
+};
+
+/// One term a cos(w t) + b sin(w t) of an injected disturbance.
+struct SinusoidTerm {
+  double cos_amp{0.0};
+  double sin_amp{0.0};
+  double w_rad_s{0.0};
+};
+struct DisturbanceConfig {
+  std::array<std::vector<SinusoidTerm>, 6> terms;  ///< per channel (d4, d5, d6 = 0, 1, 2)
+  std::array<double, 6> At(double t) const;
+  std::array<double, 6> DerivativeAt(double t) const;
+};
+
+/// Zero-mean Gaussian noise held over each sample period, plus constant biases.
+struct NoiseConfig {
+  /// Input noise std: u1 [N], then ux, uy (position-only plant) or Mx, My, Mz [N m].
+  double u1_std_N{0.0};
+  double ux_std{0.0};
+  double uy_std{0.0};
+  std::array<double, 3> moment_std_Nm{};
+  double position_std_m{0.0};     ///< on measured h, x, y
+  double position_bias_m{0.0};    ///< added to measured h, x, y
+  double velocity_std_m_s{0.0};   ///< on measured h', x', y'
+  double attitude_std_rad{0.0};   ///< on measured phi, theta, psi
+  double rate_std_rad_s{0.0};     ///< on measured Euler rates
+  bool Any() const;
+};
+
+struct GainSet {
+  std::string name;
+  std::array<controller::ChannelGains, 6> channel;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;
+  model::PlantKind plant{model::PlantKind::kCascade};
+  double duration_s{12.0};
+  std::uint64_t seed{1};
+  IntegrationConfig integration;
+  model::VehicleParams vehicle;
+  model::TiltSchedule tilt;
+  ReferenceConfig reference;
+  model::PlantState initial{};               ///< plant state at t = 0
+  controller::ControllerConfig controller;   ///< gains filled in by ControllerFor()
+  std::array<double, 6> kb{0.5, 1.0, 1.0, 0.35, 0.35, 0.5};
+  std::vector<GainSet> gain_sets;
+  std::string default_gains;
+  DisturbanceConfig disturbance;
+  NoiseConfig noise;
+  double steady_state_after_s{4.0};  ///< RMS errors are also reported after this time
+  double observer_after_s{2.0};      ///< observer errors are reported after this time
+
+  /// The gain set by name ("" = the default); throws ConfigError listing the known names.
+  const GainSet& Gains(const std::string& name) const;
+  /// The controller configuration with the gain set's gains, kb and damping filled in.
+  controller::ControllerConfig ControllerFor(const GainSet& gains) const;
+  /// Number of channels the plant flies (3 position-only, 6 cascade).
+  int NumChannels() const { return plant == model::PlantKind::kCascade ? 6 : 3; }
+};
+
+/// Loads and validates a scenario file. Throws tricert::ConfigError.
+Scenario LoadScenario(const std::filesystem::path& path);
+/// Same from text (tests); `name` stands for the file in messages.
+Scenario LoadScenarioFromString(const std::string& text, const std::string& name);
+
+}  // namespace tricert::verify

@@ -1,0 +1,234 @@
+#include "verify/simulate.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "common/config_reader.h"
+#include "common/errors.h"
+
+namespace tricert::verify {
+
+IntegratorFactory SundialsFactory() {
+  return [](OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg) {
+    IntegratorOptions opt{cfg.rtol, cfg.atol, static_cast<long>(cfg.max_steps)};
+    return cfg.mode == Mode::kContinuous ? MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt)
+                                         : MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+  };
+}
+
+namespace {
+
+/// Streaming barrier and observer monitor over the recorded samples.
+class Monitor {
+ public:
+  Monitor(const Scenario& s, SimulationResult* r) : s_(s), r_(r), n_(s.NumChannels()) {}
+
+  void Add(const Sample& smp, double dt) {
+    if (keep_) r_->samples.push_back(smp);
+    for (int i = 0; i < n_; ++i) {
+      auto& c = r_->channels[i];
+      const double kb = s_.kb[i];
+      const double et = std::abs(smp.e1_true[i]);
+      const double em = std::abs(smp.e1_meas[i]);
+      c.max_barrier_ratio = std::max(c.max_barrier_ratio, et / kb);
+      c.max_measured_barrier_ratio = std::max(c.max_measured_barrier_ratio, em / kb);
+      if (et >= kb && !c.first_violation_s) c.first_violation_s = smp.t;
+      if (em >= kb && !c.first_measured_crossing_s) c.first_measured_crossing_s = smp.t;
+      c.max_abs_error = std::max(c.max_abs_error, et);
+      c.final_abs_error = et;
+      if (em > s_.controller.channels[0].barrier_clamp_fraction * kb) c.barrier_clamp_count += 1;
+      sum_e2_[i] += et * et;
+      if (smp.t >= s_.steady_state_after_s - 1e-12) sum_e2_steady_[i] += et * et;
+      if (smp.t >= s_.observer_after_s - 1e-12) {
+        const double di = smp.d_hat[i] - smp.d_injected[i];
+        const double de = smp.d_hat[i] - smp.d_effective[i];
+        sum_di_[i] += di * di;
+        sum_de_[i] += de * de;
+      }
+    }
+    if (smp.t >= s_.steady_state_after_s - 1e-12) ++count_steady_;
+    if (smp.t >= s_.observer_after_s - 1e-12) ++count_obs_;
+    ++count_;
+    r_->peak_thrust_N = std::max(r_->peak_thrust_N, smp.u1_N);
+    for (int i = 0; i < 3; ++i) r_->peak_moment_Nm[i] = std::max(r_->peak_moment_Nm[i], std::abs(smp.moment_Nm[i]));
+    if (smp.status & controller::kThrustSaturated) r_->thrust_saturated_s += dt;
+    if (smp.status & controller::kMomentSaturated) r_->moment_saturated_s += dt;
+    if (smp.status & controller::kAttitudeRefSaturated) r_->attitude_ref_saturated_s += dt;
+  }
+
+  void Finish() {
+    for (int i = 0; i < n_; ++i) {
+      auto& c = r_->channels[i];
+      c.rms_error = count_ ? std::sqrt(sum_e2_[i] / count_) : 0.0;
+      c.rms_error_steady = count_steady_ ? std::sqrt(sum_e2_steady_[i] / count_steady_) : 0.0;
+      c.observer_rms_vs_injected = count_obs_ ? std::sqrt(sum_di_[i] / count_obs_) : 0.0;
+      c.observer_rms_vs_effective = count_obs_ ? std::sqrt(sum_de_[i] / count_obs_) : 0.0;
+    }
+  }
+  bool keep_{true};
+
+ private:
+  const Scenario& s_;
+  SimulationResult* r_;
+  int n_;
+  std::array<double, 6> sum_e2_{}, sum_e2_steady_{}, sum_di_{}, sum_de_{};
+  long count_{0}, count_steady_{0}, count_obs_{0};
+};
+
+/// Builds the recorded sample at (t, x) from the controller's output there.
+Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double t,
+                  const model::PlantState& x, const controller::ControllerOutput<double>& out,
+                  const model::PlantInput& u) {
+  Sample s;
+  s.t = t;
+  s.x = x;
+  const auto& sc = loop.scenario();
+  const int n = sc.NumChannels();
+  s.d_injected = sc.disturbance.At(t);
+  model::PlantState dx;
+  loop.plant().CalcDerivative(t, x, u, s.d_injected, &dx);
+  for (int i = 0; i < n; ++i) {
+    s.ref[i] = out.input[i].r;
+    s.e1_true[i] = x[2 * i] - out.input[i].r;
+    s.e1_meas[i] = out.channel[i].e1;
+    s.d_hat[i] = out.channel[i].dhat;
+    s.d_effective[i] = dx[2 * i + 1] - a[i] * x[2 * i + 1] - out.v_applied[i];
+  }
+  s.attitude_cmd = out.attitude_cmd;
+  s.u1_N = out.u1_N;
+  s.ux = out.ux;
+  s.uy = out.uy;
+  s.moment_Nm = out.moment_Nm;
+  s.status = out.status;
+  return s;
+}
+
+void SetVerdict(const Scenario& s, SimulationResult* r) {
+  const int n = r->num_channels;
+  bool violated = false;
+  std::ostringstream util;
+  for (int i = 0; i < n; ++i) {
+    const auto& c = r->channels[i];
+    util << (i ? ", " : "") << model::ChannelName(i) << " " << FormatNumber(std::round(c.max_barrier_ratio * 1000) / 1000);
+    if (c.first_violation_s) {
+      violated = true;
+      std::ostringstream os;
+      os << model::ChannelName(i) << ": the true |e1| reached kb = " << s.kb[i] << " "
+         << model::ChannelUnit(i) << " at t = " << *c.first_violation_s << " s (max " << c.max_barrier_ratio << " kb)";
+      r->reasons.push_back(os.str());
+    }
+    if (c.first_measured_crossing_s) {
+      std::ostringstream os;
+      os << model::ChannelName(i) << ": the measured |e1| crossed kb at t = " << *c.first_measured_crossing_s
+         << " s (measured max " << c.max_measured_barrier_ratio << " kb; barrier term clamped in "
+         << c.barrier_clamp_count << " samples)";
+      r->reasons.push_back(os.str());
+    }
+  }
+  if (violated) {
+    r->verdict = "fail";
+  } else if (!r->integration_ok) {
+    r->verdict = "inconclusive";
+    r->reasons.push_back("integration failed at t = " + FormatNumber(r->t_end) + " s: " + r->integration_message);
+  } else {
+    r->verdict = "pass";
+    r->reasons.push_back("every channel stayed inside its barrier; max |e1|/kb: " + util.str());
+  }
+  if (r->thrust_saturated_s > 0 || r->moment_saturated_s > 0) {
+    r->reasons.push_back("actuator limits were reached (thrust " + FormatNumber(r->thrust_saturated_s) +
+                         " s, moments " + FormatNumber(r->moment_saturated_s) +
+                         " s): the theory assumes unlimited inputs there");
+  }
+}
+
+}  // namespace
+
+SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
+                          const IntegratorFactory& factory) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const GainSet& gains = scenario.Gains(options.gains);
+  SimulationResult r;
+  r.scenario = scenario.name;
+  r.gains = gains.name;
+  r.mode = options.mode.value_or(scenario.integration.mode);
+  r.seed = options.seed.value_or(scenario.seed);
+  r.num_channels = scenario.NumChannels();
+  IntegrationConfig cfg = scenario.integration;
+  cfg.mode = r.mode;
+
+  ClosedLoop loop(scenario, gains, r.seed);
+  std::array<double, 6> a{};
+  {
+    const auto cc = scenario.ControllerFor(gains);
+    for (int i = 0; i < 6; ++i) a[i] = cc.channels[i].a;
+  }
+  const auto& ctrl = loop.controller();
+  const double dt = cfg.sample_period_s;
+  const auto n_samples = static_cast<std::int64_t>(std::llround(scenario.duration_s / dt));
+  auto time_of = [&](std::int64_t k) { return static_cast<double>(k) * dt; };
+
+  Monitor mon(scenario, &r);
+  mon.keep_ = options.record;
+  if (options.record) r.samples.reserve(static_cast<std::size_t>(n_samples + 1));
+  double t_reached = 0.0;
+
+  try {
+    if (r.mode == Mode::kSampled) {
+      model::PlantState x = scenario.initial;
+      auto cstate = ctrl.InitialState(loop.Measure(0, x), loop.ReferenceAt(0.0));
+      ClosedLoop::SampledPlant sys(loop);
+      auto integ = factory(sys, model::kPlantStateSize, 0.0, x.data(), cfg);
+      r.integrator = integ->name();
+      for (std::int64_t k = 0; k < n_samples; ++k) {
+        const double tk = time_of(k);
+        const auto out = ctrl.Step(dt, loop.Measure(k, x), loop.ReferenceAt(tk), &cstate);
+        sys.held_input = loop.AppliedInput(k, out);
+        mon.Add(MakeSample(loop, a, tk, x, out, sys.held_input), dt);
+        if (k > 0) integ->Restart(tk, x.data());
+        integ->AdvanceTo(time_of(k + 1), x.data(), true);
+        t_reached = time_of(k + 1);
+      }
+      const auto out = ctrl.CalcOutput(loop.Measure(n_samples, x), loop.ReferenceAt(t_reached), cstate);
+      mon.Add(MakeSample(loop, a, t_reached, x, out, loop.AppliedInput(n_samples, out)), 0.0);
+      r.stats = integ->stats();
+    } else {
+      std::array<double, kContinuousStateSize> z{};
+      const model::PlantState& x0 = scenario.initial;
+      ClosedLoop::Pack(x0, ctrl.InitialState(loop.Measure(0, x0), loop.ReferenceAt(0.0)), z.data());
+      ClosedLoop::ContinuousSystem sys(loop);
+      auto integ = factory(sys, kContinuousStateSize, 0.0, z.data(), cfg);
+      r.integrator = integ->name();
+      // Held noise jumps at every sample: then restart there; without noise the closed loop
+      // is smooth and one integration runs through, with dense output at the samples.
+      const bool jumps = scenario.noise.Any();
+      auto record = [&](std::int64_t k, double tk, double weight) {
+        model::PlantState x;
+        controller::ControllerState<double> c;
+        ClosedLoop::Unpack(z.data(), &x, &c);
+        loop.set_held_sample(k);
+        const auto out = ctrl.CalcOutput(loop.Measure(k, x), loop.ReferenceAt(tk), c);
+        mon.Add(MakeSample(loop, a, tk, x, out, loop.AppliedInput(k, out)), weight);
+      };
+      for (std::int64_t k = 0; k < n_samples; ++k) {
+        const double tk = time_of(k);
+        record(k, tk, dt);
+        if (jumps && k > 0) integ->Restart(tk, z.data());
+        integ->AdvanceTo(time_of(k + 1), z.data(), jumps);
+        t_reached = time_of(k + 1);
+      }
+      record(n_samples, t_reached, 0.0);
+      r.stats = integ->stats();
+    }
+  } catch (const SimulationError& e) {
+    r.integration_ok = false;
+    r.integration_message = e.what();
+  }
+  r.t_end = t_reached;
+  mon.Finish();
+  SetVerdict(scenario, &r);
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+}  // namespace tricert::verify

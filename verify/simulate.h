@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// One closed-loop flight of a scenario, integrated with SUNDIALS, and the barrier monitor
+/// along it (doc 02 s1): per channel the true and the measured barrier utilisation
+/// max |e1|/kb, the first violation, RMS errors, the observer's estimate error; the
+/// actuator use; the integration statistics; a verdict.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "verify/closed_loop.h"
+#include "verify/integrators.h"
+#include "verify/scenario.h"
+
+namespace tricert::verify {
+
+/// One recorded instant (every sample period).
+struct Sample {
+  double t{0};
+  model::PlantState x{};                ///< true plant state
+  std::array<double, 6> ref{};          ///< h_d, x_d, y_d, then the filtered phi, theta, psi refs
+  std::array<double, 3> attitude_cmd{}; ///< phi_d, theta_d, psi_d before the command filter
+  std::array<double, 6> e1_true{};      ///< true x1 - r
+  std::array<double, 6> e1_meas{};      ///< measured x1 - r (what the controller used)
+  double u1_N{0}, ux{0}, uy{0};
+  std::array<double, 3> moment_Nm{};
+  std::array<double, 6> d_injected{};   ///< injected disturbance d
+  std::array<double, 6> d_hat{};        ///< observer estimate
+  std::array<double, 6> d_effective{};  ///< x2' - a x2 - v_applied, the lumped disturbance
+  std::uint32_t status{0};
+};
+
+struct ChannelSummary {
+  double max_barrier_ratio{0};           ///< max |e1_true| / kb
+  std::optional<double> first_violation_s;  ///< first t with |e1_true| >= kb
+  double max_measured_barrier_ratio{0};
+  std::optional<double> first_measured_crossing_s;
+  double rms_error{0};                   ///< RMS of e1_true over the flight
+  double rms_error_steady{0};            ///< after scenario.steady_state_after_s
+  double max_abs_error{0};
+  double final_abs_error{0};
+  long barrier_clamp_count{0};           ///< samples where the barrier term was clamped
+  double observer_rms_vs_injected{0};    ///< RMS(dhat - d) after scenario.observer_after_s
+  double observer_rms_vs_effective{0};   ///< RMS(dhat - d_effective) after the same time
+};
+
+struct SimulationResult {
+  std::string scenario;
+  std::string gains;
+  Mode mode{Mode::kSampled};
+  std::uint64_t seed{0};
+  std::string integrator;
+  IntegratorStats stats;
+  bool integration_ok{true};
+  std::string integration_message;   ///< SUNDIALS' message on failure
+  double t_end{0};                   ///< last time reached
+  int num_channels{6};
+  std::array<ChannelSummary, 6> channels{};
+  double peak_thrust_N{0};
+  std::array<double, 3> peak_moment_Nm{};
+  double thrust_saturated_s{0}, moment_saturated_s{0}, attitude_ref_saturated_s{0};
+  std::string verdict;               ///< "pass" | "fail" | "inconclusive"
+  std::vector<std::string> reasons;  ///< why, in words
+  double wall_time_s{0};
+  std::vector<Sample> samples;
+};
+
+/// Makes the integrator for a run (the default builds SUNDIALS from the scenario's
+/// [integration]; the benchmark passes a Boost.Odeint one to fly the same loop).
+using IntegratorFactory = std::function<std::unique_ptr<Integrator>(
+    OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg)>;
+IntegratorFactory SundialsFactory();
+
+struct RunOptions {
+  std::string gains;                 ///< "" = the scenario's default set
+  std::optional<Mode> mode;          ///< overrides scenario.integration.mode
+  std::optional<std::uint64_t> seed; ///< overrides scenario.seed
+  bool record{true};                 ///< keep every sample (false: summaries only)
+};
+
+/// Flies the scenario. Integration failures do not throw: the result says so
+/// (integration_ok = false, the message, verdict "inconclusive" unless a barrier already
+/// failed). Throws ConfigError for an unknown gain set.
+SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
+                          const IntegratorFactory& factory = SundialsFactory());
+
+}  // namespace tricert::verify
