@@ -1,0 +1,25 @@
+#include "verify/lyapunov.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace tricert::verify {
+
+double TangentBlfLyapunov(double e1, double e2, double dtilde, double ef, double kb) {
+  const double s = std::numbers::pi * e1 * e1 / (2.0 * kb * kb);
+  return kb * kb / std::numbers::pi * std::tan(s) + 0.5 * (e2 * e2 + dtilde * dtilde + ef * ef);
+}
+
+double TangentBlfErrorBound(double B, double kb) {
+  return kb * std::sqrt(2.0 / std::numbers::pi * std::atan(std::numbers::pi * B / (kb * kb)));
+}
+
+double LogBlfErrorBound(double B, double kb) {
+  return kb * std::sqrt(1.0 - std::exp(-2.0 * B / (kb * kb)));
+}
+
+double LyapunovEnvelope(double v0, double rho, double m, double t) {
+  return (v0 - m / rho) * std::exp(-rho * t) + m / rho;
+}
+
+}  // namespace tricert::verify

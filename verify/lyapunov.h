@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The channel's tangent barrier Lyapunov function and the error bounds it implies
+/// (doc 01 s5). The envelope monitor along trajectories (issue 4) builds on these.
+
+namespace tricert::verify {
+
+/// V = (kb^2/pi) tan(pi e1^2 / (2 kb^2)) + e2^2/2 + dtilde^2/2 + ef^2/2, for |e1| < kb.
+double TangentBlfLyapunov(double e1, double e2, double dtilde, double ef, double kb);
+
+/// The bound on |e1| implied by V <= B for the tangent BLF:
+///   |e1| <= kb sqrt((2/pi) atan(pi B / kb^2)) < kb      (B >= 0).
+double TangentBlfErrorBound(double B, double kb);
+
+/// The paper's printed bound, that of the logarithmic BLF: kb sqrt(1 - exp(-2 B / kb^2)).
+/// It does not follow from the paper's tangent BLF; kept only to show the difference.
+double LogBlfErrorBound(double B, double kb);
+
+/// The envelope B(t) = (V0 - M/rho) e^(-rho t) + M/rho (rho > 0).
+double LyapunovEnvelope(double v0, double rho, double m, double t);
+
+}  // namespace tricert::verify
