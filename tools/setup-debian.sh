@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that tricert's build, tests and benchmarks need.
+# Idempotent and non-interactive: packages already installed are skipped, and
+# `apt-get update` runs once, only when something is missing. Run as root (or with sudo).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build git pkg-config  # toolchain
+  libeigen3-dev                                     # linear algebra (model, allocation)
+  libsundials-dev                                   # CVODE, ARKODE (integration)
+  libboost-dev                                      # Boost.Odeint (benchmark peer), Interval
+  libcli11-dev                                      # command line
+  nlohmann-json3-dev                                # result.json
+  libtomlplusplus-dev                               # scenario files
+  libgtest-dev                                      # tests
+  libbenchmark-dev                                  # bench/
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages are installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
