@@ -1,4 +1,12 @@
-# The controller is the code that flies: float-clean (doc 00).
-add_library(tricert_controller blf_channel.cc blf_controller.cc gains.cc)
+# The controller is the code that flies: float-clean, and its step compiles freestanding
+# (doc 00: -fno-exceptions -fno-rtti, no heap, no host-only headers).
+set(TRICERT_CONTROLLER_STEP_SOURCES blf_channel.cc blf_controller.cc)
+add_library(tricert_controller ${TRICERT_CONTROLLER_STEP_SOURCES} gains.cc)
 target_link_libraries(tricert_controller PUBLIC tricert_model tricert_common)
 target_compile_options(tricert_controller PRIVATE -Wdouble-promotion -Wfloat-equal -Wconversion)
+
+# The same step sources compiled as the firmware will compile them: any exception, RTTI or
+# host-only dependency that creeps into the step breaks the build here, not on the target.
+add_library(tricert_controller_freestanding_check OBJECT ${TRICERT_CONTROLLER_STEP_SOURCES})
+target_compile_options(tricert_controller_freestanding_check PRIVATE
+  -fno-exceptions -fno-rtti -Wdouble-promotion -Wfloat-equal -Wconversion -Werror)

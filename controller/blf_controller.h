@@ -44,6 +44,7 @@ struct ControllerConfig {
 };
 
 /// Throws tricert::ConfigError naming the field under `where`, its value and the range.
+/// Host only; defined in gains.cc so that this file's .cc stays freestanding.
 void ValidateOrThrow(const ControllerConfig& config, std::string_view where);
 
 template <typename T>

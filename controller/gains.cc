@@ -1,6 +1,11 @@
 #include "controller/gains.h"
 
-#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "controller/blf_controller.h"
+#include "model/control_plant.h"
+
 
 #include "common/config_reader.h"
 #include "common/errors.h"
@@ -8,7 +13,7 @@
 namespace tricert::controller {
 
 namespace {
-void Check(double v, const Range& r, std::string_view where, const char* field) {
+void Check(double v, const Range& r, std::string_view where, const std::string& field) {
   if (!r.Contains(v)) {
     throw ConfigError(std::string(where) + "." + field + " = " + FormatNumber(v) +
                       ": expected a number in " + r.ToString());
@@ -21,6 +26,29 @@ void ValidateOrThrow(const ChannelGains& g, std::string_view where) {
   Check(g.c_b, Range::Positive(), where, "c_b");
   Check(g.l, Range::NonNegative(), where, "l");
   Check(g.tau_s, Range::Positive(), where, "tau_s");
+}
+
+void ValidateOrThrow(const ControllerConfig& c, std::string_view where) {
+  for (int i = 0; i < 6; ++i) {
+    const std::string ch = std::string(where) + ".channel." + model::ChannelName(i);
+    ValidateOrThrow(c.channels[i].gains, ch);
+    Check(c.channels[i].kb, Range::Positive(), ch, "kb");
+    Check(c.channels[i].a, Range::Any(), ch, "a");
+    Check(c.channels[i].barrier_clamp_fraction, Range::Open(0, 1), ch, "barrier_clamp_fraction");
+  }
+  Check(c.mass_kg, Range::Positive(), where, "mass_kg");
+  Check(c.gravity_m_s2, Range::Positive(), where, "gravity_m_s2");
+  for (int i = 0; i < 3; ++i) {
+    Check(c.inertia_kg_m2[i], Range::Positive(), where, "inertia_kg_m2[" + std::to_string(i) + "]");
+    Check(c.moment_limit_Nm[i], Range::Positive(), where, "moment_limit_Nm[" + std::to_string(i) + "]");
+  }
+  Check(c.attitude_limit_rad, Range::Open(0, std::numbers::pi / 2), where, "attitude_limit_rad");
+  Check(c.command_filter_wn_rad_s, Range::Positive(), where, "command_filter_wn_rad_s");
+  Check(c.command_filter_zeta, Range::Positive(), where, "command_filter_zeta");
+  Check(c.thrust_min_N, Range::NonNegative(), where, "thrust_min_N");
+  Check(c.thrust_max_N, Range::Open(c.thrust_min_N, 1e308), where, "thrust_max_N");
+  Check(c.tilt_cos_guard, Range::LeftOpen(0, 1), where, "tilt_cos_guard");
+  Check(c.thrust_floor_fraction, Range::LeftOpen(0, 1), where, "thrust_floor_fraction");
 }
 
 GainAnalysis AnalyzeGains(const ChannelGains& g) {
