@@ -29,8 +29,9 @@ class Monitor {
     for (int i = 0; i < n_; ++i) {
       auto& c = r_->channels[i];
       const double kb = s_.kb[i];
-      const double et = std::abs(smp.e1_true[i]);
-      const double em = std::abs(smp.e1_meas[i]);
+      // A non-finite error (a diverged state) counts as a violation, never as a pass.
+      const double et = std::isfinite(smp.e1_true[i]) ? std::abs(smp.e1_true[i]) : HUGE_VAL;
+      const double em = std::isfinite(smp.e1_meas[i]) ? std::abs(smp.e1_meas[i]) : HUGE_VAL;
       c.max_barrier_ratio = std::max(c.max_barrier_ratio, et / kb);
       c.max_measured_barrier_ratio = std::max(c.max_measured_barrier_ratio, em / kb);
       if (et >= kb && !c.first_violation_s) c.first_violation_s = smp.t;
