@@ -1,5 +1,6 @@
 #include "common/config_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -150,8 +151,14 @@ std::optional<ConfigReader> ConfigReader::OptTable(std::string_view key) {
 }
 
 std::vector<std::string> ConfigReader::Keys() const {
+  // toml++ keeps a table's keys sorted; put them back in file order by source position.
+  std::vector<std::pair<toml::source_position, std::string>> found;
+  for (const auto& [k, v] : *table_) found.emplace_back(k.source().begin, std::string(k.str()));
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    return a.first.line != b.first.line ? a.first.line < b.first.line : a.first.column < b.first.column;
+  });
   std::vector<std::string> keys;
-  for (const auto& [k, v] : *table_) keys.emplace_back(k.str());
+  for (auto& f : found) keys.push_back(std::move(f.second));
   return keys;
 }
 
@@ -276,9 +283,13 @@ double ConfigReader::Angle(std::string_view base, const Range& range_rad) {
 void ConfigReader::Finish() const {
   for (const auto& [k, v] : *table_) {
     if (read_.count(std::string(k.str())) == 0) {
-      throw ConfigError(Loc(*file_, v.source()) + "unknown field " + Path(k.str()) +
-                        ": expected one of the documented fields of [" +
-                        (path_.empty() ? std::string("top level") : path_) + "]");
+      // Every getter marks its key read whether present or not, so read_ is exactly the
+      // set of fields this table accepts.
+      std::string accepted;
+      for (const auto& r : read_) accepted += (accepted.empty() ? "" : ", ") + r;
+      throw ConfigError(Loc(*file_, k.source()) + "unknown field " + Path(k.str()) +
+                        ": expected one of the fields of [" +
+                        (path_.empty() ? std::string("top level") : path_) + "]: " + accepted);
     }
   }
 }

@@ -19,9 +19,10 @@ constexpr std::uint64_t SplitMix64(std::uint64_t z) noexcept {
   return z ^ (z >> 31);
 }
 
-/// Uniform double in (0, 1) from 64 random bits (53-bit mantissa, never 0 or 1).
+/// Uniform double in (0, 1) from 64 random bits: the centres of 2^52 equal cells, so the
+/// extremes are 2^-53 and 1 - 2^-53, both exact (53 bits would round the top cell to 1.0).
 constexpr double ToOpenUnit(std::uint64_t bits) noexcept {
-  return (static_cast<double>(bits >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  return (static_cast<double>(bits >> 12) + 0.5) * (1.0 / 4503599627370496.0);
 }
 
 /// A named stream of draws: draw k is a pure function of (seed, stream, k).

@@ -1,5 +1,6 @@
 #include "verify/lyapunov.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,11 +12,14 @@ double TangentBlfLyapunov(double e1, double e2, double dtilde, double ef, double
 }
 
 double TangentBlfErrorBound(double B, double kb) {
-  return kb * std::sqrt(2.0 / std::numbers::pi * std::atan(std::numbers::pi * B / (kb * kb)));
+  const double b = kb * std::sqrt(2.0 / std::numbers::pi * std::atan(std::numbers::pi * B / (kb * kb)));
+  // For B above ~5e14 kb^2, atan rounds to pi/2 and the bound to kb itself; the exact bound
+  // is strictly below kb, so return the largest double below kb there.
+  return std::min(b, std::nextafter(kb, 0.0));
 }
 
 double LogBlfErrorBound(double B, double kb) {
-  return kb * std::sqrt(1.0 - std::exp(-2.0 * B / (kb * kb)));
+  return kb * std::sqrt(-std::expm1(-2.0 * B / (kb * kb)));
 }
 
 double LyapunovEnvelope(double v0, double rho, double m, double t) {

@@ -158,6 +158,7 @@ void ReadNoise(ConfigReader& t, NoiseConfig* n) {
 
 Scenario Load(ConfigReader& root) {
   Scenario s;
+  std::string default_gains_where;
   s.file = root.file();
   {
     auto t = root.Table("scenario");
@@ -169,6 +170,7 @@ Scenario Load(ConfigReader& root) {
     s.duration_s = t.Number("duration_s", Range::LeftOpen(0, 3600));
     s.seed = static_cast<std::uint64_t>(t.Integer("seed", 1, 0, INT64_MAX));
     s.default_gains = t.String("default_gains", "");
+    default_gains_where = t.Where("default_gains");
     s.steady_state_after_s = t.Number("steady_state_after_s", 4.0, Range::NonNegative());
     s.observer_after_s = t.Number("observer_after_s", 2.0, Range::NonNegative());
     t.Finish();
@@ -289,7 +291,16 @@ Scenario Load(ConfigReader& root) {
     gains.Finish();
     if (s.gain_sets.empty()) throw ConfigError(gains.Where() + "[gains] has no gain set: expected at least one, e.g. [gains.IAOBS]");
     if (s.default_gains.empty()) s.default_gains = s.gain_sets.front().name;
-    s.Gains(s.default_gains);  // throws if the default names no set
+    bool known = false;
+    std::string names;
+    for (const auto& g : s.gain_sets) {
+      known = known || g.name == s.default_gains;
+      names += (names.empty() ? "" : ", ") + g.name;
+    }
+    if (!known) {
+      throw ConfigError(default_gains_where + "scenario.default_gains = \"" + s.default_gains +
+                        "\": expected one of the [gains.NAME] tables: " + names);
+    }
   }
   if (auto t = root.OptTable("disturbance")) ReadDisturbance(*t, &s.disturbance);
   if (auto t = root.OptTable("noise")) ReadNoise(*t, &s.noise);

@@ -173,13 +173,18 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   mon.keep_ = options.record;
   if (options.record) r.samples.reserve(static_cast<std::size_t>(n_samples + 1));
   double t_reached = 0.0;
+  // Declared before the integrator, which refers to them, and outside the try so that the
+  // statistics of a failed run are still reported.
+  ClosedLoop::SampledPlant sampled_sys(loop);
+  ClosedLoop::ContinuousSystem continuous_sys(loop);
+  std::unique_ptr<Integrator> integ;
 
   try {
     if (r.mode == Mode::kSampled) {
       model::PlantState x = scenario.initial;
       auto cstate = ctrl.InitialState(loop.Measure(0, x), loop.ReferenceAt(0.0));
-      ClosedLoop::SampledPlant sys(loop);
-      auto integ = factory(sys, model::kPlantStateSize, 0.0, x.data(), cfg);
+      auto& sys = sampled_sys;
+      integ = factory(sys, model::kPlantStateSize, 0.0, x.data(), cfg);
       r.integrator = integ->name();
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
@@ -192,13 +197,11 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       }
       const auto out = ctrl.CalcOutput(loop.Measure(n_samples, x), loop.ReferenceAt(t_reached), cstate);
       mon.Add(MakeSample(loop, a, t_reached, x, out, loop.AppliedInput(n_samples, out)), 0.0);
-      r.stats = integ->stats();
     } else {
       std::array<double, kContinuousStateSize> z{};
       const model::PlantState& x0 = scenario.initial;
       ClosedLoop::Pack(x0, ctrl.InitialState(loop.Measure(0, x0), loop.ReferenceAt(0.0)), z.data());
-      ClosedLoop::ContinuousSystem sys(loop);
-      auto integ = factory(sys, kContinuousStateSize, 0.0, z.data(), cfg);
+      integ = factory(continuous_sys, kContinuousStateSize, 0.0, z.data(), cfg);
       r.integrator = integ->name();
       // Held noise jumps at every sample: then restart there; without noise the closed loop
       // is smooth and one integration runs through, with dense output at the samples.
@@ -219,12 +222,12 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         t_reached = time_of(k + 1);
       }
       record(n_samples, t_reached, 0.0);
-      r.stats = integ->stats();
     }
   } catch (const SimulationError& e) {
     r.integration_ok = false;
     r.integration_message = e.what();
   }
+  if (integ) r.stats = integ->stats();
   r.t_end = t_reached;
   mon.Finish();
   SetVerdict(scenario, &r);
