@@ -20,6 +20,11 @@ double TiltSchedule::TiltAt(double t) const {
   return start_rad + (end_rad - start_rad) * (t - t_start_s) / (t_end_s - t_start_s);
 }
 
+double TiltSchedule::RateAt(double t) const {
+  if (t_end_s <= t_start_s || t <= t_start_s || t >= t_end_s) return 0.0;
+  return (end_rad - start_rad) / (t_end_s - t_start_s);
+}
+
 void ThrustDirection(double phi, double theta, double psi, double* ux, double* uy) {
   const double cphi = std::cos(phi), sphi = std::sin(phi);
   const double sth = std::sin(theta);
@@ -42,6 +47,18 @@ std::array<double, 3> ControlPlant::InertiaAt(double t) const {
   return j;
 }
 
+std::array<double, 3> ControlPlant::InertiaRateAt(double t) const {
+  const double f_dot = tilt_.RateAt(t) / (std::numbers::pi / 2);
+  // The fraction is clamped to [0, 1] in InertiaAt; its rate is zero where it saturates.
+  const double f = tilt_.TiltAt(t) / (std::numbers::pi / 2);
+  std::array<double, 3> j_dot{};
+  if (f < 0.0 || f > 1.0) return j_dot;
+  for (int i = 0; i < 3; ++i) {
+    j_dot[i] = f_dot * (params_.inertia_fixed_wing_kg_m2[i] - params_.inertia_rotor_mode_kg_m2[i]);
+  }
+  return j_dot;
+}
+
 void ControlPlant::CalcDerivative(double t, const PlantState& x, const PlantInput& u,
                                   const std::array<double, 6>& d, PlantState* xdot) const {
   const double m = params_.mass_kg;
@@ -62,10 +79,11 @@ void ControlPlant::CalcDerivative(double t, const PlantState& x, const PlantInpu
   f[5] = -g_tr[1] / m * x[5] + u.u1_N / m * uy + d[kY];
   if (kind_ == PlantKind::kCascade) {
     const auto j = InertiaAt(t);
+    const auto j_dot = InertiaRateAt(t);
     for (int i = 0; i < 3; ++i) {
       const int k = 6 + 2 * i;
       f[k] = x[k + 1];
-      f[k + 1] = (-params_.damping_rotational_Nms[i] * x[k + 1] + u.moment_Nm[i]) / j[i] +
+      f[k + 1] = (-(params_.damping_rotational_Nms[i] + j_dot[i]) * x[k + 1] + u.moment_Nm[i]) / j[i] +
                  d[kRoll + i];
     }
   } else {

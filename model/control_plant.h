@@ -40,6 +40,8 @@ struct TiltSchedule {
   double t_end_s{0.0};     ///< [s], >= t_start_s
 
   double TiltAt(double t) const;
+  /// d(tilt)/dt [rad/s]: constant inside (t_start, t_end), zero outside.
+  double RateAt(double t) const;
 };
 
 /// The plant's inputs. Cascade: u1 and the three moments; ux, uy are ignored (the attitude
@@ -60,13 +62,17 @@ class ControlPlant {
 
   /// Inertia (Jx, Jy, Jz) at time t, interpolated with the front tilt (doc 01 s3).
   std::array<double, 3> InertiaAt(double t) const;
+  /// dJ/dt at time t [kg m^2/s].
+  std::array<double, 3> InertiaRateAt(double t) const;
 
   /// State derivative, doc 01 s4:
   ///   h''   = a4 h' + (cos(phi) cos(theta)/m) u1 - g + d4,   a4 = -G3/m
   ///   x''   = a5 x' + (u1/m) ux + d5,                        a5 = -G1/m
   ///   y''   = a6 y' + (u1/m) uy + d6,                        a6 = -G2/m
   ///   phi'' = a1 phi' + Mx/Jx + d1,                          a1 = -G4/Jx   (and so on)
-  /// with J = J(t). Position-only: cos(phi) cos(theta) = sqrt(1 - ux^2 - uy^2).
+  /// with J = J(t), and the time-varying inertia's term -J^-1 (dJ/dt) w of doc 01 s3
+  /// (d(J w)/dt = M - G w), so phi'' = (-(G4 + dJx/dt) phi' + Mx)/Jx + d1.
+  /// Position-only: cos(phi) cos(theta) = sqrt(1 - ux^2 - uy^2).
   /// @param d  the injected disturbances d1..d6 in channel order (altitude first).
   void CalcDerivative(double t, const PlantState& x, const PlantInput& u,
                       const std::array<double, 6>& d, PlantState* xdot) const;
