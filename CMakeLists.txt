@@ -28,14 +28,6 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 
-# Version and git revision for provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE TRICERT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0 OR TRICERT_GIT_REVISION STREQUAL "")
-  set(TRICERT_GIT_REVISION "unknown")
-endif()
-
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(common)
