@@ -1,0 +1,370 @@
+// Tests of the command-line program tools/tricert (the built binary, TRICERT_BINARY): the
+// subcommands, their outputs and the exit codes 0 pass, 1 fail, 2 bad input,
+// 3 inconclusive. Run from the repository root (tests/CMakeLists.txt), so the shipped
+// scenarios are given as scenarios/....
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/common/compare.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using tricert::testing::CompareNear;
+
+const char* const kChannels[6] = {"altitude", "x", "y", "roll", "pitch", "yaw"};
+const std::string kCase1 = "scenarios/paper_case1.toml";
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << "cannot write " << path;
+}
+
+/// A fresh folder under TempDir(), unique per test (and per process).
+fs::path FreshDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string("tricert_cli_") + info->test_suite_name() + "_" + info->name() +
+                     "_" + std::to_string(::getpid());
+  std::replace(name.begin(), name.end(), '/', '_');
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct CliRun {
+  int exit_code{-1};
+  std::string out;
+  std::string err;
+};
+
+/// Runs `tricert <args...>` with stdout and stderr captured in files of `dir`.
+CliRun Tricert(const std::vector<std::string>& args, const fs::path& dir) {
+  std::string cmd = Quote(TRICERT_BINARY);
+  // (appended piecewise: GCC 12's -Wrestrict misfires on " " + std::string)
+  for (const auto& a : args) cmd.append(1, ' ').append(Quote(a));
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  cmd.append(" > ").append(Quote(out.string())).append(" 2> ").append(Quote(err.string()));
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.exit_code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
+  r.out = ReadText(out);
+  r.err = ReadText(err);
+  return r;
+}
+
+std::string Describe(const CliRun& r) {
+  return "exit " + std::to_string(r.exit_code) + "\n--- stdout\n" + r.out + "--- stderr\n" + r.err;
+}
+
+/// The text of paper_case1.toml with `from` (which must occur exactly once) replaced.
+::testing::AssertionResult Edited(const std::string& from, const std::string& to, std::string* text) {
+  *text = ReadText(kCase1);
+  const auto at = text->find(from);
+  if (at == std::string::npos || text->find(from, at + 1) != std::string::npos) {
+    return ::testing::AssertionFailure() << "\"" << from << "\" does not occur exactly once in " << kCase1;
+  }
+  text->replace(at, from.size(), to);
+  return ::testing::AssertionSuccess();
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+// ---------------------------------------------------------------------------------------
+
+TEST(CliTest, HelpAndVersionExitZero) {
+  const fs::path dir = FreshDir();
+  // GIVEN/WHEN --help THEN exit 0 and the subcommands and exit codes are listed
+  const CliRun help = Tricert({"--help"}, dir);
+  EXPECT_EQ(help.exit_code, 0) << Describe(help);
+  for (const char* s : {"simulate", "check-gains", "run", "Exit codes"}) {
+    EXPECT_NE(help.out.find(s), std::string::npos) << s << "\n" << Describe(help);
+  }
+  // GIVEN/WHEN --version THEN exit 0 and "tricert <version> (<revision>)"
+  const CliRun version = Tricert({"--version"}, dir);
+  EXPECT_EQ(version.exit_code, 0) << Describe(version);
+  EXPECT_EQ(version.out.rfind("tricert ", 0), 0u) << Describe(version);
+  EXPECT_NE(version.out.find("("), std::string::npos) << Describe(version);
+}
+
+TEST(CliTest, UsageErrorsExitTwo) {
+  const fs::path dir = FreshDir();
+  // No subcommand, an unknown mode, a missing --out, a missing file: all bad input.
+  EXPECT_EQ(Tricert({}, dir).exit_code, 2);
+  EXPECT_EQ(Tricert({"simulate", kCase1, "--mode", "hybrid", "--out", (dir / "o").string()}, dir).exit_code, 2);
+  EXPECT_EQ(Tricert({"simulate", kCase1}, dir).exit_code, 2);
+  const CliRun missing = Tricert({"simulate", "scenarios/no_such_file.toml", "--out", (dir / "o").string()}, dir);
+  EXPECT_EQ(missing.exit_code, 2) << Describe(missing);
+  EXPECT_NE(missing.err.find("scenarios/no_such_file.toml"), std::string::npos) << Describe(missing);
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(CliTest, SimulateCase1WritesTrajectoryAndResult) {
+  const fs::path dir = FreshDir();
+  const fs::path out = dir / "case1";
+  // GIVEN the shipped Case 1 WHEN `tricert simulate` flies it (its default: IAOBS, sampled)
+  const CliRun r = Tricert({"simulate", kCase1, "--out", out.string()}, dir);
+  // THEN exit 0, a summary with the verdict, and both files
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("verdict: pass"), std::string::npos) << Describe(r);
+  ASSERT_TRUE(fs::exists(out / "trajectory.csv"));
+  ASSERT_TRUE(fs::exists(out / "result.json"));
+
+  // trajectory.csv: a header with the named columns, one row per 10 ms sample of 12 s.
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  ASSERT_TRUE(std::getline(csv, header));
+  const auto columns = SplitCsvLine(header);
+  auto column = [&](const std::string& name) {
+    return static_cast<long>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  for (const char* name : {"t_s", "e1_ratio_x", "dhat_altitude", "u1_N"}) {
+    EXPECT_LT(column(name), static_cast<long>(columns.size())) << "no column " << name << " in " << header;
+  }
+  EXPECT_EQ(columns.front(), "t_s");
+  const long ratio_x = column("e1_ratio_x");
+  ASSERT_LT(ratio_x, static_cast<long>(columns.size()));
+  std::string line;
+  long rows = 0;
+  double max_ratio_x = 0.0, last_t = -1.0;
+  while (std::getline(csv, line)) {
+    const auto cells = SplitCsvLine(line);
+    ASSERT_EQ(cells.size(), columns.size()) << "row " << rows;
+    last_t = std::stod(cells[0]);
+    max_ratio_x = std::max(max_ratio_x, std::abs(std::stod(cells[static_cast<std::size_t>(ratio_x)])));
+    ++rows;
+  }
+  EXPECT_EQ(rows, 1201);
+  EXPECT_TRUE(CompareNear(last_t, 12.0, 1e-12, 0.0));
+
+  // result.json: the verdict and every channel's summary.
+  const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
+  EXPECT_EQ(j["schema"], "tricert.simulate/1");
+  EXPECT_EQ(j["verdict"], "pass");
+  EXPECT_EQ(j["gains"], "IAOBS");
+  EXPECT_EQ(j["mode"], "sampled");
+  EXPECT_EQ(j["seed"], 1);
+  EXPECT_EQ(j["integration"]["ok"], true);
+  ASSERT_TRUE(j["channels"].is_object());
+  EXPECT_EQ(j["channels"].size(), 6u);
+  for (const char* ch : kChannels) {
+    SCOPED_TRACE(ch);
+    ASSERT_TRUE(j["channels"].contains(ch));
+    const auto& c = j["channels"][ch];
+    ASSERT_TRUE(c["max_barrier_ratio"].is_number());
+    EXPECT_GE(c["max_barrier_ratio"].get<double>(), 0.0);
+    EXPECT_LT(c["max_barrier_ratio"].get<double>(), 1.0);
+    EXPECT_TRUE(c.contains("first_violation_s"));
+    EXPECT_TRUE(c["first_violation_s"].is_null());
+    ASSERT_TRUE(c["rms_error"].is_number());
+    EXPECT_GT(c["rms_error"].get<double>(), 0.0);
+  }
+  // The two files tell the same story: the CSV's max |e1_ratio_x| is the JSON's.
+  EXPECT_TRUE(CompareNear(max_ratio_x, j["channels"]["x"]["max_barrier_ratio"].get<double>(), 1e-15, 0.0));
+}
+
+TEST(CliTest, SimulateContinuousMode) {
+  const fs::path dir = FreshDir();
+  const fs::path out = dir / "case1_continuous";
+  // GIVEN Case 1 WHEN flown with --mode continuous --gains BS THEN exit 0 and the result says so
+  const CliRun r = Tricert({"simulate", kCase1, "--mode", "continuous", "--gains", "BS", "--out", out.string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
+  EXPECT_EQ(j["verdict"], "pass");
+  EXPECT_EQ(j["mode"], "continuous");
+  EXPECT_EQ(j["gains"], "BS");
+  EXPECT_EQ(j["integration"]["method"], "CVODE bdf");
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST(CliTest, SeedOptionOverridesTheFilesSeed) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 2 (seeded noise) WHEN flown with --seed 5 and with its own seed (1)
+  const CliRun a = Tricert({"simulate", "scenarios/paper_case2.toml", "--seed", "5", "--out", (dir / "a").string()}, dir);
+  const CliRun b = Tricert({"simulate", "scenarios/paper_case2.toml", "--out", (dir / "b").string()}, dir);
+  ASSERT_EQ(a.exit_code, 0) << Describe(a);
+  ASSERT_EQ(b.exit_code, 0) << Describe(b);
+  // THEN the results name their seeds and the noisy flights differ
+  const auto ja = nlohmann::json::parse(ReadText(dir / "a" / "result.json"));
+  const auto jb = nlohmann::json::parse(ReadText(dir / "b" / "result.json"));
+  EXPECT_EQ(ja["seed"], 5);
+  EXPECT_EQ(jb["seed"], 1);
+  EXPECT_EQ(ja["channels"].size(), 3u);  // position-only plant
+  EXPECT_NE(ja["channels"]["x"]["rms_error"].get<double>(), jb["channels"]["x"]["rms_error"].get<double>());
+}
+
+/// The rho column of check-gains' table, per channel (channel c_a c_b l tau_s rho ...).
+std::vector<std::pair<std::string, double>> RhoColumn(const std::string& out) {
+  std::vector<std::pair<std::string, double>> rows;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string name;
+    double c_a, c_b, l, tau, rho;
+    if (!(ls >> name)) continue;
+    if (std::find(std::begin(kChannels), std::end(kChannels), name) == std::end(kChannels)) continue;
+    if (ls >> c_a >> c_b >> l >> tau >> rho) rows.emplace_back(name, rho);
+  }
+  return rows;
+}
+
+TEST(CliTest, CheckGainsBsFailsWithRhoZeroInEveryChannel) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1's BS set (l = 1 in every channel: l - 1 = 0, doc 01 s5)
+  // WHEN check-gains runs THEN exit 1 and rho 0 for every channel
+  const CliRun r = Tricert({"check-gains", kCase1, "--gains", "BS"}, dir);
+  EXPECT_EQ(r.exit_code, 1) << Describe(r);
+  const auto rows = RhoColumn(r.out);
+  ASSERT_EQ(rows.size(), 6u) << Describe(r);
+  for (const auto& [name, rho] : rows) EXPECT_EQ(rho, 0.0) << name;
+  EXPECT_NE(r.out.find("verdict: fail"), std::string::npos) << Describe(r);
+}
+
+TEST(CliTest, CheckGainsIaobsPasses) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1's IAOBS set WHEN check-gains runs THEN exit 0 and rho > 0 everywhere:
+  // attitude rho = l - 1 = 0.3285, position rho = c_a = 1
+  const CliRun r = Tricert({"check-gains", kCase1, "--gains", "IAOBS"}, dir);
+  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+  const auto rows = RhoColumn(r.out);
+  ASSERT_EQ(rows.size(), 6u) << Describe(r);
+  for (const auto& [name, rho] : rows) {
+    const bool attitude = name == "roll" || name == "pitch" || name == "yaw";
+    EXPECT_TRUE(CompareNear(rho, attitude ? 0.3285 : 1.0, 1e-4, 0.0)) << name;
+  }
+  EXPECT_NE(r.out.find("verdict: pass"), std::string::npos) << Describe(r);
+}
+
+// ---------------------------------------------------------------------------------------
+// Bad scenario files: exit 2, stderr names the file and the field, nothing is written.
+
+struct BadFile {
+  const char* label;
+  const char* from;
+  const char* to;
+  const char* field;  ///< what stderr must name
+};
+
+void PrintTo(const BadFile& b, std::ostream* os) { *os << b.label; }
+
+class CliBadScenarioTest : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(CliBadScenarioTest, ExitsTwoAndNamesTheField) {
+  const BadFile& b = GetParam();
+  const fs::path dir = FreshDir();
+  // GIVEN paper_case1.toml with one bad edit, written to a file
+  std::string text;
+  ASSERT_TRUE(Edited(b.from, b.to, &text));
+  const fs::path file = dir / (std::string(b.label) + ".toml");
+  WriteText(file, text);
+  for (const char* sub : {"simulate", "check-gains"}) {
+    SCOPED_TRACE(sub);
+    // WHEN tricert reads it
+    std::vector<std::string> args{sub, file.string()};
+    if (std::string(sub) == "simulate") args.insert(args.end(), {"--out", (dir / "out").string()});
+    const CliRun r = Tricert(args, dir);
+    // THEN exit 2 and stderr names the file and the field
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    EXPECT_NE(r.err.find("tricert: error: " + file.string() + ":"), std::string::npos) << Describe(r);
+    EXPECT_NE(r.err.find(b.field), std::string::npos) << Describe(r);
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PaperCase1Edits, CliBadScenarioTest,
+    ::testing::Values(
+        BadFile{"toml_syntax", "name = \"paper_case1\"\n", "name = \"paper_case1\n", "TOML syntax error"},
+        BadFile{"wrong_type", "duration_s = 12.0", "duration_s = \"twelve\"", "scenario.duration_s"},
+        BadFile{"negative_tau", "tau_s = 0.2265 }", "tau_s = -0.5 }", "gains.IAOBS.attitude.tau_s"},
+        BadFile{"kb_zero", "altitude_m = 0.5", "altitude_m = 0", "barrier.altitude_m"},
+        BadFile{"initial_outside_barrier", "h_m = 9.7", "h_m = 9.0", "initial.h_m"},
+        BadFile{"unknown_field", "{ c_a = 7.4261", "{ c_aa = 7.4261", "gains.IAOBS.attitude.c_aa"}),
+    [](const ::testing::TestParamInfo<BadFile>& info) { return std::string(info.param.label); });
+
+TEST(CliTest, UnknownGainSetExitsTwo) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1 WHEN asked for a gain set it does not define THEN exit 2 naming it
+  for (const char* sub : {"simulate", "check-gains"}) {
+    SCOPED_TRACE(sub);
+    std::vector<std::string> args{sub, kCase1, "--gains", "NOPE"};
+    if (std::string(sub) == "simulate") args.insert(args.end(), {"--out", (dir / "out").string()});
+    const CliRun r = Tricert(args, dir);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    EXPECT_NE(r.err.find("\"NOPE\""), std::string::npos) << Describe(r);
+    EXPECT_NE(r.err.find("IAOBS"), std::string::npos) << Describe(r);
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+}
+
+TEST(CliTest, BarrierViolationExitsOne) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1 with 50 N of total thrust against 88 N of weight: the vehicle must sink
+  std::string text;
+  ASSERT_TRUE(Edited("thrust_max_N = 225.0", "thrust_max_N = 50.0", &text));
+  const fs::path file = dir / "weak_thrust.toml";
+  WriteText(file, text);
+  // WHEN simulated THEN exit 1, verdict fail, the altitude's first violation is reported
+  const fs::path out = dir / "out";
+  const CliRun r = Tricert({"simulate", file.string(), "--out", out.string()}, dir);
+  EXPECT_EQ(r.exit_code, 1) << Describe(r);
+  const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
+  EXPECT_EQ(j["verdict"], "fail");
+  ASSERT_TRUE(j["channels"]["altitude"]["first_violation_s"].is_number());
+  EXPECT_GT(j["channels"]["altitude"]["first_violation_s"].get<double>(), 0.0);
+  EXPECT_GE(j["channels"]["altitude"]["max_barrier_ratio"].get<double>(), 1.0);
+  EXPECT_GT(j["actuators"]["thrust_saturated_s"].get<double>(), 0.0);
+}
+
+TEST(CliTest, IntegrationFailureExitsThree) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1 with one integrator step per sample interval
+  std::string text;
+  ASSERT_TRUE(Edited("rtol = 1e-8\n", "rtol = 1e-8\nmax_steps = 1\n", &text));
+  const fs::path file = dir / "max_steps_1.toml";
+  WriteText(file, text);
+  // WHEN simulated THEN exit 3 (inconclusive) and the result carries SUNDIALS' message
+  const fs::path out = dir / "out";
+  const CliRun r = Tricert({"simulate", file.string(), "--out", out.string()}, dir);
+  EXPECT_EQ(r.exit_code, 3) << Describe(r);
+  const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
+  EXPECT_EQ(j["verdict"], "inconclusive");
+  EXPECT_EQ(j["integration"]["ok"], false);
+  EXPECT_NE(j["integration"]["message"].get<std::string>().find("mxstep"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,4 @@
+# GoogleTest suites of verify/ (doc 00: one test file per source file).
+tricert_add_test(verify_simulate_test SOURCES simulate_test.cc LIBS tricert_verify tricert_reports)
+tricert_add_test(verify_scenario_test SOURCES scenario_test.cc LIBS tricert_verify)
+tricert_add_test(verify_lyapunov_test SOURCES lyapunov_test.cc LIBS tricert_verify)
