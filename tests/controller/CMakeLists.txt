@@ -3,3 +3,4 @@ tricert_add_test(controller_blf_channel_test SOURCES blf_channel_test.cc LIBS tr
 tricert_add_test(controller_blf_controller_test SOURCES blf_controller_test.cc LIBS tricert_controller)
 tricert_add_test(controller_gains_test SOURCES gains_test.cc LIBS tricert_controller)
 tricert_add_test(controller_command_filter_test SOURCES command_filter_test.cc LIBS tricert_controller)
+tricert_add_test(controller_no_heap_test SOURCES no_heap_test.cc LIBS tricert_controller)
