@@ -1,1 +1,10 @@
+# Google Benchmark programs (doc 02 s3: integrator measurements).
+find_package(benchmark REQUIRED)  # benchmark::benchmark (Debian libbenchmark-dev 1.7.1)
 
+# One closed-loop Case 1 flight per mode and integrator, SUNDIALS against the Boost.Odeint
+# dopri5 peer on the same right-hand side. Run from anywhere: the scenario path is compiled in
+# (override with --scenario=FILE).
+add_executable(tricert_bench_closed_loop bench_closed_loop.cc)
+target_link_libraries(tricert_bench_closed_loop PRIVATE tricert_verify benchmark::benchmark Boost::headers)
+target_compile_definitions(tricert_bench_closed_loop PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(tricert_bench_closed_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

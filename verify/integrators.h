@@ -31,6 +31,10 @@ struct IntegratorOptions {
   double rtol{1e-8};
   double atol{1e-10};
   long max_steps{100000};  ///< per AdvanceTo call
+  /// Use the project's serial vector kernels (integrators.cc) instead of the library's:
+  /// same arithmetic in the same order, so bit-identical results, 2-4x faster flights with
+  /// Debian's unoptimised libsundials. Off only to test that identity.
+  bool optimized_vector_kernels{true};
 };
 
 class Integrator {

@@ -2,3 +2,4 @@
 tricert_add_test(verify_simulate_test SOURCES simulate_test.cc LIBS tricert_verify tricert_reports)
 tricert_add_test(verify_scenario_test SOURCES scenario_test.cc LIBS tricert_verify)
 tricert_add_test(verify_lyapunov_test SOURCES lyapunov_test.cc LIBS tricert_verify)
+tricert_add_test(verify_integrators_test SOURCES integrators_test.cc LIBS tricert_verify)
