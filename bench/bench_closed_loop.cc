@@ -80,7 +80,7 @@ class OdeintDopri5 final : public v::Integrator {
     stats_.restarts += 1;
   }
 
-  void AdvanceTo(double tout, double* y, bool /*stop*/) override {
+  void AdvanceTo(double tout, double* y, double /*tstop: always lands on tout*/) override {
     auto sys = [this](const State& x, State& dxdt, double t) { Eval(x, dxdt, t); };
     long steps = 0;
     while (t_ < tout) {

@@ -25,6 +25,11 @@ double TiltSchedule::RateAt(double t) const {
   return (end_rad - start_rad) / (t_end_s - t_start_s);
 }
 
+bool TiltSchedule::IsBreakpoint(double t, double tol) const {
+  if (end_rad == start_rad || t_end_s <= t_start_s) return false;
+  return std::abs(t - t_start_s) <= tol || std::abs(t - t_end_s) <= tol;
+}
+
 void ThrustDirection(double phi, double theta, double psi, double* ux, double* uy) {
   const double cphi = std::cos(phi), sphi = std::sin(phi);
   const double sth = std::sin(theta);
@@ -60,7 +65,8 @@ std::array<double, 3> ControlPlant::InertiaRateAt(double t) const {
 }
 
 void ControlPlant::CalcDerivative(double t, const PlantState& x, const PlantInput& u,
-                                  const std::array<double, 6>& d, PlantState* xdot) const {
+                                  const std::array<double, 6>& d, PlantState* xdot,
+                                  double segment_t) const {
   const double m = params_.mass_kg;
   const auto& g_tr = params_.drag_translational_kg_s;
   double ux = u.ux, uy = u.uy, c = 0.0;
@@ -79,7 +85,7 @@ void ControlPlant::CalcDerivative(double t, const PlantState& x, const PlantInpu
   f[5] = -g_tr[1] / m * x[5] + u.u1_N / m * uy + d[kY];
   if (kind_ == PlantKind::kCascade) {
     const auto j = InertiaAt(t);
-    const auto j_dot = InertiaRateAt(t);
+    const auto j_dot = InertiaRateAt(segment_t < 0.0 ? t : segment_t);
     for (int i = 0; i < 3; ++i) {
       const int k = 6 + 2 * i;
       f[k] = x[k + 1];

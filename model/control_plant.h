@@ -42,6 +42,8 @@ struct TiltSchedule {
   double TiltAt(double t) const;
   /// d(tilt)/dt [rad/s]: constant inside (t_start, t_end), zero outside.
   double RateAt(double t) const;
+  /// True at the schedule's ends, where its rate jumps (integrations restart there).
+  bool IsBreakpoint(double t, double tol = 1e-12) const;
 };
 
 /// The plant's inputs. Cascade: u1 and the three moments; ux, uy are ignored (the attitude
@@ -74,8 +76,13 @@ class ControlPlant {
   /// (d(J w)/dt = M - G w), so phi'' = (-(G4 + dJx/dt) phi' + Mx)/Jx + d1.
   /// Position-only: cos(phi) cos(theta) = sqrt(1 - ux^2 - uy^2).
   /// @param d  the injected disturbances d1..d6 in channel order (altitude first).
+  /// @param segment_t  a time inside the current integration segment that selects the piece
+  ///        of piecewise schedules (the tilt rate jumps at the schedule's ends): every stage
+  ///        of a step must see the same piece, or the error test fails at the jump. The
+  ///        integration restarts at those ends (TiltSchedule::IsBreakpoint). < 0: use t.
   void CalcDerivative(double t, const PlantState& x, const PlantInput& u,
-                      const std::array<double, 6>& d, PlantState* xdot) const;
+                      const std::array<double, 6>& d, PlantState* xdot,
+                      double segment_t = -1.0) const;
 
   PlantKind kind() const { return kind_; }
   const VehicleParams& params() const { return params_; }

@@ -91,14 +91,14 @@ void ClosedLoop::ContinuousRhs(double t, const double* z, double* zdot) const {
   const auto out = controller_.CalcOutput(y, ReferenceAt(t), c);
   const auto dc = controller_.CalcStateDerivative(out, c);
   model::PlantState dx;
-  plant_.CalcDerivative(t, x, AppliedInput(held_sample_, out), scenario_.disturbance.At(t), &dx);
+  plant_.CalcDerivative(t, x, AppliedInput(held_sample_, out), scenario_.disturbance.At(t), &dx, segment_t_);
   Pack(dx, dc, zdot);
 }
 
 void ClosedLoop::PlantRhs(double t, const double* x, const model::PlantInput& u, double* xdot) const {
   model::PlantState xs, dx;
   for (int i = 0; i < 12; ++i) xs[i] = x[i];
-  plant_.CalcDerivative(t, xs, u, scenario_.disturbance.At(t), &dx);
+  plant_.CalcDerivative(t, xs, u, scenario_.disturbance.At(t), &dx, segment_t_);
   for (int i = 0; i < 12; ++i) xdot[i] = dx[i];
 }
 

@@ -62,8 +62,13 @@ class ClosedLoop {
     const ClosedLoop& loop_;
   };
 
-  /// Which sample's noise the continuous right-hand side holds.
-  void set_held_sample(std::int64_t k) { held_sample_ = k; }
+  /// The segment [t_k, t_k+1] being integrated: its noise is held, and its midpoint selects
+  /// the piece of piecewise schedules (model::ControlPlant::CalcDerivative).
+  void set_segment(std::int64_t k) {
+    held_sample_ = k;
+    segment_t_ = (static_cast<double>(k) + 0.5) * scenario_.integration.sample_period_s;
+  }
+  double segment_t() const { return segment_t_; }
 
  private:
   const Scenario& scenario_;
@@ -74,6 +79,7 @@ class ClosedLoop {
   std::array<double, 12> meas_std_{};
   std::array<double, 4> input_std_{};
   std::int64_t held_sample_{0};
+  double segment_t_{0.0};
 };
 
 }  // namespace tricert::verify

@@ -335,6 +335,7 @@ class SundialsBase : public Integrator {
   SUNContext ctx_{nullptr};
   N_Vector y_{nullptr};
   std::string last_error_;
+  double tstop_{HUGE_VAL};  ///< the stop time in force
 };
 
 class Cvode final : public SundialsBase {
@@ -372,8 +373,11 @@ class Cvode final : public SundialsBase {
     std::memcpy(N_VGetArrayPointer(y_), y, sizeof(double) * n_);
     Check(CVodeReInit(mem_, t, y_), "CVodeReInit");
   }
-  void AdvanceTo(double tout, double* y, bool stop) override {
-    if (stop) Check(CVodeSetStopTime(mem_, tout), "CVodeSetStopTime");
+  void AdvanceTo(double tout, double* y, double tstop) override {
+    // SUNDIALS 6.4 keeps a stop time until it is replaced (there is no ClearStopTime yet),
+    // so it is set on every call that changes it, HUGE_VAL standing for none.
+    if (tstop != tstop_) Check(CVodeSetStopTime(mem_, tstop), "CVodeSetStopTime");
+    tstop_ = tstop;
     sunrealtype tret = 0;
     last_error_.clear();
     const int flag = CVode(mem_, tout, y_, &tret, CV_NORMAL);
@@ -448,8 +452,9 @@ class ArkodeErk final : public SundialsBase {
     Check(ERKStepReset(mem_, t, y_), "ERKStepReset");
     restarts_ += 1;
   }
-  void AdvanceTo(double tout, double* y, bool stop) override {
-    if (stop) Check(ERKStepSetStopTime(mem_, tout), "ERKStepSetStopTime");
+  void AdvanceTo(double tout, double* y, double tstop) override {
+    if (tstop != tstop_) Check(ERKStepSetStopTime(mem_, tstop), "ERKStepSetStopTime");
+    tstop_ = tstop;
     sunrealtype tret = 0;
     last_error_.clear();
     const int flag = ERKStepEvolve(mem_, tout, y_, &tret, ARK_NORMAL);

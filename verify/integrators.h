@@ -42,9 +42,10 @@ class Integrator {
   virtual ~Integrator() = default;
   /// Starts afresh at (t, y), as after a jump of a held input: no history crosses it.
   virtual void Restart(double t, const double* y) = 0;
-  /// Advances to tout and returns y(tout) in y. With stop = true the integrator never steps
-  /// past tout (needed before an input jump); otherwise it may, and interpolates.
-  virtual void AdvanceTo(double tout, double* y, bool stop) = 0;
+  /// Advances to tout and returns y(tout) in y. The integrator never steps past tstop
+  /// (>= tout; the next jump of the right-hand side, HUGE_VAL for none); short of it, it may
+  /// step past tout and interpolate.
+  virtual void AdvanceTo(double tout, double* y, double tstop) = 0;
   /// Counters since construction (across restarts).
   virtual IntegratorStats stats() const = 0;
   virtual std::string name() const = 0;

@@ -312,6 +312,18 @@ Scenario Load(ConfigReader& root) {
     throw ConfigError(s.file.string() + ": integration.sample_period_s = " + FormatNumber(dt) +
                       ": expected a value <= scenario.duration_s = " + FormatNumber(s.duration_s));
   }
+  for (const auto& [field, tb] : {std::pair{"t_start_s", s.tilt.t_start_s}, std::pair{"t_end_s", s.tilt.t_end_s}}) {
+    // The tilt rate jumps there; the integration restarts at sample instants only.
+    const double k = tb / dt;
+    if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) {
+      throw ConfigError(s.file.string() + ": tilt." + field + " = " + FormatNumber(tb) +
+                        ": expected a multiple of integration.sample_period_s = " + FormatNumber(dt));
+    }
+  }
+  if (std::abs(s.duration_s / dt - std::round(s.duration_s / dt)) > 1e-9 * (s.duration_s / dt)) {
+    throw ConfigError(s.file.string() + ": scenario.duration_s = " + FormatNumber(s.duration_s) +
+                      ": expected a multiple of integration.sample_period_s = " + FormatNumber(dt));
+  }
   if (s.plant == model::PlantKind::kCascade && c.command_filter_wn_rad_s * dt >= 1.0) {
     throw ConfigError(s.file.string() + ": controller.command_filter_wn_rad_s = " +
                       FormatNumber(c.command_filter_wn_rad_s) + ": expected wn * sample_period_s < 1 "

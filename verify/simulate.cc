@@ -88,7 +88,7 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   const int n = sc.NumChannels();
   s.d_injected = sc.disturbance.At(t);
   model::PlantState dx;
-  loop.plant().CalcDerivative(t, x, u, s.d_injected, &dx);
+  loop.plant().CalcDerivative(t, x, u, s.d_injected, &dx, loop.segment_t());
   for (int i = 0; i < n; ++i) {
     s.ref[i] = out.input[i].r;
     s.e1_true[i] = x[2 * i] - out.input[i].r;
@@ -190,9 +190,10 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         const double tk = time_of(k);
         const auto out = ctrl.Step(dt, loop.Measure(k, x), loop.ReferenceAt(tk), &cstate);
         sys.held_input = loop.AppliedInput(k, out);
+        loop.set_segment(k);
         mon.Add(MakeSample(loop, a, tk, x, out, sys.held_input), dt);
         if (k > 0) integ->Restart(tk, x.data());
-        integ->AdvanceTo(time_of(k + 1), x.data(), true);
+        integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
       const auto out = ctrl.CalcOutput(loop.Measure(n_samples, x), loop.ReferenceAt(t_reached), cstate);
@@ -203,22 +204,33 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       ClosedLoop::Pack(x0, ctrl.InitialState(loop.Measure(0, x0), loop.ReferenceAt(0.0)), z.data());
       integ = factory(continuous_sys, kContinuousStateSize, 0.0, z.data(), cfg);
       r.integrator = integ->name();
-      // Held noise jumps at every sample: then restart there; without noise the closed loop
-      // is smooth and one integration runs through, with dense output at the samples.
-      const bool jumps = scenario.noise.Any();
+      // Held noise jumps at every sample, the tilt rate at the schedule's ends: restart there
+      // (never integrate across a jump); elsewhere the closed loop is smooth and one
+      // integration runs through, with dense output at the samples.
+      auto jumps_at = [&](std::int64_t k) {
+        return scenario.noise.Any() || scenario.tilt.IsBreakpoint(time_of(k));
+      };
+      std::int64_t next_jump = 0;  // index of the next jump after the current sample
+      auto next_jump_after = [&](std::int64_t k) {
+        if (next_jump <= k) {
+          next_jump = k + 1;
+          while (next_jump < n_samples && !jumps_at(next_jump)) ++next_jump;
+        }
+        return next_jump < n_samples ? time_of(next_jump) : HUGE_VAL;
+      };
       auto record = [&](std::int64_t k, double tk, double weight) {
         model::PlantState x;
         controller::ControllerState<double> c;
         ClosedLoop::Unpack(z.data(), &x, &c);
-        loop.set_held_sample(k);
+        loop.set_segment(k);
         const auto out = ctrl.CalcOutput(loop.Measure(k, x), loop.ReferenceAt(tk), c);
         mon.Add(MakeSample(loop, a, tk, x, out, loop.AppliedInput(k, out)), weight);
       };
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
         record(k, tk, dt);
-        if (jumps && k > 0) integ->Restart(tk, z.data());
-        integ->AdvanceTo(time_of(k + 1), z.data(), jumps);
+        if (k > 0 && jumps_at(k)) integ->Restart(tk, z.data());
+        integ->AdvanceTo(time_of(k + 1), z.data(), next_jump_after(k));
         t_reached = time_of(k + 1);
       }
       record(n_samples, t_reached, 0.0);

@@ -51,7 +51,7 @@ TEST_P(IntegratorAccuracyTest, TracksTheExactSolutionAcrossRestarts) {
   double y[2] = {1.0, 0.0};
   for (int k = 1; k <= 50; ++k) {
     if (k > 1) integ->Restart(0.1 * (k - 1), y);
-    integ->AdvanceTo(0.1 * k, y, true);
+    integ->AdvanceTo(0.1 * k, y, 0.1 * k);
   }
   // THEN it lands on cos 5, -sin 5; the global error of a tolerance-controlled method is a
   // small multiple of rtol over these 50 intervals (1e-7 leaves a margin of ~100 rtol x 10)
@@ -81,7 +81,7 @@ TEST(IntegratorTest, FailureCarriesSundialsMessageAndTime) {
   // WHEN asked to cross 100 s THEN it throws SimulationError naming ARKODE, the time and
   // SUNDIALS' own text about the step limit
   try {
-    integ->AdvanceTo(100.0, y, true);
+    integ->AdvanceTo(100.0, y, 100.0);
     FAIL() << "no SimulationError";
   } catch (const SimulationError& e) {
     const std::string msg = e.what();
