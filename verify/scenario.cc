@@ -115,6 +115,7 @@ controller::ChannelGains ReadGains(ConfigReader& t, controller::ChannelGains g) 
 GainSet ReadGainSet(ConfigReader& t, const std::string& name) {
   GainSet set;
   set.name = name;
+  set.where = t.Where();
   auto att = t.Table("attitude");
   auto pos = t.Table("position");
   const controller::ChannelGains ga = ReadGains(att, controller::ChannelGains{});
@@ -334,7 +335,7 @@ Scenario Load(ConfigReader& root) {
       const auto& cg = g.channel[i];
       // The sampled-data form advances the filter and the observer by forward Euler.
       if (dt / cg.tau_s >= 1.0 || cg.l * dt >= 1.0) {
-        throw ConfigError(s.file.string() + ": gains." + g.name + "." + model::ChannelName(i) +
+        throw ConfigError(g.where + "gains." + g.name + "." + model::ChannelName(i) +
                           ": tau_s = " + FormatNumber(cg.tau_s) + ", l = " + FormatNumber(cg.l) +
                           ": expected sample_period_s < tau_s and l * sample_period_s < 1 "
                           "(forward-Euler stability at sample_period_s = " + FormatNumber(dt) + ")");

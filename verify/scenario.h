@@ -74,6 +74,7 @@ struct NoiseConfig {
 
 struct GainSet {
   std::string name;
+  std::string where;  ///< "file:line:col: " of its table, for messages
   std::array<controller::ChannelGains, 6> channel;
 };
 

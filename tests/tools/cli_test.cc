@@ -19,21 +19,17 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/common/compare.h"
+#include "tests/common/files.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using tricert::testing::CompareNear;
+using tricert::testing::ReadText;
 
 const char* const kChannels[6] = {"altitude", "x", "y", "roll", "pitch", "yaw"};
 const std::string kCase1 = "scenarios/paper_case1.toml";
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

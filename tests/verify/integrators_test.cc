@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <ostream>
 #include <string>
 
 #include "common/errors.h"
@@ -35,6 +36,8 @@ struct Method {
   bool cvode;
   const char* name;
 };
+
+void PrintTo(const Method& m, std::ostream* os) { *os << m.label; }
 
 class IntegratorAccuracyTest : public ::testing::TestWithParam<Method> {};
 
@@ -114,6 +117,8 @@ struct KernelCase {
   Mode mode;
   const char* continuous_method;
 };
+
+void PrintTo(const KernelCase& c, std::ostream* os) { *os << c.label; }
 
 class VectorKernelTest : public ::testing::TestWithParam<KernelCase> {};
 

@@ -23,23 +23,19 @@
 #include "common/errors.h"
 #include "model/control_plant.h"
 #include "tests/common/compare.h"
+#include "tests/common/files.h"
 
 namespace tricert::verify {
 namespace {
 
 using tricert::testing::CompareNear;
+using tricert::testing::kCase1;
+using tricert::testing::kCase2;
+using tricert::testing::kSourceDir;
+using tricert::testing::ReadText;
 
-const std::string kSourceDir = TRICERT_SOURCE_DIR;
-const std::string kCase1 = kSourceDir + "/scenarios/paper_case1.toml";
-const std::string kCase2 = kSourceDir + "/scenarios/paper_case2.toml";
 constexpr double kPi = std::numbers::pi;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// Where an edit landed: 1-based line and the 1-based column of a marker on that line.
 struct Place {

@@ -25,23 +25,29 @@
 #include "common/errors.h"
 #include "model/control_plant.h"
 #include "tests/common/compare.h"
+#include "tests/common/files.h"
 #include "verify/scenario.h"
 
 namespace tricert::verify {
 namespace {
 
 using tricert::testing::CompareNear;
+using tricert::testing::kCase1;
+using tricert::testing::kCase2;
+using tricert::testing::kSourceDir;
+using tricert::testing::ReadText;
 
-const std::string kSourceDir = TRICERT_SOURCE_DIR;
-const std::string kCase1 = kSourceDir + "/scenarios/paper_case1.toml";
-const std::string kCase2 = kSourceDir + "/scenarios/paper_case2.toml";
 const std::string kReferenceAnswer = kSourceDir + "/tests/verify/data/paper_case1_iaobs_sampled.json";
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+
+/// Case 1 with one integrator step allowed per sample interval: its integration must fail.
+Scenario CaseOneWithOneStepPerSample() {
+  std::string text = ReadText(kCase1);
+  const std::string from = "rtol = 1e-8\n";
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos) text.replace(at, from.size(), from + "max_steps = 1\n");
+  return LoadScenarioFromString(text, "paper_case1_max_steps_1.toml");
 }
 
 SimulationResult Fly(const Scenario& s, const std::string& gains, Mode mode,
@@ -351,12 +357,7 @@ TEST(SimulateTest, ContinuousAndSampledCase1AgreeOnBarrierUse) {
 
 TEST(SimulateTest, IntegrationFailureIsReportedNotThrown) {
   // GIVEN Case 1 with one integrator step allowed per sample interval
-  std::string text = ReadText(kCase1);
-  const std::string from = "rtol = 1e-8\n";
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, from.size(), from + "max_steps = 1\n");
-  const Scenario s = LoadScenarioFromString(text, "paper_case1_max_steps_1.toml");
+  const Scenario s = CaseOneWithOneStepPerSample();
   ASSERT_EQ(s.integration.max_steps, 1);
   for (Mode mode : {Mode::kSampled, Mode::kContinuous}) {
     SCOPED_TRACE(ModeName(mode));
@@ -378,12 +379,7 @@ TEST(SimulateTest, IntegrationFailureIsReportedNotThrown) {
 
 TEST(SimulateTest, IntegrationFailureKeepsTheIntegratorStatistics) {
   // GIVEN Case 1 with one integrator step per sample interval
-  std::string text = ReadText(kCase1);
-  const std::string from = "rtol = 1e-8\n";
-  const auto at = text.find(from);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, from.size(), from + "max_steps = 1\n");
-  const Scenario s = LoadScenarioFromString(text, "paper_case1_max_steps_1.toml");
+  const Scenario s = CaseOneWithOneStepPerSample();
   // WHEN it fails THEN the statistics say what the integrator did before failing (it
   // evaluated the right-hand side at least to choose its first step)
   const auto r = Fly(s, "IAOBS", Mode::kSampled);
