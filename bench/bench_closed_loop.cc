@@ -142,8 +142,10 @@ v::IntegratorFactory OdeintFactory(bool static_size) {
     if (static_size && n == tricert::model::kPlantStateSize) {
       return std::make_unique<OdeintDopri5<std::array<double, tricert::model::kPlantStateSize>>>(rhs, n, t0, y0, opt);
     }
-    if (static_size && n == v::kContinuousStateSize) {
-      return std::make_unique<OdeintDopri5<std::array<double, v::kContinuousStateSize>>>(rhs, n, t0, y0, opt);
+    // 30: the continuous loop with the BLF controller (12 plant + 18 controller states).
+    constexpr int kBlfContinuous = tricert::model::kPlantStateSize + 18;
+    if (static_size && n == kBlfContinuous) {
+      return std::make_unique<OdeintDopri5<std::array<double, kBlfContinuous>>>(rhs, n, t0, y0, opt);
     }
     return std::make_unique<OdeintDopri5<std::vector<double>>>(rhs, n, t0, y0, opt);
   };

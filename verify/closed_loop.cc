@@ -1,5 +1,7 @@
 #include "verify/closed_loop.h"
 
+#include <cstring>
+
 namespace tricert::verify {
 
 namespace {
@@ -17,7 +19,9 @@ std::array<CounterRng, N> Streams(std::uint64_t seed, std::uint64_t base) {
 ClosedLoop::ClosedLoop(const Scenario& s, const GainSet& gains, std::uint64_t seed)
     : scenario_(s),
       plant_(s.vehicle, s.tilt, s.plant),
-      controller_(s.ControllerFor(gains)),
+      controller_(std::make_unique<ControllerAdapter<controller::BlfController<double>,
+                                                     controller::ControllerState<double>>>(
+          controller::BlfController<double>(s.ControllerFor(gains)), "BLF " + gains.name)),
       meas_rng_(Streams<12>(seed, kMeasurementStream)),
       input_rng_(Streams<4>(seed, kInputStream)) {
   const auto& n = s.noise;
@@ -65,34 +69,14 @@ model::PlantInput ClosedLoop::AppliedInput(std::int64_t k, const controller::Con
   return u;
 }
 
-void ClosedLoop::Pack(const model::PlantState& x, const controller::ControllerState<double>& c, double* z) {
-  for (int i = 0; i < 12; ++i) z[i] = x[i];
-  for (int i = 0; i < 6; ++i) {
-    z[12 + 2 * i] = c.channel[i].xc;
-    z[13 + 2 * i] = c.channel[i].p;
-  }
-  for (int i = 0; i < 3; ++i) {
-    z[24 + 2 * i] = c.attitude_filter[i].q;
-    z[25 + 2 * i] = c.attitude_filter[i].q_dot;
-  }
-}
-
-void ClosedLoop::Unpack(const double* z, model::PlantState* x, controller::ControllerState<double>* c) {
-  for (int i = 0; i < 12; ++i) (*x)[i] = z[i];
-  for (int i = 0; i < 6; ++i) c->channel[i] = {z[12 + 2 * i], z[13 + 2 * i]};
-  for (int i = 0; i < 3; ++i) c->attitude_filter[i] = {z[24 + 2 * i], z[25 + 2 * i]};
-}
-
 void ClosedLoop::ContinuousRhs(double t, const double* z, double* zdot) const {
-  model::PlantState x;
-  controller::ControllerState<double> c;
-  Unpack(z, &x, &c);
-  const auto y = Measure(held_sample_, x);
-  const auto out = controller_.CalcOutput(y, ReferenceAt(t), c);
-  const auto dc = controller_.CalcStateDerivative(out, c);
-  model::PlantState dx;
+  model::PlantState x, dx;
+  std::memcpy(x.data(), z, sizeof(x));
+  const double* zc = z + model::kPlantStateSize;
+  const auto out = controller_->CalcOutput(Measure(held_sample_, x), ReferenceAt(t), zc);
+  controller_->CalcStateDerivative(out, zc, zdot + model::kPlantStateSize);
   plant_.CalcDerivative(t, x, AppliedInput(held_sample_, out), scenario_.disturbance.At(t), &dx, segment_t_);
-  Pack(dx, dc, zdot);
+  std::memcpy(zdot, dx.data(), sizeof(dx));
 }
 
 void ClosedLoop::PlantRhs(double t, const double* x, const model::PlantInput& u, double* xdot) const {

@@ -3,9 +3,9 @@
 /// The closed loop of one scenario: the plant, the double-precision controller, the
 /// disturbances and the held noise, as right-hand sides for the integrators.
 ///
-/// Continuous mode integrates z = [plant (12) | per channel xc, p (12) | command filter q,
-/// q' (6)] (30 states). Sampled-data mode integrates the plant alone with the controller's
-/// output held over each sample interval. Noise is drawn per sample index from counter-based
+/// Continuous mode integrates z = [plant (12) | controller state] (the BLF controller: per
+/// channel xc, p, then the command filter's q, q': 18 states). Sampled-data mode integrates
+/// the plant alone with the controller's output held over each sample interval. Noise is drawn per sample index from counter-based
 /// streams and held over the interval, so a run depends only on its seed.
 
 #include <array>
@@ -13,13 +13,14 @@
 
 #include "common/rng.h"
 #include "controller/blf_controller.h"
+#include <memory>
+
+#include "verify/host_controller.h"
 #include "model/control_plant.h"
 #include "verify/integrators.h"
 #include "verify/scenario.h"
 
 namespace tricert::verify {
-
-inline constexpr int kContinuousStateSize = 30;
 
 class ClosedLoop {
  public:
@@ -27,7 +28,9 @@ class ClosedLoop {
 
   const Scenario& scenario() const { return scenario_; }
   const model::ControlPlant& plant() const { return plant_; }
-  const controller::BlfController<double>& controller() const { return controller_; }
+  const HostController& controller() const { return *controller_; }
+  /// Size of the continuous-mode state: the plant's 12 plus the controller's.
+  int continuous_size() const { return model::kPlantStateSize + controller_->num_states(); }
 
   /// Reference (position, heading) at time t.
   controller::Reference<double> ReferenceAt(double t) const;
@@ -36,9 +39,6 @@ class ClosedLoop {
   /// The plant input applied over sample k: the command plus the input noise of sample k.
   model::PlantInput AppliedInput(std::int64_t k, const controller::ControllerOutput<double>& out) const;
 
-  /// Continuous-mode packing of the controller state.
-  static void Pack(const model::PlantState& x, const controller::ControllerState<double>& c, double* z);
-  static void Unpack(const double* z, model::PlantState* x, controller::ControllerState<double>* c);
 
   /// The continuous-mode closed loop dz/dt with the noise of sample `held_sample_`.
   void ContinuousRhs(double t, const double* z, double* zdot) const;
@@ -73,7 +73,7 @@ class ClosedLoop {
  private:
   const Scenario& scenario_;
   model::ControlPlant plant_;
-  controller::BlfController<double> controller_;
+  std::unique_ptr<HostController> controller_;
   std::array<CounterRng, 12> meas_rng_;
   std::array<CounterRng, 4> input_rng_;
   std::array<double, 12> meas_std_{};

@@ -182,13 +182,14 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   try {
     if (r.mode == Mode::kSampled) {
       model::PlantState x = scenario.initial;
-      auto cstate = ctrl.InitialState(loop.Measure(0, x), loop.ReferenceAt(0.0));
+      std::vector<double> cstate(static_cast<std::size_t>(ctrl.num_states()));
+      ctrl.InitialState(loop.Measure(0, x), loop.ReferenceAt(0.0), cstate.data());
       auto& sys = sampled_sys;
       integ = factory(sys, model::kPlantStateSize, 0.0, x.data(), cfg);
       r.integrator = integ->name();
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
-        const auto out = ctrl.Step(dt, loop.Measure(k, x), loop.ReferenceAt(tk), &cstate);
+        const auto out = ctrl.Step(dt, loop.Measure(k, x), loop.ReferenceAt(tk), cstate.data());
         sys.held_input = loop.AppliedInput(k, out);
         loop.set_segment(k);
         mon.Add(MakeSample(loop, a, tk, x, out, sys.held_input), dt);
@@ -196,13 +197,14 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
-      const auto out = ctrl.CalcOutput(loop.Measure(n_samples, x), loop.ReferenceAt(t_reached), cstate);
+      const auto out = ctrl.CalcOutput(loop.Measure(n_samples, x), loop.ReferenceAt(t_reached), cstate.data());
       mon.Add(MakeSample(loop, a, t_reached, x, out, loop.AppliedInput(n_samples, out)), 0.0);
     } else {
-      std::array<double, kContinuousStateSize> z{};
+      std::vector<double> z(static_cast<std::size_t>(loop.continuous_size()));
       const model::PlantState& x0 = scenario.initial;
-      ClosedLoop::Pack(x0, ctrl.InitialState(loop.Measure(0, x0), loop.ReferenceAt(0.0)), z.data());
-      integ = factory(continuous_sys, kContinuousStateSize, 0.0, z.data(), cfg);
+      std::copy(x0.begin(), x0.end(), z.begin());
+      ctrl.InitialState(loop.Measure(0, x0), loop.ReferenceAt(0.0), z.data() + model::kPlantStateSize);
+      integ = factory(continuous_sys, loop.continuous_size(), 0.0, z.data(), cfg);
       r.integrator = integ->name();
       // Held noise jumps at every sample, the tilt rate at the schedule's ends: restart there
       // (never integrate across a jump); elsewhere the closed loop is smooth and one
@@ -220,10 +222,9 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       };
       auto record = [&](std::int64_t k, double tk, double weight) {
         model::PlantState x;
-        controller::ControllerState<double> c;
-        ClosedLoop::Unpack(z.data(), &x, &c);
+        std::copy(z.begin(), z.begin() + model::kPlantStateSize, x.begin());
         loop.set_segment(k);
-        const auto out = ctrl.CalcOutput(loop.Measure(k, x), loop.ReferenceAt(tk), c);
+        const auto out = ctrl.CalcOutput(loop.Measure(k, x), loop.ReferenceAt(tk), z.data() + model::kPlantStateSize);
         mon.Add(MakeSample(loop, a, tk, x, out, loop.AppliedInput(k, out)), weight);
       };
       for (std::int64_t k = 0; k < n_samples; ++k) {
