@@ -4,6 +4,7 @@
 #include <string>
 
 #include "controller/blf_controller.h"
+#include "controller/pid_controller.h"
 #include "model/control_plant.h"
 
 
@@ -18,6 +19,10 @@ void Check(double v, const Range& r, std::string_view where, const std::string& 
     throw ConfigError(std::string(where) + "." + field + " = " + FormatNumber(v) +
                       ": expected a number in " + r.ToString());
   }
+}
+void Check3(const std::array<double, 3>& v, const Range& r, std::string_view where,
+            const std::string& field) {
+  for (int i = 0; i < 3; ++i) Check(v[i], r, where, field + "[" + std::to_string(i) + "]");
 }
 }  // namespace
 
@@ -49,6 +54,35 @@ void ValidateOrThrow(const ControllerConfig& c, std::string_view where) {
   Check(c.thrust_max_N, Range::Open(c.thrust_min_N, 1e308), where, "thrust_max_N");
   Check(c.tilt_cos_guard, Range::LeftOpen(0, 1), where, "tilt_cos_guard");
   Check(c.thrust_floor_fraction, Range::LeftOpen(0, 1), where, "thrust_floor_fraction");
+}
+
+void ValidateOrThrow(const PidGains& p, std::string_view where, double gravity_m_s2) {
+  const Range pos = Range::Positive(), nonneg = Range::NonNegative();
+  Check(p.pos_p_xy, pos, where, "pos_p_xy");
+  Check(p.pos_p_z, pos, where, "pos_p_z");
+  Check(p.vel_max_xy_m_s, pos, where, "vel_max_xy_m_s");
+  Check(p.vel_max_up_m_s, pos, where, "vel_max_up_m_s");
+  Check(p.vel_max_down_m_s, pos, where, "vel_max_down_m_s");
+  Check(p.vel_p_xy, pos, where, "vel_p_xy");
+  Check(p.vel_i_xy, nonneg, where, "vel_i_xy");
+  Check(p.vel_d_xy, nonneg, where, "vel_d_xy");
+  Check(p.vel_p_z, pos, where, "vel_p_z");
+  Check(p.vel_i_z, nonneg, where, "vel_i_z");
+  Check(p.vel_d_z, nonneg, where, "vel_d_z");
+  Check(p.vel_d_filter_tau_s, pos, where, "vel_d_filter_tau_s");
+  Check(p.vel_integrator_limit_m_s2, nonneg, where, "vel_integrator_limit_m_s2");
+  Check(p.accel_max_xy_m_s2, pos, where, "accel_max_xy_m_s2");
+  Check(p.accel_max_up_m_s2, pos, where, "accel_max_up_m_s2");
+  Check(p.accel_max_down_m_s2, Range::Open(0.0, gravity_m_s2), where, "accel_max_down_m_s2");
+  Check(p.accel_ff_gain, Range::Closed(0.0, 1.0), where, "accel_ff_gain");
+  Check(p.accel_ff_tau_s, pos, where, "accel_ff_tau_s");
+  Check3(p.att_p, pos, where, "att_p");
+  Check3(p.rate_max_rad_s, pos, where, "rate_max_rad_s");
+  Check3(p.rate_p, pos, where, "rate_p");
+  Check3(p.rate_i, nonneg, where, "rate_i");
+  Check3(p.rate_d, nonneg, where, "rate_d");
+  Check(p.rate_d_filter_tau_s, pos, where, "rate_d_filter_tau_s");
+  Check3(p.rate_integrator_limit_rad_s2, nonneg, where, "rate_integrator_limit_rad_s2");
 }
 
 GainAnalysis AnalyzeGains(const ChannelGains& g) {

@@ -16,6 +16,7 @@ namespace tricert::reports {
 
 using model::ChannelName;
 using json = nlohmann::ordered_json;
+using verify::GainSet;
 
 namespace {
 
@@ -106,12 +107,10 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
   j["seed"] = r.seed;
   j["verdict"] = r.verdict;
   j["reasons"] = r.reasons;
-  const auto& gs = s.Gains(r.gains);
+  const GainSet* gs = s.IsPid(r.gains) ? nullptr : &s.Gains(r.gains);
   json ch = json::object();
   for (int i = 0; i < r.num_channels; ++i) {
     const auto& c = r.channels[i];
-    const auto& g = gs.channel[i];
-    const auto an = controller::AnalyzeGains(g);
     ch[ChannelName(i)] = {
         {"kb", s.kb[i]},
         {"unit", model::ChannelUnit(i)},
@@ -126,10 +125,14 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
         {"final_abs_error", c.final_abs_error},
         {"barrier_clamp_count", c.barrier_clamp_count},
         {"observer_rms_error_vs_injected", c.observer_rms_vs_injected},
-        {"observer_rms_error_vs_effective", c.observer_rms_vs_effective},
-        {"gains", {{"c_a", g.c_a}, {"c_b", g.c_b}, {"l", g.l}, {"tau_s", g.tau_s}}},
-        {"rho", an.rho},
-        {"rho_binding", an.binding}};
+        {"observer_rms_error_vs_effective", c.observer_rms_vs_effective}};
+    if (gs != nullptr) {  // the BLF channel's gains and the paper's decay rate
+      const auto& g = gs->channel[i];
+      const auto an = controller::AnalyzeGains(g);
+      ch[ChannelName(i)]["gains"] = {{"c_a", g.c_a}, {"c_b", g.c_b}, {"l", g.l}, {"tau_s", g.tau_s}};
+      ch[ChannelName(i)]["rho"] = an.rho;
+      ch[ChannelName(i)]["rho_binding"] = an.binding;
+    }
   }
   j["channels"] = ch;
   j["metrics_windows"] = {{"steady_state_after_s", s.steady_state_after_s},

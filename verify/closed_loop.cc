@@ -16,12 +16,24 @@ std::array<CounterRng, N> Streams(std::uint64_t seed, std::uint64_t base) {
 }
 }  // namespace
 
-ClosedLoop::ClosedLoop(const Scenario& s, const GainSet& gains, std::uint64_t seed)
+namespace {
+std::unique_ptr<HostController> MakeController(const Scenario& s, const std::string& name) {
+  if (s.IsPid(name)) {
+    using Pid = controller::PidController<double>;
+    return std::make_unique<ControllerAdapter<Pid, controller::PidState<double>>>(
+        Pid(*s.pid, s.ControllerFor(s.Gains(""))), Scenario::kPidName);
+  }
+  const GainSet& gains = s.Gains(name);
+  using Blf = controller::BlfController<double>;
+  return std::make_unique<ControllerAdapter<Blf, controller::ControllerState<double>>>(
+      Blf(s.ControllerFor(gains)), gains.name);
+}
+}  // namespace
+
+ClosedLoop::ClosedLoop(const Scenario& s, const std::string& controller, std::uint64_t seed)
     : scenario_(s),
       plant_(s.vehicle, s.tilt, s.plant),
-      controller_(std::make_unique<ControllerAdapter<controller::BlfController<double>,
-                                                     controller::ControllerState<double>>>(
-          controller::BlfController<double>(s.ControllerFor(gains)), "BLF " + gains.name)),
+      controller_(MakeController(s, controller)),
       meas_rng_(Streams<12>(seed, kMeasurementStream)),
       input_rng_(Streams<4>(seed, kInputStream)) {
   const auto& n = s.noise;

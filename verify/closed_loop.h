@@ -24,7 +24,9 @@ namespace tricert::verify {
 
 class ClosedLoop {
  public:
-  ClosedLoop(const Scenario& scenario, const GainSet& gains, std::uint64_t seed);
+  /// @param controller  a BLF gain set of the scenario ("" = its default) or "PID"
+  ///        (Scenario::kPidName). Throws ConfigError for an unknown name.
+  ClosedLoop(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 
   const Scenario& scenario() const { return scenario_; }
   const model::ControlPlant& plant() const { return plant_; }

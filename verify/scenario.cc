@@ -59,17 +59,26 @@ const GainSet& Scenario::Gains(const std::string& name) const {
                     "\": expected one of " + known);
 }
 
+std::vector<std::string> Scenario::ControllerNames() const {
+  std::vector<std::string> names;
+  for (const auto& g : gain_sets) names.push_back(g.name);
+  if (pid) names.emplace_back(kPidName);
+  return names;
+}
+
+std::array<double, 6> Scenario::ModelDamping() const {
+  const auto& v = vehicle;
+  const double m = controller.mass_kg;
+  const auto& j = controller.inertia_kg_m2;
+  // a4..a6 = -G3/m, -G1/m, -G2/m; a1..a3 = -G4/Jx, -G5/Jy, -G6/Jz (doc 01 s4).
+  return {-v.drag_translational_kg_s[2] / m, -v.drag_translational_kg_s[0] / m,
+          -v.drag_translational_kg_s[1] / m, -v.damping_rotational_Nms[0] / j[0],
+          -v.damping_rotational_Nms[1] / j[1], -v.damping_rotational_Nms[2] / j[2]};
+}
+
 controller::ControllerConfig Scenario::ControllerFor(const GainSet& gains) const {
   controller::ControllerConfig c = controller;
-  const auto& v = vehicle;
-  const double m = c.mass_kg;
-  // a4..a6 = -G3/m, -G1/m, -G2/m; a1..a3 = -G4/Jx, -G5/Jy, -G6/Jz (doc 01 s4).
-  const std::array<double, 6> a{-v.drag_translational_kg_s[2] / m,
-                                -v.drag_translational_kg_s[0] / m,
-                                -v.drag_translational_kg_s[1] / m,
-                                -v.damping_rotational_Nms[0] / c.inertia_kg_m2[0],
-                                -v.damping_rotational_Nms[1] / c.inertia_kg_m2[1],
-                                -v.damping_rotational_Nms[2] / c.inertia_kg_m2[2]};
+  const std::array<double, 6> a = ModelDamping();
   for (int i = 0; i < kNumChannels; ++i) {
     c.channels[i].gains = gains.channel[i];
     c.channels[i].kb = kb[i];
@@ -126,6 +135,50 @@ GainSet ReadGainSet(ConfigReader& t, const std::string& name) {
   }
   t.Finish();
   return set;
+}
+
+void ReadAxes(ConfigReader& t, const char* key, std::array<double, 3>* v, const Range& r) {
+  if (auto sub = t.OptTable(key)) {
+    (*v)[0] = sub->Number("roll", (*v)[0], r);
+    (*v)[1] = sub->Number("pitch", (*v)[1], r);
+    (*v)[2] = sub->Number("yaw", (*v)[2], r);
+    sub->Finish();
+  }
+}
+
+/// [pid]: every field of controller::PidGains, defaults from pid_controller.h; the ranges are
+/// checked again by controller::ValidateOrThrow(PidGains) with the field names.
+controller::PidGains ReadPid(ConfigReader& t, double gravity) {
+  controller::PidGains g;
+  const Range pos = Range::Positive(), nonneg = Range::NonNegative();
+  g.pos_p_xy = t.Number("pos_p_xy", g.pos_p_xy, pos);
+  g.pos_p_z = t.Number("pos_p_z", g.pos_p_z, pos);
+  g.vel_max_xy_m_s = t.Number("vel_max_xy_m_s", g.vel_max_xy_m_s, pos);
+  g.vel_max_up_m_s = t.Number("vel_max_up_m_s", g.vel_max_up_m_s, pos);
+  g.vel_max_down_m_s = t.Number("vel_max_down_m_s", g.vel_max_down_m_s, pos);
+  g.vel_p_xy = t.Number("vel_p_xy", g.vel_p_xy, pos);
+  g.vel_i_xy = t.Number("vel_i_xy", g.vel_i_xy, nonneg);
+  g.vel_d_xy = t.Number("vel_d_xy", g.vel_d_xy, nonneg);
+  g.vel_p_z = t.Number("vel_p_z", g.vel_p_z, pos);
+  g.vel_i_z = t.Number("vel_i_z", g.vel_i_z, nonneg);
+  g.vel_d_z = t.Number("vel_d_z", g.vel_d_z, nonneg);
+  g.vel_d_filter_tau_s = t.Number("vel_d_filter_tau_s", g.vel_d_filter_tau_s, pos);
+  g.vel_integrator_limit_m_s2 = t.Number("vel_integrator_limit_m_s2", g.vel_integrator_limit_m_s2, nonneg);
+  g.accel_max_xy_m_s2 = t.Number("accel_max_xy_m_s2", g.accel_max_xy_m_s2, pos);
+  g.accel_max_up_m_s2 = t.Number("accel_max_up_m_s2", g.accel_max_up_m_s2, pos);
+  g.accel_max_down_m_s2 = t.Number("accel_max_down_m_s2", g.accel_max_down_m_s2, Range::Open(0, gravity));
+  g.accel_ff_gain = t.Number("accel_ff_gain", g.accel_ff_gain, Range::Closed(0, 1));
+  g.accel_ff_tau_s = t.Number("accel_ff_tau_s", g.accel_ff_tau_s, pos);
+  ReadAxes(t, "att_p", &g.att_p, pos);
+  ReadAxes(t, "rate_max_rad_s", &g.rate_max_rad_s, pos);
+  ReadAxes(t, "rate_p", &g.rate_p, pos);
+  ReadAxes(t, "rate_i", &g.rate_i, nonneg);
+  ReadAxes(t, "rate_d", &g.rate_d, nonneg);
+  g.rate_d_filter_tau_s = t.Number("rate_d_filter_tau_s", g.rate_d_filter_tau_s, pos);
+  ReadAxes(t, "rate_integrator_limit_rad_s2", &g.rate_integrator_limit_rad_s2, nonneg);
+  t.Finish();
+  controller::ValidateOrThrow(g, t.Where() + "pid", gravity);
+  return g;
 }
 
 void ReadDisturbance(ConfigReader& t, DisturbanceConfig* d) {
@@ -291,6 +344,11 @@ Scenario Load(ConfigReader& root) {
     }
     gains.Finish();
     if (s.gain_sets.empty()) throw ConfigError(gains.Where() + "[gains] has no gain set: expected at least one, e.g. [gains.IAOBS]");
+    for (const auto& g : s.gain_sets) {
+      if (g.name == Scenario::kPidName) {
+        throw ConfigError(g.where + "gains.PID: expected another name (\"PID\" names the [pid] baseline)");
+      }
+    }
     if (s.default_gains.empty()) s.default_gains = s.gain_sets.front().name;
     bool known = false;
     std::string names;
@@ -303,6 +361,7 @@ Scenario Load(ConfigReader& root) {
                         "\": expected one of the [gains.NAME] tables: " + names);
     }
   }
+  if (auto t = root.OptTable("pid")) s.pid = ReadPid(*t, s.vehicle.gravity_m_s2);
   if (auto t = root.OptTable("disturbance")) ReadDisturbance(*t, &s.disturbance);
   if (auto t = root.OptTable("noise")) ReadNoise(*t, &s.noise);
   root.Finish();

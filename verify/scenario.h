@@ -9,10 +9,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "controller/blf_controller.h"
+#include "controller/pid_controller.h"
 #include "model/control_plant.h"
 
 namespace tricert::verify {
@@ -94,6 +96,8 @@ struct Scenario {
   std::array<double, 6> kb{0.5, 1.0, 1.0, 0.35, 0.35, 0.5};
   std::vector<GainSet> gain_sets;
   std::string default_gains;
+  /// The cascaded PID baseline's gains ([pid]); flown as the controller named "PID".
+  std::optional<controller::PidGains> pid;
   DisturbanceConfig disturbance;
   NoiseConfig noise;
   double steady_state_after_s{4.0};  ///< RMS errors are also reported after this time
@@ -101,6 +105,14 @@ struct Scenario {
 
   /// The gain set by name ("" = the default); throws ConfigError listing the known names.
   const GainSet& Gains(const std::string& name) const;
+  /// The name of the PID baseline among the controllers of a scenario.
+  static constexpr const char* kPidName = "PID";
+  /// True if `name` selects the PID baseline (and the scenario has a [pid] table).
+  bool IsPid(const std::string& name) const { return pid.has_value() && name == kPidName; }
+  /// Every controller the scenario defines: its BLF gain sets in file order, then "PID".
+  std::vector<std::string> ControllerNames() const;
+  /// The model damping a of each channel, x2' = a x2 + v + d (doc 01 s4).
+  std::array<double, 6> ModelDamping() const;
   /// The controller configuration with the gain set's gains, kb and damping filled in.
   controller::ControllerConfig ControllerFor(const GainSet& gains) const;
   /// Number of channels the plant flies (3 position-only, 6 cascade).

@@ -148,22 +148,17 @@ void SetVerdict(const Scenario& s, SimulationResult* r) {
 SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
                           const IntegratorFactory& factory) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const GainSet& gains = scenario.Gains(options.gains);
   SimulationResult r;
   r.scenario = scenario.name;
-  r.gains = gains.name;
+  r.gains = scenario.IsPid(options.gains) ? options.gains : scenario.Gains(options.gains).name;
   r.mode = options.mode.value_or(scenario.integration.mode);
   r.seed = options.seed.value_or(scenario.seed);
   r.num_channels = scenario.NumChannels();
   IntegrationConfig cfg = scenario.integration;
   cfg.mode = r.mode;
 
-  ClosedLoop loop(scenario, gains, r.seed);
-  std::array<double, 6> a{};
-  {
-    const auto cc = scenario.ControllerFor(gains);
-    for (int i = 0; i < 6; ++i) a[i] = cc.channels[i].a;
-  }
+  ClosedLoop loop(scenario, r.gains, r.seed);
+  const std::array<double, 6> a = scenario.ModelDamping();
   const auto& ctrl = loop.controller();
   const double dt = cfg.sample_period_s;
   const auto n_samples = static_cast<std::int64_t>(std::llround(scenario.duration_s / dt));

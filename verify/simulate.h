@@ -77,7 +77,7 @@ using IntegratorFactory = std::function<std::unique_ptr<Integrator>(
 IntegratorFactory SundialsFactory();
 
 struct RunOptions {
-  std::string gains;                 ///< "" = the scenario's default set
+  std::string gains;                 ///< a BLF gain set ("" = the default) or "PID"
   std::optional<Mode> mode;          ///< overrides scenario.integration.mode
   std::optional<std::uint64_t> seed; ///< overrides scenario.seed
   bool record{true};                 ///< keep every sample (false: summaries only)

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +21,8 @@
 #include "model/control_plant.h"
 #include "reports/run_writer.h"
 #include "reports/version.h"
+#include "verify/compare.h"
+#include "verify/metrics.h"
 #include "verify/scenario.h"
 #include "verify/simulate.h"
 
@@ -91,21 +94,58 @@ int CheckGains(const std::string& file, const std::string& gains) {
   return ok ? kExitPass : kExitFail;
 }
 
+int Compare(const std::string& file, const std::string& mode, std::optional<std::uint64_t> seed,
+            const std::string& out, double window_start_s) {
+  const auto s = verify::LoadScenario(file);
+  verify::RunOptions opt;
+  opt.mode = ParseMode(mode);
+  opt.seed = seed;
+  const auto c = verify::CompareControllers(s, opt, {}, window_start_s);
+  const std::filesystem::path dir(out);
+  for (const auto& r : c.flights) reports::WriteRunOutputs(dir / r.gains, s, r);
+  WriteFileAtomically(dir / "compare.csv", verify::ComparisonCsv(c.metrics));
+  WriteFileAtomically(dir / "compare.json",
+                      nlohmann::ordered_json{{"schema", "tricert.compare/1"},
+                                             {"scenario", s.name},
+                                             {"mode", verify::ModeName(c.flights.front().mode)},
+                                             {"window_start_s", window_start_s < -1e300 ? 0.0 : window_start_s},
+                                             {"rows", verify::ComparisonJson(c.metrics)},
+                                             {"provenance", reports::Provenance()}}.dump(2) + "\n");
+  std::printf("%s  mode %s: %zu controllers\n", s.name.c_str(), verify::ModeName(c.flights.front().mode),
+              c.flights.size());
+  std::printf("  %-7s %-9s %10s %10s %10s %10s %10s %10s %11s\n", "ctrl", "channel", "IAE", "ITAE", "RMS",
+              "max|e|", "overshoot", "settle[s]", "peak input");
+  for (const auto& m : c.metrics) {
+    for (int i = 0; i < m.num_channels; ++i) {
+      const auto& ch = m.channels[i];
+      const double peak = i == 0 ? m.peak_thrust_N : i >= 3 ? m.peak_moment_Nm[i - 3] : 0.0;
+      std::printf("  %-7s %-9s %10.4g %10.4g %10.4g %10.4g %10s %10s %11s\n", m.controller.c_str(),
+                  model::ChannelName(i), ch.iae, ch.itae, ch.rms, ch.max_abs,
+                  ch.overshoot ? FormatNumber(std::round(*ch.overshoot * 1000) / 1000).c_str() : "-",
+                  ch.settling_time_s ? FormatNumber(std::round(*ch.settling_time_s * 100) / 100).c_str() : "no",
+                  (i == 1 || i == 2) ? "-" : (FormatNumber(std::round(peak * 10) / 10) + (i == 0 ? " N" : " Nm")).c_str());
+    }
+  }
+  for (const auto& r : c.flights) std::printf("  %s: verdict %s\n", r.gains.c_str(), r.verdict.c_str());
+  std::printf("  wrote %s/compare.csv, %s/compare.json and one folder per controller\n", out.c_str(), out.c_str());
+  return kExitPass;
+}
+
 int Run(const std::vector<std::string>& files, const std::string& out, bool strict) {
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   bool all_pass = true;
   for (const auto& f : files) {
     const auto s = verify::LoadScenario(f);
-    for (const auto& g : s.gain_sets) {
+    for (const auto& name : s.ControllerNames()) {
       for (auto mode : {verify::Mode::kContinuous, verify::Mode::kSampled}) {
         verify::RunOptions opt;
-        opt.gains = g.name;
+        opt.gains = name;
         opt.mode = mode;
         const auto r = verify::Simulate(s, opt);
-        const auto dir = std::filesystem::path(out) / s.name / (g.name + "-" + verify::ModeName(mode));
+        const auto dir = std::filesystem::path(out) / s.name / (name + "-" + verify::ModeName(mode));
         reports::WriteRunOutputs(dir, s, r);
         PrintSummary(s, r);
-        summary.push_back({{"scenario", s.name}, {"gains", g.name}, {"mode", verify::ModeName(mode)},
+        summary.push_back({{"scenario", s.name}, {"gains", name}, {"mode", verify::ModeName(mode)},
                            {"verdict", r.verdict}, {"result", (dir / "result.json").string()}});
         all_pass = all_pass && r.verdict == "pass";
       }
@@ -138,7 +178,7 @@ int main(int argc, char** argv) {
 
   auto* sim = app.add_subcommand("simulate", "Fly one scenario closed-loop and check the barriers");
   sim->add_option("scenario", file, "Scenario TOML file")->required();
-  sim->add_option("--gains", gains, "Gain set name (default: the scenario's default_gains)");
+  sim->add_option("--gains", gains, "Gain set name, or PID for the [pid] baseline (default: the scenario's default_gains)");
   sim->add_option("--mode", mode, "continuous | sampled (default: the scenario's)")
       ->check(CLI::IsMember({"continuous", "sampled"}));
   auto* seed_opt = sim->add_option("--seed", seed_value, "Noise seed (default: the scenario's)");
@@ -147,6 +187,15 @@ int main(int argc, char** argv) {
   auto* chk = app.add_subcommand("check-gains", "Check the paper's decay-rate conditions per channel");
   chk->add_option("scenario", file, "Scenario TOML file")->required();
   chk->add_option("--gains", gains, "Gain set name (default: the scenario's default_gains)");
+
+  double window_start_s = -1e308;
+  auto* cmp = app.add_subcommand("compare", "Fly every controller of a scenario (BLF gain sets and PID) and tabulate IAE, ITAE, RMS, max error, overshoot, settling time, peak actuator use");
+  cmp->add_option("scenario", file, "Scenario TOML file")->required();
+  cmp->add_option("--mode", mode, "continuous | sampled (default: the scenario's)")
+      ->check(CLI::IsMember({"continuous", "sampled"}));
+  auto* cmp_seed = cmp->add_option("--seed", seed_value, "Noise seed (default: the scenario's)");
+  cmp->add_option("--from", window_start_s, "Metrics from this time [s] (default: the whole flight)");
+  cmp->add_option("--out", out, "Output folder: compare.csv, compare.json, one folder per controller")->required();
 
   std::vector<std::string> files;
   bool strict = false;
@@ -168,6 +217,11 @@ int main(int argc, char** argv) {
       return Simulate(file, gains, mode, seed, out);
     }
     if (*chk) return CheckGains(file, gains);
+    if (*cmp) {
+      std::optional<std::uint64_t> seed;
+      if (cmp_seed->count() > 0) seed = seed_value;
+      return Compare(file, mode, seed, out, window_start_s);
+    }
     if (*run) return Run(files, out, strict);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "tricert: error: %s\n", e.what());

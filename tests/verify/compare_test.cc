@@ -1,0 +1,59 @@
+// Tests of verify/compare: every controller of a scenario flies the same flight and gets the
+// same metrics; the paper's Case 1 claim (IAOBS better than BS and PID) on the
+// control-oriented model.
+
+#include "verify/compare.h"
+
+#include <gtest/gtest.h>
+
+#include "common/errors.h"
+#include "tests/common/files.h"
+
+namespace tricert::verify {
+namespace {
+
+using tricert::testing::kCase1;
+
+TEST(CompareTest, FliesEveryControllerOfTheScenarioInOrder) {
+  // GIVEN Case 1, which defines IAOBS, BS and a [pid] table
+  const Scenario s = LoadScenario(kCase1);
+  ASSERT_EQ(s.ControllerNames(), (std::vector<std::string>{"IAOBS", "BS", "PID"}));
+  // WHEN the three are compared in sampled-data mode over the steady state (t >= 4 s)
+  RunOptions opt;
+  opt.mode = Mode::kSampled;
+  const Comparison c = CompareControllers(s, opt, {}, 4.0);
+  // THEN there is one flight and one metrics row set per controller, in order, all inside
+  // their barriers, with the metrics window starting at 4 s
+  ASSERT_EQ(c.flights.size(), 3u);
+  ASSERT_EQ(c.metrics.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(c.flights[i].gains, s.ControllerNames()[i]);
+    EXPECT_EQ(c.metrics[i].controller, s.ControllerNames()[i]);
+    EXPECT_EQ(c.flights[i].verdict, "pass") << c.flights[i].gains;
+    EXPECT_NEAR(c.metrics[i].t0, 4.0, 1e-9);
+  }
+  // AND the paper's steady-state claim holds on this model: IAOBS has the smallest x and y
+  // RMS (measured: x 0.0445 IAOBS, 0.0836 BS, 0.079 PID; y 0.050, 0.0965, 0.084 m)
+  for (int ch : {model::kX, model::kY}) {
+    const double ia = c.metrics[0].channels[ch].rms;
+    EXPECT_LT(ia, c.metrics[1].channels[ch].rms) << model::ChannelName(ch);
+    EXPECT_LT(ia, c.metrics[2].channels[ch].rms) << model::ChannelName(ch);
+  }
+}
+
+TEST(CompareTest, PidIsSelectedByNameOnlyWhenTheScenarioHasOne) {
+  // GIVEN Case 1 (with [pid]) WHEN "PID" is flown THEN it is the PID baseline
+  const Scenario s = LoadScenario(kCase1);
+  RunOptions opt;
+  opt.gains = "PID";
+  const auto r = Simulate(s, opt);
+  EXPECT_EQ(r.gains, "PID");
+  EXPECT_TRUE(r.integration_ok);
+  // AND a scenario without [pid] refuses the name, listing its gain sets
+  Scenario no_pid = s;
+  no_pid.pid.reset();
+  EXPECT_THROW(Simulate(no_pid, opt), ConfigError);
+}
+
+}  // namespace
+}  // namespace tricert::verify

@@ -1,0 +1,24 @@
+#include "verify/compare.h"
+
+namespace tricert::verify {
+
+Comparison CompareControllers(const Scenario& scenario, const RunOptions& base,
+                              std::vector<std::string> controllers, double window_start_s) {
+  if (controllers.empty()) controllers = scenario.ControllerNames();
+  MetricsOptions mo;
+  mo.num_channels = scenario.NumChannels();
+  mo.window_start_s = window_start_s;
+  mo.thrust_limit_N = scenario.controller.thrust_max_N;
+  mo.moment_limit_Nm = scenario.controller.moment_limit_Nm;
+  Comparison c;
+  for (const auto& name : controllers) {
+    RunOptions opt = base;
+    opt.gains = name;
+    opt.record = true;
+    c.flights.push_back(Simulate(scenario, opt));
+    c.metrics.push_back(ComputeMetrics(c.flights.back().samples, mo, name));
+  }
+  return c;
+}
+
+}  // namespace tricert::verify
