@@ -1,2 +1,2 @@
-add_library(tricert_model control_plant.cc)
-target_link_libraries(tricert_model PUBLIC tricert_common)
+add_library(tricert_model control_plant.cc aerodynamics.cc full_plant.cc trim.cc)
+target_link_libraries(tricert_model PUBLIC tricert_common PRIVATE Eigen3::Eigen)
