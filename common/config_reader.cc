@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -25,6 +26,13 @@ std::string FormatNumber(double v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
+}
+
+std::string FormatMeasured(double v, int digits) {
+  if (!std::isfinite(v)) return FormatNumber(v);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
 }
 
 std::string Range::ToString() const {

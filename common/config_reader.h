@@ -46,6 +46,8 @@ struct Range {
 
 /// Formats a double the way messages and reports print it (shortest round-trip form).
 std::string FormatNumber(double v);
+/// Formats a measured value for a sentence: `digits` significant digits ("3.79", "144.7").
+std::string FormatMeasured(double v, int digits = 4);
 
 class ConfigReader {
  public:

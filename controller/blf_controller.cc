@@ -158,6 +158,13 @@ ControllerOutput<T> BlfController<T>::Step(const T& dt, const Measurement<T>& y,
                                            const Reference<T>& ref,
                                            ControllerState<T>* state) const noexcept {
   ControllerOutput<T> out = CalcOutput(y, ref, *state);
+  Advance(dt, out, state);
+  return out;
+}
+
+template <typename T>
+void BlfController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
+                               ControllerState<T>* state) const noexcept {
   const ControllerState<T> d = CalcStateDerivative(out, *state);
   for (int i = 0; i < 6; ++i) {
     state->channel[i].xc += dt * d.channel[i].xc;
@@ -167,7 +174,25 @@ ControllerOutput<T> BlfController<T>::Step(const T& dt, const Measurement<T>& y,
     state->attitude_filter[i].q += dt * d.attitude_filter[i].q;
     state->attitude_filter[i].q_dot += dt * d.attitude_filter[i].q_dot;
   }
-  return out;
+}
+
+template <typename T>
+void BlfController<T>::SetAppliedInput(const Measurement<T>& y, const std::array<T, 3>& f,
+                                       const std::array<T, 3>& moment_Nm,
+                                       ControllerOutput<T>* out) const noexcept {
+  using std::cos;
+  using std::sin;
+  if (ideal_attitude_) return;
+  const T cphi = cos(y[6]), sphi = sin(y[6]), cth = cos(y[8]), sth = sin(y[8]);
+  const T cpsi = cos(y[10]), spsi = sin(y[10]);
+  // NED force = R f, R = Rz(psi) Ry(theta) Rx(phi) (doc 01 s1).
+  const T fn = cth * cpsi * f[0] + (sphi * sth * cpsi - cphi * spsi) * f[1] + (cphi * sth * cpsi + sphi * spsi) * f[2];
+  const T fe = cth * spsi * f[0] + (sphi * sth * spsi + cphi * cpsi) * f[1] + (cphi * sth * spsi - sphi * cpsi) * f[2];
+  const T fd = -sth * f[0] + sphi * cth * f[1] + cphi * cth * f[2];
+  out->v_applied[0] = -fd / m_ - g_;  // h = -down
+  out->v_applied[1] = fn / m_;
+  out->v_applied[2] = fe / m_;
+  for (int i = 0; i < 3; ++i) out->v_applied[3 + i] = moment_Nm[i] / j_[i];
 }
 
 TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class BlfController)

@@ -98,8 +98,20 @@ class BlfController {
 
   /// Sampled-data form: output at this sample, then the states advanced by dt (forward
   /// Euler, as the firmware does). The output is held until the next sample.
+  /// Step = CalcOutput, then Advance.
   ControllerOutput<T> Step(const T& dt, const Measurement<T>& y, const Reference<T>& ref,
                            ControllerState<T>* state) const noexcept;
+  /// The states advanced by dt (forward Euler of CalcStateDerivative) for an output.
+  void Advance(const T& dt, const ControllerOutput<T>& out, ControllerState<T>* state) const noexcept;
+
+  /// Replaces the observers' known input (v_applied) by what the actuators were actually
+  /// asked to produce (doc 01 s6: the input as applied, not as commanded): the rotors'
+  /// total force in the body frame (FRD; on a tilt-rotor it is not along -z_b: the tilted
+  /// front rotors and the canted rear rotor push sideways and forward as the allocation
+  /// trades thrusts for moments), rotated to NED with the measured attitude, and the
+  /// achieved body moments. Cascade form only.
+  void SetAppliedInput(const Measurement<T>& y, const std::array<T, 3>& force_body_N,
+                       const std::array<T, 3>& moment_Nm, ControllerOutput<T>* out) const noexcept;
 
   const BlfChannel<T>& channel(int i) const { return channels_[i]; }
   int num_active_channels() const { return ideal_attitude_ ? 3 : 6; }

@@ -63,7 +63,7 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
     const std::string c = ChannelName(i);
     out += ",d_" + c + ",dhat_" + c + ",d_eff_" + c;
   }
-  out += ",status\n";
+  out += ",status,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
   for (const auto& p : r.samples) {
     Num(&out, p.t);
     for (double v : p.x) out += ',', Num(&out, v);
@@ -81,7 +81,11 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
       out += ',', Num(&out, p.d_hat[i]);
       out += ',', Num(&out, p.d_effective[i]);
     }
-    out += ',' + std::to_string(p.status) + '\n';
+    out += ',' + std::to_string(p.status) + ',' + std::to_string(p.allocation_status);
+    for (double v : p.allocation_shortfall) out += ',', Num(&out, v);
+    out += ',', Num(&out, p.collective_tilt_rad);
+    out += ',', Num(&out, p.airspeed_m_s);
+    out += '\n';
   }
   return out;
 }
@@ -100,7 +104,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
   j["schema"] = kResultSchema;
   j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", FileHash(s.file)},
                    {"description", s.description},
-                   {"plant", s.plant == model::PlantKind::kCascade ? "cascade" : "position_only"},
+                   {"plant", s.full_vehicle ? "full" : s.plant == model::PlantKind::kCascade ? "cascade" : "position_only"},
                    {"duration_s", s.duration_s}};
   j["gains"] = r.gains;
   j["mode"] = verify::ModeName(r.mode);
@@ -144,6 +148,14 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
                     {"thrust_saturated_s", r.thrust_saturated_s},
                     {"moment_saturated_s", r.moment_saturated_s},
                     {"attitude_ref_saturated_s", r.attitude_ref_saturated_s}};
+  if (s.full_vehicle) {
+    j["allocation"] = {{"short_s", r.allocation_short_s},
+                       {"status_bits_seen", r.allocation_status_or},
+                       {"max_abs_shortfall", {{"thrust_N", r.max_abs_allocation_shortfall[0]},
+                                              {"mx_Nm", r.max_abs_allocation_shortfall[1]},
+                                              {"my_Nm", r.max_abs_allocation_shortfall[2]},
+                                              {"mz_Nm", r.max_abs_allocation_shortfall[3]}}}};
+  }
   j["integration"] = {{"method", r.integrator},
                       {"rtol", s.integration.rtol},
                       {"atol", s.integration.atol},

@@ -32,7 +32,7 @@ std::unique_ptr<HostController> MakeController(const Scenario& s, const std::str
 
 ClosedLoop::ClosedLoop(const Scenario& s, const std::string& controller, std::uint64_t seed)
     : scenario_(s),
-      plant_(s.vehicle, s.tilt, s.plant),
+      plant_(MakeHostPlant(s)),
       controller_(MakeController(s, controller)),
       meas_rng_(Streams<12>(seed, kMeasurementStream)),
       input_rng_(Streams<4>(seed, kInputStream)) {
@@ -82,20 +82,17 @@ model::PlantInput ClosedLoop::AppliedInput(std::int64_t k, const controller::Con
 }
 
 void ClosedLoop::ContinuousRhs(double t, const double* z, double* zdot) const {
-  model::PlantState x, dx;
-  std::memcpy(x.data(), z, sizeof(x));
-  const double* zc = z + model::kPlantStateSize;
-  const auto out = controller_->CalcOutput(Measure(held_sample_, x), ReferenceAt(t), zc);
-  controller_->CalcStateDerivative(out, zc, zdot + model::kPlantStateSize);
-  plant_.CalcDerivative(t, x, AppliedInput(held_sample_, out), scenario_.disturbance.At(t), &dx, segment_t_);
-  std::memcpy(zdot, dx.data(), sizeof(dx));
+  const int np = plant_->size();
+  const double* zc = z + np;
+  const auto y = Measure(held_sample_, plant_->ControlView(z));
+  auto out = controller_->CalcOutput(y, ReferenceAt(t), zc);
+  const HeldInput u = Hold(held_sample_, t, z, y, &out);
+  controller_->CalcStateDerivative(out, zc, zdot + np);
+  plant_->Derivative(t, z, u, scenario_.disturbance.At(t), segment_t_, zdot);
 }
 
-void ClosedLoop::PlantRhs(double t, const double* x, const model::PlantInput& u, double* xdot) const {
-  model::PlantState xs, dx;
-  for (int i = 0; i < 12; ++i) xs[i] = x[i];
-  plant_.CalcDerivative(t, xs, u, scenario_.disturbance.At(t), &dx, segment_t_);
-  for (int i = 0; i < 12; ++i) xdot[i] = dx[i];
+void ClosedLoop::PlantRhs(double t, const double* x, const HeldInput& u, double* xdot) const {
+  plant_->Derivative(t, x, u, scenario_.disturbance.At(t), segment_t_, xdot);
 }
 
 }  // namespace tricert::verify

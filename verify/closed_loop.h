@@ -3,7 +3,7 @@
 /// The closed loop of one scenario: the plant, the double-precision controller, the
 /// disturbances and the held noise, as right-hand sides for the integrators.
 ///
-/// Continuous mode integrates z = [plant (12) | controller state] (the BLF controller: per
+/// Continuous mode integrates z = [plant (12 or 19) | controller state] (the BLF controller: per
 /// channel xc, p, then the command filter's q, q': 18 states). Sampled-data mode integrates
 /// the plant alone with the controller's output held over each sample interval. Noise is drawn per sample index from counter-based
 /// streams and held over the interval, so a run depends only on its seed.
@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "verify/host_controller.h"
+#include "verify/host_plant.h"
 #include "model/control_plant.h"
 #include "verify/integrators.h"
 #include "verify/scenario.h"
@@ -29,10 +30,10 @@ class ClosedLoop {
   ClosedLoop(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
 
   const Scenario& scenario() const { return scenario_; }
-  const model::ControlPlant& plant() const { return plant_; }
+  const HostPlant& plant() const { return *plant_; }
   const HostController& controller() const { return *controller_; }
-  /// Size of the continuous-mode state: the plant's 12 plus the controller's.
-  int continuous_size() const { return model::kPlantStateSize + controller_->num_states(); }
+  /// Size of the continuous-mode state: the plant's plus the controller's.
+  int continuous_size() const { return plant_->size() + controller_->num_states(); }
 
   /// Reference (position, heading) at time t.
   controller::Reference<double> ReferenceAt(double t) const;
@@ -40,12 +41,23 @@ class ClosedLoop {
   controller::Measurement<double> Measure(std::int64_t k, const model::PlantState& x) const;
   /// The plant input applied over sample k: the command plus the input noise of sample k.
   model::PlantInput AppliedInput(std::int64_t k, const controller::ControllerOutput<double>& out) const;
+  /// The held input of a segment starting at (t, x): AppliedInput through the plant's
+  /// command path (the allocation for the full vehicle).
+  /// When the allocation ran, the observers of `out` are told what it achieved.
+  HeldInput Hold(std::int64_t k, double t, const double* x, const controller::Measurement<double>& y,
+                 controller::ControllerOutput<double>* out) const {
+    HeldInput h = plant_->Command(t, x, AppliedInput(k, *out));
+    if (h.allocated) {
+      controller_->ApplyAchieved(y, h.commanded_force_body_N, h.commanded_moment_Nm, out);
+    }
+    return h;
+  }
 
 
   /// The continuous-mode closed loop dz/dt with the noise of sample `held_sample_`.
   void ContinuousRhs(double t, const double* z, double* zdot) const;
   /// The plant with a held input.
-  void PlantRhs(double t, const double* x, const model::PlantInput& u, double* xdot) const;
+  void PlantRhs(double t, const double* x, const HeldInput& u, double* xdot) const;
 
   /// The right-hand sides as OdeRhs objects for the integrators.
   class ContinuousSystem final : public OdeRhs {
@@ -59,7 +71,7 @@ class ClosedLoop {
    public:
     explicit SampledPlant(const ClosedLoop& loop) : loop_(loop) {}
     void operator()(double t, const double* y, double* ydot) override { loop_.PlantRhs(t, y, held_input, ydot); }
-    model::PlantInput held_input;
+    HeldInput held_input;
    private:
     const ClosedLoop& loop_;
   };
@@ -74,7 +86,7 @@ class ClosedLoop {
 
  private:
   const Scenario& scenario_;
-  model::ControlPlant plant_;
+  std::unique_ptr<HostPlant> plant_;
   std::unique_ptr<HostController> controller_;
   std::array<CounterRng, 12> meas_rng_;
   std::array<CounterRng, 4> input_rng_;

@@ -4,6 +4,7 @@
 /// BlfController interface (InitialState, CalcOutput, CalcStateDerivative, Step) behind one
 /// virtual interface, its state a flat array of doubles (the ODE states of continuous mode).
 
+#include <array>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -27,6 +28,12 @@ class HostController {
   virtual void CalcStateDerivative(const Output& out, const double* z, double* zdot) const = 0;
   /// Sampled form: the output at this sample; z advanced by dt.
   virtual Output Step(double dt, const Measurement& y, const Reference& ref, double* z) const = 0;
+  /// Sampled form in two halves, for a plant whose actuators may fall short (the full
+  /// vehicle): Advance z by dt for an output after ApplyAchieved has told the observers
+  /// what the allocation achieved. A controller without observers ignores ApplyAchieved.
+  virtual void Advance(double dt, const Output& out, double* z) const = 0;
+  virtual void ApplyAchieved(const Measurement& y, const std::array<double, 3>& force_body_N,
+                             const std::array<double, 3>& moment_Nm, Output* out) const = 0;
   virtual std::string name() const = 0;
 };
 
@@ -53,6 +60,24 @@ class ControllerAdapter final : public HostController {
     const Output out = c_.Step(dt, y, ref, &s);
     Store(s, z);
     return out;
+  }
+  void Advance(double dt, const Output& out, double* z) const override {
+    S s = Load(z);
+    if constexpr (requires { c_.Advance(dt, out, &s); }) {
+      c_.Advance(dt, out, &s);
+    } else {  // forward Euler of the continuous form, as Step does
+      S d = c_.CalcStateDerivative(out, s);
+      double* ps = reinterpret_cast<double*>(&s);
+      const double* pd = reinterpret_cast<const double*>(&d);
+      for (std::size_t i = 0; i < sizeof(S) / sizeof(double); ++i) ps[i] += dt * pd[i];
+    }
+    Store(s, z);
+  }
+  void ApplyAchieved(const Measurement& y, const std::array<double, 3>& force_body_N,
+                     const std::array<double, 3>& moment_Nm, Output* out) const override {
+    if constexpr (requires { c_.SetAppliedInput(y, force_body_N, moment_Nm, out); }) {
+      c_.SetAppliedInput(y, force_body_N, moment_Nm, out);
+    }
   }
   std::string name() const override { return name_; }
 

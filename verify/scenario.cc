@@ -109,6 +109,16 @@ void ReadVehicle(ConfigReader& t, model::VehicleParams* p) {
   ReadTriple(t, "drag_translational_kg_s", &p->drag_translational_kg_s, Range::NonNegative());
   ReadTriple(t, "damping_rotational_Nms", &p->damping_rotational_Nms, Range::NonNegative());
   p->rotor_max_thrust_N = t.Number("rotor_max_thrust_N", p->rotor_max_thrust_N, Range::Positive());
+  // The full vehicle's (doc 01 s3, s8).
+  p->rear_cant_rad = t.Angle("rear_cant", p->rear_cant_rad, Range::Open(-kHalfPi, kHalfPi));
+  p->rear_cant_plane = t.Choice("rear_cant_plane", p->rear_cant_plane == model::RearCantPlane::kYZ ? "yz" : "xz",
+                                {"yz", "xz"}) == "yz" ? model::RearCantPlane::kYZ : model::RearCantPlane::kXZ;
+  p->tilt_min_rad = t.Angle("tilt_min", p->tilt_min_rad, Range::Closed(-kHalfPi, kHalfPi));
+  p->tilt_max_rad = t.Angle("tilt_max", p->tilt_max_rad, Range::Closed(p->tilt_min_rad, std::numbers::pi));
+  p->tilt_rate_limit_rad_s = t.Number("tilt_rate_limit_rad_s", p->tilt_rate_limit_rad_s, Range::Positive());
+  p->elevon_max_rad = t.Angle("elevon_max", p->elevon_max_rad, Range::Open(0, kHalfPi));
+  p->elevon_rate_limit_rad_s = t.Number("elevon_rate_limit_rad_s", p->elevon_rate_limit_rad_s, Range::Positive());
+  p->Jxz_kg_m2 = t.Number("Jxz_kg_m2", p->Jxz_kg_m2, Range::Any());
   t.Finish();
 }
 
@@ -218,9 +228,9 @@ Scenario Load(ConfigReader& root) {
     auto t = root.Table("scenario");
     s.name = t.String("name");
     s.description = t.String("description", "");
-    s.plant = t.Choice("plant", "cascade", {"cascade", "position_only"}) == "cascade"
-                  ? model::PlantKind::kCascade
-                  : model::PlantKind::kPositionOnly;
+    const std::string plant = t.Choice("plant", "cascade", {"cascade", "position_only", "full"});
+    s.plant = plant == "position_only" ? model::PlantKind::kPositionOnly : model::PlantKind::kCascade;
+    s.full_vehicle = plant == "full";
     s.duration_s = t.Number("duration_s", Range::LeftOpen(0, 3600));
     s.seed = static_cast<std::uint64_t>(t.Integer("seed", 1, 0, INT64_MAX));
     s.default_gains = t.String("default_gains", "");
@@ -360,6 +370,11 @@ Scenario Load(ConfigReader& root) {
       throw ConfigError(default_gains_where + "scenario.default_gains = \"" + s.default_gains +
                         "\": expected one of the [gains.NAME] tables: " + names);
     }
+  }
+  if (auto t = root.OptTable("wind")) {  // steady wind in NED, full vehicle only
+    s.wind_ned_m_s = {t->Number("north_m_s", 0.0, Range::Any()), t->Number("east_m_s", 0.0, Range::Any()),
+                      t->Number("down_m_s", 0.0, Range::Any())};
+    t->Finish();
   }
   if (auto t = root.OptTable("pid")) s.pid = ReadPid(*t, s.vehicle.gravity_m_s2);
   if (auto t = root.OptTable("disturbance")) ReadDisturbance(*t, &s.disturbance);

@@ -85,6 +85,9 @@ struct Scenario {
   std::string description;
   std::filesystem::path file;
   model::PlantKind plant{model::PlantKind::kCascade};
+  /// plant = "full": the full vehicle of doc 01 s3 through the allocation (cascade control).
+  bool full_vehicle{false};
+  std::array<double, 3> wind_ned_m_s{};  ///< steady wind (full vehicle) [m/s]
   double duration_s{12.0};
   std::uint64_t seed{1};
   IntegrationConfig integration;

@@ -6,6 +6,7 @@
 
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "controller/allocation.h"
 
 namespace tricert::verify {
 
@@ -56,6 +57,13 @@ class Monitor {
     if (smp.status & controller::kThrustSaturated) r_->thrust_saturated_s += dt;
     if (smp.status & controller::kMomentSaturated) r_->moment_saturated_s += dt;
     if (smp.status & controller::kAttitudeRefSaturated) r_->attitude_ref_saturated_s += dt;
+    constexpr std::uint32_t kShort = controller::kThrustReduced | controller::kThrustRaised |
+                                     controller::kYawReduced | controller::kRollPitchReduced;
+    if (smp.allocation_status & kShort) r_->allocation_short_s += dt;
+    r_->allocation_status_or |= smp.allocation_status;
+    for (int i = 0; i < 4; ++i) {
+      r_->max_abs_allocation_shortfall[i] = std::max(r_->max_abs_allocation_shortfall[i], std::abs(smp.allocation_shortfall[i]));
+    }
   }
 
   void Finish() {
@@ -77,24 +85,27 @@ class Monitor {
   long count_{0}, count_steady_{0}, count_obs_{0};
 };
 
-/// Builds the recorded sample at (t, x) from the controller's output there.
+/// Builds the recorded sample at (t, x) from the controller's output there and the input
+/// held from there.
 Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double t,
-                  const model::PlantState& x, const controller::ControllerOutput<double>& out,
-                  const model::PlantInput& u) {
+                  const double* x, const controller::ControllerOutput<double>& out,
+                  const HeldInput& u) {
   Sample s;
   s.t = t;
-  s.x = x;
+  const auto& plant = loop.plant();
+  s.x = plant.ControlView(x);
   const auto& sc = loop.scenario();
   const int n = sc.NumChannels();
   s.d_injected = sc.disturbance.At(t);
-  model::PlantState dx;
-  loop.plant().CalcDerivative(t, x, u, s.d_injected, &dx, loop.segment_t());
+  std::vector<double> xdot(static_cast<std::size_t>(plant.size()));
+  plant.Derivative(t, x, u, s.d_injected, loop.segment_t(), xdot.data());
+  const model::PlantState rate = plant.ControlViewRate(x, xdot.data());
   for (int i = 0; i < n; ++i) {
     s.ref[i] = out.input[i].r;
-    s.e1_true[i] = x[2 * i] - out.input[i].r;
+    s.e1_true[i] = s.x[2 * i] - out.input[i].r;
     s.e1_meas[i] = out.channel[i].e1;
     s.d_hat[i] = out.channel[i].dhat;
-    s.d_effective[i] = dx[2 * i + 1] - a[i] * x[2 * i + 1] - out.v_applied[i];
+    s.d_effective[i] = rate[2 * i + 1] - a[i] * s.x[2 * i + 1] - out.v_applied[i];
   }
   s.attitude_cmd = out.attitude_cmd;
   s.u1_N = out.u1_N;
@@ -102,6 +113,10 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   s.uy = out.uy;
   s.moment_Nm = out.moment_Nm;
   s.status = out.status;
+  s.allocation_status = u.allocation_status;
+  s.allocation_shortfall = u.allocation_shortfall;
+  s.collective_tilt_rad = u.collective_tilt_rad;
+  s.airspeed_m_s = plant.Airspeed(x);
   return s;
 }
 
@@ -136,9 +151,16 @@ void SetVerdict(const Scenario& s, SimulationResult* r) {
     r->verdict = "pass";
     r->reasons.push_back("every channel stayed inside its barrier; max |e1|/kb: " + util.str());
   }
+  if (r->allocation_short_s > 0) {
+    const auto& m = r->max_abs_allocation_shortfall;
+    r->reasons.push_back("the allocation could not produce the commands for " + FormatMeasured(r->allocation_short_s, 3) +
+                         " s (largest shortfall: thrust " + FormatMeasured(m[0], 3) + " N, moments " + FormatMeasured(m[1], 3) +
+                         ", " + FormatMeasured(m[2], 3) + ", " + FormatMeasured(m[3], 3) +
+                         " N m): the theory assumes every commanded input is produced");
+  }
   if (r->thrust_saturated_s > 0 || r->moment_saturated_s > 0) {
-    r->reasons.push_back("actuator limits were reached (thrust " + FormatNumber(r->thrust_saturated_s) +
-                         " s, moments " + FormatNumber(r->moment_saturated_s) +
+    r->reasons.push_back("actuator limits were reached (thrust " + FormatMeasured(r->thrust_saturated_s, 3) +
+                         " s, moments " + FormatMeasured(r->moment_saturated_s, 3) +
                          " s): the theory assumes unlimited inputs there");
   }
 }
@@ -175,30 +197,36 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   std::unique_ptr<Integrator> integ;
 
   try {
+    const HostPlant& plant = loop.plant();
+    const int np = plant.size();
     if (r.mode == Mode::kSampled) {
-      model::PlantState x = scenario.initial;
+      std::vector<double> x = plant.InitialState();
       std::vector<double> cstate(static_cast<std::size_t>(ctrl.num_states()));
-      ctrl.InitialState(loop.Measure(0, x), loop.ReferenceAt(0.0), cstate.data());
+      ctrl.InitialState(loop.Measure(0, plant.ControlView(x.data())), loop.ReferenceAt(0.0), cstate.data());
       auto& sys = sampled_sys;
-      integ = factory(sys, model::kPlantStateSize, 0.0, x.data(), cfg);
+      integ = factory(sys, np, 0.0, x.data(), cfg);
       r.integrator = integ->name();
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
-        const auto out = ctrl.Step(dt, loop.Measure(k, x), loop.ReferenceAt(tk), cstate.data());
-        sys.held_input = loop.AppliedInput(k, out);
+        const auto y = loop.Measure(k, plant.ControlView(x.data()));
+        auto out = ctrl.CalcOutput(y, loop.ReferenceAt(tk), cstate.data());
+        sys.held_input = loop.Hold(k, tk, x.data(), y, &out);
+        ctrl.Advance(dt, out, cstate.data());
         loop.set_segment(k);
-        mon.Add(MakeSample(loop, a, tk, x, out, sys.held_input), dt);
+        mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input), dt);
         if (k > 0) integ->Restart(tk, x.data());
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
-      const auto out = ctrl.CalcOutput(loop.Measure(n_samples, x), loop.ReferenceAt(t_reached), cstate.data());
-      mon.Add(MakeSample(loop, a, t_reached, x, out, loop.AppliedInput(n_samples, out)), 0.0);
+      const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
+      auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
+      const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
+      mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last), 0.0);
     } else {
       std::vector<double> z(static_cast<std::size_t>(loop.continuous_size()));
-      const model::PlantState& x0 = scenario.initial;
+      const std::vector<double> x0 = plant.InitialState();
       std::copy(x0.begin(), x0.end(), z.begin());
-      ctrl.InitialState(loop.Measure(0, x0), loop.ReferenceAt(0.0), z.data() + model::kPlantStateSize);
+      ctrl.InitialState(loop.Measure(0, plant.ControlView(x0.data())), loop.ReferenceAt(0.0), z.data() + np);
       integ = factory(continuous_sys, loop.continuous_size(), 0.0, z.data(), cfg);
       r.integrator = integ->name();
       // Held noise jumps at every sample, the tilt rate at the schedule's ends: restart there
@@ -216,11 +244,11 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         return next_jump < n_samples ? time_of(next_jump) : HUGE_VAL;
       };
       auto record = [&](std::int64_t k, double tk, double weight) {
-        model::PlantState x;
-        std::copy(z.begin(), z.begin() + model::kPlantStateSize, x.begin());
         loop.set_segment(k);
-        const auto out = ctrl.CalcOutput(loop.Measure(k, x), loop.ReferenceAt(tk), z.data() + model::kPlantStateSize);
-        mon.Add(MakeSample(loop, a, tk, x, out, loop.AppliedInput(k, out)), weight);
+        const auto y = loop.Measure(k, plant.ControlView(z.data()));
+        auto out = ctrl.CalcOutput(y, loop.ReferenceAt(tk), z.data() + np);
+        const HeldInput u = loop.Hold(k, tk, z.data(), y, &out);
+        mon.Add(MakeSample(loop, a, tk, z.data(), out, u), weight);
       };
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);

@@ -22,7 +22,7 @@ namespace tricert::verify {
 /// One recorded instant (every sample period).
 struct Sample {
   double t{0};
-  model::PlantState x{};                ///< true plant state
+  model::PlantState x{};                ///< true state, control-oriented view (doc 01 s4)
   std::array<double, 6> ref{};          ///< h_d, x_d, y_d, then the filtered phi, theta, psi refs
   std::array<double, 3> attitude_cmd{}; ///< phi_d, theta_d, psi_d before the command filter
   std::array<double, 6> e1_true{};      ///< true x1 - r
@@ -33,6 +33,10 @@ struct Sample {
   std::array<double, 6> d_hat{};        ///< observer estimate
   std::array<double, 6> d_effective{};  ///< x2' - a x2 - v_applied, the lumped disturbance
   std::uint32_t status{0};
+  std::uint32_t allocation_status{0};      ///< full vehicle: controller::AllocationStatusBit
+  std::array<double, 4> allocation_shortfall{};  ///< thrust, Mx, My, Mz not achieved
+  double collective_tilt_rad{0};           ///< commanded front tilt
+  double airspeed_m_s{0};
 };
 
 struct ChannelSummary {
@@ -64,6 +68,12 @@ struct SimulationResult {
   double peak_thrust_N{0};
   std::array<double, 3> peak_moment_Nm{};
   double thrust_saturated_s{0}, moment_saturated_s{0}, attitude_ref_saturated_s{0};
+  /// Full vehicle: time the allocation fell short of a demand (any of its status bits
+  /// kThrustReduced, kThrustRaised, kYawReduced, kRollPitchReduced), the OR of its status
+  /// bits, and the largest |shortfall| of thrust [N], Mx, My, Mz [N m].
+  double allocation_short_s{0};
+  std::uint32_t allocation_status_or{0};
+  std::array<double, 4> max_abs_allocation_shortfall{};
   std::string verdict;               ///< "pass" | "fail" | "inconclusive"
   std::vector<std::string> reasons;  ///< why, in words
   double wall_time_s{0};

@@ -661,5 +661,38 @@ TYPED_TEST(BlfControllerScalarTest, MatchesDoubleReference) {
             << " rad; " << saturated << "/1000 with saturated references\n";
 }
 
+TEST(BlfControllerAppliedInputTest, AchievedWrenchReplacesTheObserversKnownInput) {
+  // GIVEN a tilted measured attitude and the controller's output there
+  const BlfController<double> ctrl(MakeConfig());
+  Measurement<double> y{};
+  y[0] = 9.9;
+  y[2] = 0.2;
+  y[6] = 0.1;
+  y[8] = -0.05;
+  y[10] = 0.3;
+  Reference<double> ref;
+  ref.pos = {10.0, 0.0, 0.0};
+  const auto state = ctrl.InitialState(y, ref);
+  const ControllerOutput<double> out = ctrl.CalcOutput(y, ref, state);
+  // WHEN the allocation reports that it produced exactly the commands (thrust along -z_b)
+  ControllerOutput<double> same = out;
+  ctrl.SetAppliedInput(y, {0.0, 0.0, -out.u1_N}, out.moment_Nm, &same);
+  // THEN the observers' known input is what CalcOutput assumed (same formulas, up to the
+  // rounding of the rotation: a few ulps of g)
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_TRUE(CompareNear(same.v_applied[i], out.v_applied[i], 0.0, 64 * Tolerance<double>::Rel(1) * 9.8)) << i;
+  }
+  // AND a side force of the rotors (a canted rear rotor: +12 N along y_b) appears in the y
+  // channel's known input as 12 N / m rotated by the attitude, a moment shortfall in the
+  // attitude channels as moment / J
+  ControllerOutput<double> side = out;
+  const std::array<double, 3> m_short{out.moment_Nm[0] - 1.0, out.moment_Nm[1], out.moment_Nm[2]};
+  ctrl.SetAppliedInput(y, {0.0, 12.0, -out.u1_N}, m_short, &side);
+  const double m = MakeConfig().mass_kg;
+  const double east_per_fy = std::sin(0.1) * std::sin(-0.05) * std::sin(0.3) + std::cos(0.1) * std::cos(0.3);
+  EXPECT_TRUE(CompareNear(side.v_applied[2] - out.v_applied[2], 12.0 * east_per_fy / m, 1e-12, 1e-12));
+  EXPECT_TRUE(CompareNear(side.v_applied[3] - out.v_applied[3], -1.0 / MakeConfig().inertia_kg_m2[0], 1e-12, 1e-12));
+}
+
 }  // namespace
 }  // namespace tricert::controller

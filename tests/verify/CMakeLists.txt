@@ -5,3 +5,4 @@ tricert_add_test(verify_lyapunov_test SOURCES lyapunov_test.cc LIBS tricert_veri
 tricert_add_test(verify_integrators_test SOURCES integrators_test.cc LIBS tricert_verify)
 tricert_add_test(verify_metrics_test SOURCES metrics_test.cc LIBS tricert_verify)
 tricert_add_test(verify_compare_test SOURCES compare_test.cc LIBS tricert_verify)
+tricert_add_test(verify_host_plant_test SOURCES host_plant_test.cc LIBS tricert_verify)

@@ -1,0 +1,814 @@
+// Tests of controller/allocation.h: the control allocation (issue 3). Conventions (the
+// header's, shared with the full plant): body FRD; rotor 0 front left at (L2, -L1/2, 0),
+// rotor 1 front right at (L2, L1/2, 0), rotor 2 rear at (-L3, 0, 0); thrust kf w^2 along
+// d_i, front (sin a_i, 0, -cos a_i), rear (0, sin g3, -cos g3) (y-z cant) or
+// (sin g3, 0, -cos g3) (x-z cant); moment r_i x T_i d_i - s_i (km/kf) T_i d_i with
+// s = (+1, -1, +1); a_0 = a_c + delta, a_1 = a_c - delta; e_L = de + da, e_R = de - da;
+// surface moments q S (b cl_da da, c cm_de de, b cn_da da).
+//
+// This program replaces the global operator new to count allocations (the step must not
+// allocate); every test in it runs with the counting operator, which changes nothing else.
+
+#include "controller/allocation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <numbers>
+#include <utility>
+
+#include "common/rng.h"
+#include "common/scalars.h"
+#include "model/vehicle_params.h"
+#include "tests/common/compare.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace tricert::controller {
+namespace {
+
+using ::tricert::testing::CompareNear;
+using ::tricert::testing::Tolerance;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kWeightN = 9.0 * 9.8;  // u1 at hover, m g = 88.2 N
+/// The largest thrust or moment magnitude the rotors produce: 3 x 75 N.
+constexpr double kScaleN = 225.0;
+/// Round-trip tolerance in double [N or N m]. Over the grids below the Newton iteration
+/// has converged to round-off (measured: 4 iterations at a_c = 0, 6 at 75 deg; 10 are run),
+/// so what is left is rounding: each output passes through ~16 rounding steps of
+/// quantities up to kScaleN; 64 epsilon x kScaleN = 3.2e-12 allows a factor 4.
+const double kRoundTripTol = Tolerance<double>::Rel(64) * kScaleN;
+
+using Shortfall = std::array<double, 4>;
+
+template <typename T>
+std::array<double, 3> Thrusts(const AllocationOutput<T>& out, const AllocationConfig& c = {}) {
+  std::array<double, 3> t{};
+  for (int i = 0; i < 3; ++i) {
+    const double w = static_cast<double>(out.rotor_speed_rad_s[i]);
+    t[i] = c.thrust_coeff_N_s2 * w * w;
+  }
+  return t;
+}
+
+template <typename T>
+AllocationInput<T> Demand(double thrust, double mx, double my, double mz, double tilt_deg = 0.0,
+                          double airspeed = 0.0) {
+  return {static_cast<T>(thrust),
+          {static_cast<T>(mx), static_cast<T>(my), static_cast<T>(mz)},
+          static_cast<T>(tilt_deg * kDeg),
+          static_cast<T>(airspeed)};
+}
+
+// ---- An independent forward model: the conventions, written as cross products ----
+
+using Vec = std::array<double, 3>;
+Vec Cross(const Vec& a, const Vec& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+/// (thrust along -z_b, Mx, My, Mz) of thrusts T_i at tilts a_0, a_1 and elevons e_L, e_R.
+std::array<double, 4> ReferenceWrench(const AllocationConfig& c, const std::array<double, 3>& t,
+                                      double a0, double a1, double e_l, double e_r,
+                                      double airspeed) {
+  const double l1 = c.front_rotor_spacing_m, l2 = c.front_rotor_offset_m;
+  const double l3 = c.rear_rotor_offset_m, g3 = c.rear_cant_rad;
+  const double ratio = c.torque_coeff_Nm_s2 / c.thrust_coeff_N_s2;
+  const std::array<Vec, 3> r{Vec{l2, -l1 / 2, 0}, Vec{l2, l1 / 2, 0}, Vec{-l3, 0, 0}};
+  const Vec rear = c.rear_cant_plane == RearCantPlane::kYZ
+                       ? Vec{0, std::sin(g3), -std::cos(g3)}
+                       : Vec{std::sin(g3), 0, -std::cos(g3)};
+  const std::array<Vec, 3> d{Vec{std::sin(a0), 0, -std::cos(a0)},
+                             Vec{std::sin(a1), 0, -std::cos(a1)}, rear};
+  const std::array<double, 3> spin{+1, -1, +1};
+  Vec force{}, moment{};
+  for (int i = 0; i < 3; ++i) {
+    const Vec f{t[i] * d[i][0], t[i] * d[i][1], t[i] * d[i][2]};
+    const Vec m = Cross(r[i], f);
+    for (int j = 0; j < 3; ++j) {
+      force[j] += f[j];
+      moment[j] += m[j] - spin[i] * ratio * f[j];
+    }
+  }
+  const double q = 0.5 * c.air_density_kg_m3 * airspeed * airspeed;
+  const double de = 0.5 * (e_l + e_r), da = 0.5 * (e_l - e_r);
+  moment[0] += q * c.wing_area_m2 * c.wing_span_m * c.c_ell_delta_a * da;
+  moment[1] += q * c.wing_area_m2 * c.mean_chord_m * c.c_m_delta_e * de;
+  moment[2] += q * c.wing_area_m2 * c.wing_span_m * c.c_n_delta_a * da;
+  return {-force[2], moment[0], moment[1], moment[2]};
+}
+
+// The step and the forward map never throw (doc 00), for every scalar.
+template <typename T>
+constexpr bool kStepIsNoexcept =
+    noexcept(std::declval<const ControlAllocator<T>&>().Allocate(
+        std::declval<const AllocationInput<T>&>())) &&
+    noexcept(std::declval<const ControlAllocator<T>&>().CalcProducedWrench(
+        std::declval<const AllocationOutput<T>&>(), std::declval<const T&>()));
+static_assert(kStepIsNoexcept<double>);
+static_assert(kStepIsNoexcept<float>);
+
+/// Every output within its limits and finite; `achieved` is the forward map of the
+/// outputs and `shortfall` is demand - achieved, both bit for bit.
+template <typename T>
+::testing::AssertionResult OutputIsConsistent(const ControlAllocator<T>& alloc,
+                                              const AllocationConfig& c,
+                                              const AllocationInput<T>& in,
+                                              const AllocationOutput<T>& out) {
+  // The limits as T holds them, plus the rounding of the final sqrt (2 eps).
+  const double eps = Epsilon<T>();
+  const double w_max = static_cast<double>(alloc.rotor_max_speed_rad_s());
+  for (int i = 0; i < 3; ++i) {
+    const double w = static_cast<double>(out.rotor_speed_rad_s[i]);
+    if (!(w >= 0.0 && w <= w_max)) {
+      return ::testing::AssertionFailure() << "rotor " << i << " speed " << w << " outside [0, "
+                                           << w_max << "]";
+    }
+  }
+  const double a0 = static_cast<double>(out.tilt_rad[0]), a1 = static_cast<double>(out.tilt_rad[1]);
+  const double tilt_slack = 4 * eps * c.tilt_max_rad;
+  for (double a : {a0, a1}) {
+    if (!(a >= c.tilt_min_rad - tilt_slack && a <= c.tilt_max_rad + tilt_slack)) {
+      return ::testing::AssertionFailure() << "tilt " << a << " outside the tilt range";
+    }
+  }
+  if (!(std::abs(a0 - a1) <= 2 * c.tilt_diff_max_rad + tilt_slack)) {
+    return ::testing::AssertionFailure() << "|a0 - a1| = " << std::abs(a0 - a1)
+                                         << " beyond 2 tilt_diff_max";
+  }
+  for (int i = 0; i < 2; ++i) {
+    const double e = static_cast<double>(out.elevon_rad[i]);
+    if (!(std::abs(e) <= c.elevon_max_rad + 4 * eps)) {
+      return ::testing::AssertionFailure() << "elevon " << i << " = " << e << " beyond the limit";
+    }
+  }
+  const std::array<T, 4> w = alloc.CalcProducedWrench(out, in.airspeed_m_s);
+  const std::array<T, 4> demand{in.thrust_N, in.moment_Nm[0], in.moment_Nm[1], in.moment_Nm[2]};
+  const bool valid = (out.status & kInputInvalid) == 0;
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(static_cast<double>(out.achieved[i])) ||
+        !std::isfinite(static_cast<double>(out.shortfall[i]))) {
+      return ::testing::AssertionFailure() << "non-finite achieved/shortfall " << i;
+    }
+    if (!(w[i] == out.achieved[i])) {
+      return ::testing::AssertionFailure() << "achieved[" << i << "] = " << out.achieved[i]
+                                           << " is not the forward map " << w[i];
+    }
+    if (valid && !(out.shortfall[i] == T(demand[i] - out.achieved[i]))) {
+      return ::testing::AssertionFailure() << "shortfall[" << i << "] is not demand - achieved";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// achieved == demand within `tol` on all four axes.
+template <typename T>
+::testing::AssertionResult MeetsDemand(const AllocationInput<T>& in, const AllocationOutput<T>& out,
+                                       double tol) {
+  const double demand[4] = {static_cast<double>(in.thrust_N), static_cast<double>(in.moment_Nm[0]),
+                            static_cast<double>(in.moment_Nm[1]),
+                            static_cast<double>(in.moment_Nm[2])};
+  for (int i = 0; i < 4; ++i) {
+    const auto r = CompareNear(static_cast<double>(out.achieved[i]), demand[i], 0.0, tol);
+    if (!r) return ::testing::AssertionFailure() << "axis " << i << ": " << r.message();
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// ---- Configuration ----
+
+TEST(AllocationConfigTest, DefaultsAreValid) {
+  // GIVEN the documented defaults WHEN checked THEN no field is reported
+  const AllocationConfigIssue issue = CheckAllocationConfig(AllocationConfig{});
+  EXPECT_TRUE(issue.ok()) << issue.field;
+}
+
+TEST(AllocationConfigTest, CheckNamesTheFieldTheValueAndTheRange) {
+  // GIVEN configs with one bad field each WHEN checked THEN that field is named with its
+  // value and the accepted range
+  AllocationConfig a;
+  a.tilt_diff_max_rad = -0.1;
+  const AllocationConfigIssue ia = CheckAllocationConfig(a);
+  ASSERT_FALSE(ia.ok());
+  EXPECT_STREQ(ia.field, "tilt_diff_max_rad");
+  EXPECT_EQ(ia.value, -0.1);
+  EXPECT_STREQ(ia.expected, "a number in [0, pi/4]");
+
+  AllocationConfig b;
+  b.transition_airspeed_m_s = b.blend_airspeed_m_s;
+  EXPECT_STREQ(CheckAllocationConfig(b).field, "transition_airspeed_m_s");
+
+  AllocationConfig n;
+  n.rotor_max_thrust_N = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_STREQ(CheckAllocationConfig(n).field, "rotor_max_thrust_N");
+
+  AllocationConfig it;
+  it.newton_iterations = 0;
+  EXPECT_STREQ(CheckAllocationConfig(it).field, "newton_iterations");
+}
+
+TEST(AllocationConfigTest, FromVehicleTakesTheFieldsTheVehicleHas) {
+  // GIVEN a vehicle with every allocation-relevant field changed
+  model::VehicleParams p;
+  p.front_rotor_spacing_m = 1.1;
+  p.front_rotor_offset_m = 0.4;
+  p.rear_rotor_offset_m = 0.6;
+  p.rear_cant_rad = 0.3;
+  p.thrust_coeff_N_s2 = 9e-5;
+  p.torque_coeff_Nm_s2 = 2e-6;
+  p.rotor_max_thrust_N = 80.0;
+  p.wing_span_m = 2.5;
+  p.mean_chord_m = 0.2;
+  // WHEN converted
+  const AllocationConfig c = FromVehicle(p);
+  // THEN those fields are copied, S = span x chord, and the rest keep their defaults
+  EXPECT_EQ(c.front_rotor_spacing_m, 1.1);
+  EXPECT_EQ(c.front_rotor_offset_m, 0.4);
+  EXPECT_EQ(c.rear_rotor_offset_m, 0.6);
+  EXPECT_EQ(c.rear_cant_rad, 0.3);
+  EXPECT_EQ(c.thrust_coeff_N_s2, 9e-5);
+  EXPECT_EQ(c.torque_coeff_Nm_s2, 2e-6);
+  EXPECT_EQ(c.rotor_max_thrust_N, 80.0);
+  EXPECT_EQ(c.wing_span_m, 2.5);
+  EXPECT_EQ(c.mean_chord_m, 0.2);
+  EXPECT_EQ(c.wing_area_m2, 2.5 * 0.2);
+  const AllocationConfig d;
+  EXPECT_EQ(c.tilt_diff_max_rad, d.tilt_diff_max_rad);
+  EXPECT_EQ(c.c_m_delta_e, d.c_m_delta_e);
+  EXPECT_TRUE(CheckAllocationConfig(c).ok());
+}
+
+// ---- The forward map ----
+
+TEST(AllocationForwardMapTest, MatchesTheCrossProductsOfTheConventions) {
+  // GIVEN random actuator settings, both cant planes, with and without airspeed
+  const CounterRng rng(2026, 31);
+  for (RearCantPlane plane : {RearCantPlane::kYZ, RearCantPlane::kXZ}) {
+    AllocationConfig c;
+    c.rear_cant_plane = plane;
+    const ControlAllocator<double> alloc(c);
+    const double w_max = alloc.rotor_max_speed_rad_s();
+    for (std::uint64_t k = 0; k < 200; ++k) {
+      AllocationOutput<double> out;
+      for (int i = 0; i < 3; ++i) out.rotor_speed_rad_s[i] = w_max * rng.Uniform(k, 0) * (i + 1) / 3;
+      out.tilt_rad = {(-30 + 150 * rng.Uniform(k, 1)) * kDeg, (-30 + 150 * rng.Uniform(k, 2)) * kDeg};
+      out.elevon_rad = {(2 * rng.Uniform(k, 3) - 1) * 0.4, (2 * rng.Uniform(k + 1000, 3) - 1) * 0.4};
+      const double va = k % 2 ? 17.0 : 0.0;
+      // WHEN the allocator's forward map and the cross products are evaluated
+      const auto w = alloc.CalcProducedWrench(out, va);
+      const auto ref = ReferenceWrench(c, Thrusts(out, c), out.tilt_rad[0], out.tilt_rad[1],
+                                       out.elevon_rad[0], out.elevon_rad[1], va);
+      // THEN they agree to rounding (terms up to 225 N, ~20 rounding steps each side)
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_TRUE(CompareNear(w[i], ref[i], 0.0, Tolerance<double>::Rel(64) * kScaleN))
+            << "plane " << static_cast<int>(plane) << " k " << k << " axis " << i;
+      }
+    }
+  }
+}
+
+// ---- Hover ----
+
+TEST(AllocationHoverTest, TrimBalancesPitchAndCancelsTheRearCantsYaw) {
+  // GIVEN the hover trim demand u1 = m g = 88.2 N, no moment, a_c = 0, Va = 0
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(kWeightN, 0, 0, 0);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  const auto t = Thrusts(out);
+  const double delta = 0.5 * (out.tilt_rad[0] - out.tilt_rad[1]);
+  // THEN the demand is met without any limit reached
+  EXPECT_EQ(out.status, kAllocationOk);
+  EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol));
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+  // AND the front rotors give ~27 N each (27.67 left, 27.16 right), the rear ~37 N (36.93)
+  EXPECT_TRUE(CompareNear(t[0], 27.665, 0.0, 5e-3));
+  EXPECT_TRUE(CompareNear(t[1], 27.157, 0.0, 5e-3));
+  EXPECT_TRUE(CompareNear(t[2], 36.931, 0.0, 5e-3));
+  // AND pitch balances: L2 (T0 cos a0 + T1 cos a1) = (L3 cos g3 + (km/kf) sin g3) T2 exactly
+  // (the second term is the rear's reaction torque, canted into pitch), and within 1.5 %
+  // the rule of thumb L2 (T0 + T1) cos(delta) = L3 T2 cos g3
+  const double k = c.torque_coeff_Nm_s2 / c.thrust_coeff_N_s2;
+  const double cg = std::cos(c.rear_cant_rad), sg = std::sin(c.rear_cant_rad);
+  const double front = c.front_rotor_offset_m *
+                       (t[0] * std::cos(out.tilt_rad[0]) + t[1] * std::cos(out.tilt_rad[1]));
+  EXPECT_TRUE(CompareNear(front, (c.rear_rotor_offset_m * cg + k * sg) * t[2], 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(c.front_rotor_offset_m * (t[0] + t[1]) * std::cos(delta),
+                          c.rear_rotor_offset_m * t[2] * cg, 0.015, 0.0));
+  // AND the differential tilt is delta = +12.62 deg: the rear thrust's +y component at the
+  // tail (x = -L3) and its canted reaction torque yaw the nose LEFT by
+  // (L3 sin g3 - (km/kf) cos g3) T2 = 6.00 N m; delta > 0 tilts the left rotor forward
+  // (+x force at y = -L1/2) and the right one back, which yaws the nose RIGHT.
+  EXPECT_TRUE(CompareNear(delta / kDeg, 12.62, 0.0, 0.01));
+  EXPECT_TRUE(CompareNear(out.tilt_rad[0], -out.tilt_rad[1], 0.0, 1e-15));
+  const auto rear = alloc.CalcRotorWrench({0.0, 0.0, t[2]}, 0.0, 0.0);
+  EXPECT_TRUE(CompareNear(rear[3], -(c.rear_rotor_offset_m * sg - k * cg) * t[2], 0.0, 1e-12));
+  EXPECT_TRUE(CompareNear(rear[3], -6.00, 0.0, 0.005));
+  // AND the left rotor carries slightly more than the right: its forward tilt's reaction
+  // torque -(km/kf) T0 sin a0 rolls left, balanced by the thrust difference.
+  EXPECT_LT(t[1], t[0]);
+}
+
+TEST(AllocationHoverTest, RoundTripOverAGridOfFeasibleDemands) {
+  // GIVEN a grid of demands at hover (a_c = 0, Va = 0): thrust 60..150 N, roll and pitch
+  // up to +-10 N m, and yaw in the band attainable over that whole grid. That band is
+  // only [-8.1, -3.1] N m (measured): the rear cant's -6 N m at hover thrust uses most of
+  // the 15 deg delta limit's positive travel (the hover yaw range at zero roll and pitch is
+  // about [-13, +1.2] N m), and a nose-down pitch at low thrust loads the rear rotor more.
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  double worst = 0.0;
+  int n = 0;
+  for (double z = 60; z <= 150; z += 10) {
+    for (double mx : {-10.0, -5.0, 0.0, 5.0, 10.0}) {
+      for (double my : {-10.0, -5.0, 0.0, 5.0, 10.0}) {
+        for (double mz : {-8.0, -5.5, -3.2}) {
+          const auto in = Demand<double>(z, mx, my, mz);
+          // WHEN allocated
+          const auto out = alloc.Allocate(in);
+          // THEN no limit is reached and the outputs reproduce the demand
+          EXPECT_EQ(out.status, kAllocationOk) << z << " " << mx << " " << my << " " << mz;
+          EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol))
+              << z << " " << mx << " " << my << " " << mz;
+          EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+          for (double s : out.shortfall) worst = std::max(worst, std::abs(s));
+          ++n;
+        }
+      }
+    }
+  }
+  ::testing::Test::RecordProperty("hover_round_trip_worst_N", std::to_string(worst));
+  std::printf("[ measured ] hover grid: %d demands, worst |demand - achieved| = %.3g (tol %.3g)\n",
+              n, worst, kRoundTripTol);
+}
+
+TEST(AllocationTiltTest, RoundTripAtThirtyAndSixtyDegrees) {
+  // GIVEN demands at a_c = 30 and 60 deg within the attainable set there: thrust 60..150 N
+  // at 30 deg, 50..100 N at 60 deg (the front rotors give half their thrust vertically),
+  // roll and pitch up to +-5 N m, yaw in the band attainable over the whole grid (measured:
+  // [-7.35, -2.75] N m at 30 deg, [-9.75, +1.0] N m at 60 deg)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  struct Grid {
+    double tilt, z_min, z_max;
+    std::array<double, 4> yaw;
+  };
+  for (const Grid& g : {Grid{30, 60, 150, {-7.0, -5.0, -4.0, -3.0}},
+                        Grid{60, 50, 100, {-9.0, -4.0, 0.0, 0.8}}}) {
+    const double tilt = g.tilt;
+    for (double z = g.z_min; z <= g.z_max; z += 10) {
+      for (double mx : {-5.0, -2.5, 0.0, 2.5, 5.0}) {
+        for (double my : {-5.0, -2.5, 0.0, 2.5, 5.0}) {
+          for (double mz : g.yaw) {
+            const auto in = Demand<double>(z, mx, my, mz, tilt);
+            // WHEN allocated
+            const auto out = alloc.Allocate(in);
+            // THEN no limit is reached and the demand is reproduced
+            EXPECT_EQ(out.status, kAllocationOk) << tilt << ": " << z << " " << mx << " " << my
+                                                 << " " << mz;
+            EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol)) << tilt << ": " << z;
+            EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+            // AND the front tilts straddle the collective: a_0 + a_1 = 2 a_c
+            EXPECT_TRUE(CompareNear(out.tilt_rad[0] + out.tilt_rad[1], 2 * tilt * kDeg, 0.0,
+                                    1e-14));
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(AllocationTiltTest, ReproducesEveryAttainableDemandUpToSeventyFiveDegrees) {
+  // GIVEN demands made attainable by construction: the forward map of random actuator
+  // settings within the limits (T_i in [0, 75] N, |delta| <= 15 deg, a_c in [-30, 75] deg)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const CounterRng rng(2026, 32);
+  double worst = 0.0;
+  int n = 0;
+  for (std::uint64_t k = 0; k < 20000; ++k) {
+    const double ac = (-30 + 105 * rng.Uniform(k, 0)) * kDeg;
+    const double d = (2 * rng.Uniform(k, 1) - 1) * c.tilt_diff_max_rad;
+    if (ac - std::abs(d) < c.tilt_min_rad) continue;
+    const std::array<double, 3> t{75 * rng.Uniform(k, 2), 75 * rng.Uniform(k, 3),
+                                  75 * rng.Uniform(k + 100000, 0)};
+    const auto v = alloc.CalcRotorWrench(t, ac + d, ac - d);
+    const AllocationInput<double> in{v[0], {v[1], v[2], v[3]}, ac, 0.0};
+    // WHEN allocated
+    const auto out = alloc.Allocate(in);
+    // THEN the demand is met (not necessarily by the same settings) and nothing is reported
+    // reduced
+    EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol)) << "k " << k;
+    EXPECT_EQ(out.status & (kThrustReduced | kThrustRaised | kYawReduced | kRollPitchReduced),
+              0u)
+        << "k " << k;
+    for (double s : out.shortfall) worst = std::max(worst, std::abs(s));
+    ++n;
+  }
+  std::printf("[ measured ] %d attainable demands, a_c in [-30, 75] deg: worst error %.3g\n", n,
+              worst);
+}
+
+// ---- Airspeed: elevons ----
+
+TEST(AllocationAirspeedTest, AtFifteenMetresPerSecondTheElevonsCarryRollAndPitch) {
+  // GIVEN hover thrust with roll 3 and pitch 2 N m at Va = 15 m/s (above the 10 m/s
+  // transition airspeed: the elevons are asked for all of roll and pitch)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(kWeightN, 3, 2, 0, 0, 15);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN the demand is met, no limit reached
+  EXPECT_EQ(out.status, kAllocationOk);
+  EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol));
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+  // AND the rotors' share of roll and pitch is zero, they only cancel the elevons' yaw
+  // q S b cn_da da (and still the rear cant's)
+  const auto t = Thrusts(out);
+  const auto rotors = alloc.CalcRotorWrench({t[0], t[1], t[2]}, out.tilt_rad[0], out.tilt_rad[1]);
+  EXPECT_TRUE(CompareNear(rotors[1], 0.0, 0.0, kRoundTripTol));
+  EXPECT_TRUE(CompareNear(rotors[2], 0.0, 0.0, kRoundTripTol));
+  const double q = 0.5 * 1.225 * 15 * 15;
+  const double da = 3.0 / (q * c.wing_area_m2 * c.wing_span_m * c.c_ell_delta_a);
+  const double de = 2.0 / (q * c.wing_area_m2 * c.mean_chord_m * c.c_m_delta_e);
+  EXPECT_TRUE(CompareNear(out.elevon_rad[0], de + da, 0.0, 1e-12));
+  EXPECT_TRUE(CompareNear(out.elevon_rad[1], de - da, 0.0, 1e-12));
+  EXPECT_TRUE(CompareNear(rotors[3], -q * c.wing_area_m2 * c.wing_span_m * c.c_n_delta_a * da,
+                          0.0, kRoundTripTol));
+  // AND compared with the same demand at hover, the rotors differ (their share was reduced)
+  const auto hover = alloc.Allocate(Demand<double>(kWeightN, 3, 2, 0, 0, 0));
+  EXPECT_GT(std::abs(Thrusts(hover)[0] - Thrusts(hover)[1]), 0.5);
+  EXPECT_EQ(hover.elevon_rad[0], 0.0);
+}
+
+TEST(AllocationAirspeedTest, BetweenBlendAndTransitionTheElevonsTakeTheirShare) {
+  // GIVEN Va = 9 m/s, halfway between the blend (8) and transition (10) airspeeds
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(kWeightN, 2, 1, 0, 0, 9);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN the demand is met and the elevons give half the roll and half the pitch
+  EXPECT_EQ(out.status, kAllocationOk);
+  EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol));
+  const double q = 0.5 * 1.225 * 81;
+  const double da = 0.5 * (out.elevon_rad[0] - out.elevon_rad[1]);
+  const double de = 0.5 * (out.elevon_rad[0] + out.elevon_rad[1]);
+  EXPECT_TRUE(CompareNear(q * c.wing_area_m2 * c.wing_span_m * c.c_ell_delta_a * da, 1.0, 0.0, 1e-12));
+  EXPECT_TRUE(CompareNear(q * c.wing_area_m2 * c.mean_chord_m * c.c_m_delta_e * de, 0.5, 0.0, 1e-12));
+  // AND below the blend airspeed the elevons stay at zero
+  const auto slow = alloc.Allocate(Demand<double>(kWeightN, 2, 1, 0, 0, 7.9));
+  EXPECT_EQ(slow.elevon_rad[0], 0.0);
+  EXPECT_EQ(slow.elevon_rad[1], 0.0);
+}
+
+TEST(AllocationAirspeedTest, SaturatedElevonsAreFilledInByTheRotors) {
+  // GIVEN a roll demand of 20 N m at 15 m/s, beyond the elevons' ~8 N m there
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(kWeightN, 20, -3, 0, 0, 15);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN the elevons are at their limit (|de| + |da| = 25 deg), the rotors give the rest,
+  // and the demand is met
+  EXPECT_EQ(out.status, kElevonAtLimit);
+  EXPECT_TRUE(CompareNear(std::max(std::abs(out.elevon_rad[0]), std::abs(out.elevon_rad[1])),
+                          c.elevon_max_rad, 0.0, 1e-12));
+  EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol));
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+}
+
+// ---- Saturation and the stated priority ----
+
+TEST(AllocationSaturationTest, ThrustBeyondTheRotorsIsReducedWithTheMomentsKept) {
+  // GIVEN 300 N of thrust at hover, more than the rotors give with pitch balanced
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(300, 0, 0, 0);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN the rear rotor is at its maximum (it binds first: T2 = L2 u1 / (L2 cg + ly)), the
+  // thrust is reduced to what that allows, and no moment is given up
+  EXPECT_EQ(out.status, kRotorAtMax | kThrustReduced);
+  const double k = c.torque_coeff_Nm_s2 / c.thrust_coeff_N_s2;
+  const double cg = std::cos(c.rear_cant_rad), sg = std::sin(c.rear_cant_rad);
+  const double ly = c.rear_rotor_offset_m * cg + k * sg;
+  const double z_max = 75.0 * (c.front_rotor_offset_m * cg + ly) / c.front_rotor_offset_m;
+  EXPECT_TRUE(CompareNear(out.achieved[0], z_max, 0.0, 1e-9));  // 179.12 N
+  EXPECT_TRUE(CompareNear(Thrusts(out)[2], 75.0, 0.0, 1e-9));
+  for (int i = 1; i < 4; ++i) EXPECT_TRUE(CompareNear(out.achieved[i], 0.0, 0.0, kRoundTripTol));
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+  EXPECT_EQ(out.shortfall[0], 300 - out.achieved[0]);
+}
+
+TEST(AllocationSaturationTest, RollIsKeptAndThrustReducedAt240Newtons) {
+  // GIVEN 240 N of thrust with 5 N m of roll
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(240, 5, 0, 0);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN the roll (and zero pitch and yaw) is achieved, the thrust is reduced
+  EXPECT_EQ(out.status, kRotorAtMax | kThrustReduced);
+  EXPECT_TRUE(CompareNear(out.achieved[1], 5.0, 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(out.achieved[2], 0.0, 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(out.achieved[3], 0.0, 0.0, 1e-9));
+  EXPECT_LT(out.achieved[0], 180.0);
+  EXPECT_GT(out.shortfall[0], 60.0);
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+}
+
+TEST(AllocationSaturationTest, RollBeyondTheRotorsIsScaledAndReported) {
+  // GIVEN 100 N m of roll at hover (one front rotor at 75 N, the other at zero gives ~37)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(kWeightN, 100, 0, 0);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN the roll is reduced and reported, the pitch stays zero (roll and pitch are scaled
+  // together, so their ratio is kept), and the thrust moved (lowest priority)
+  EXPECT_NE(out.status & kRollPitchReduced, 0u);
+  EXPECT_NE(out.status & kRotorAtMax, 0u);
+  EXPECT_NE(out.status & kRotorAtZero, 0u);
+  EXPECT_GT(out.achieved[1], 35.0);
+  EXPECT_LT(out.achieved[1], 40.0);
+  EXPECT_TRUE(CompareNear(out.achieved[2], 0.0, 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(out.shortfall[1], 100 - out.achieved[1], 0.0, 0.0));
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+}
+
+TEST(AllocationSaturationTest, RollAndPitchAreScaledTogether) {
+  // GIVEN roll 80 and pitch 40 N m at hover, both beyond reach
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto out = alloc.Allocate(Demand<double>(kWeightN, 80, 40, 0));
+  // THEN the direction of the (roll, pitch) demand is kept
+  EXPECT_NE(out.status & kRollPitchReduced, 0u);
+  EXPECT_TRUE(CompareNear(out.achieved[2] / out.achieved[1], 0.5, 1e-6, 0.0));
+  EXPECT_GT(out.achieved[1], 10.0);
+}
+
+TEST(AllocationSaturationTest, YawBeyondTheTiltDifferenceIsReduced) {
+  // GIVEN 50 N m of yaw at hover (beyond the differential tilt's reach either way)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  for (double mz : {50.0, -50.0}) {
+    const auto in = Demand<double>(kWeightN, 0, 0, mz);
+    // WHEN allocated
+    const auto out = alloc.Allocate(in);
+    // THEN delta is at its limit, yaw is reduced, roll and pitch are kept, and the thrust
+    // was raised by the 15 % yaw may claim (the yaw authority grows with the thrust)
+    EXPECT_EQ(out.status, kTiltDiffAtLimit | kYawReduced | kThrustRaised) << mz;
+    EXPECT_TRUE(CompareNear(std::abs(0.5 * (out.tilt_rad[0] - out.tilt_rad[1])),
+                            c.tilt_diff_max_rad, 0.0, 1e-12));
+    EXPECT_TRUE(CompareNear(out.achieved[0], 1.15 * kWeightN, 0.0, 1e-9)) << mz;
+    EXPECT_TRUE(CompareNear(out.achieved[1], 0.0, 0.0, 1e-9));
+    EXPECT_TRUE(CompareNear(out.achieved[2], 0.0, 0.0, 1e-9));
+    EXPECT_GT(out.achieved[3] * mz, 0.0);  // in the demanded direction
+    EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+  }
+}
+
+TEST(AllocationSaturationTest, UnboundedYawPriorityRaisesTheThrustAsFarAsNeeded) {
+  // GIVEN yaw +2 N m at hover: attainable only with more thrust (delta at 15 deg)
+  const auto in = Demand<double>(kWeightN, 0, 0, 2);
+  // WHEN the thrust may move only 15 % for yaw (default)
+  const AllocationConfig c;
+  const auto bounded = ControlAllocator<double>(c).Allocate(in);
+  // THEN the yaw is reduced and the thrust is at +15 %
+  EXPECT_EQ(bounded.status, kTiltDiffAtLimit | kYawReduced | kThrustRaised);
+  EXPECT_TRUE(CompareNear(bounded.achieved[0], 1.15 * kWeightN, 0.0, 1e-9));
+  // WHEN instead the order is unbounded (roll/pitch > yaw > thrust)
+  AllocationConfig u;
+  u.yaw_thrust_band = 1e12;
+  const ControlAllocator<double> alloc(u);
+  const auto out = alloc.Allocate(in);
+  // THEN the yaw is achieved and the thrust raised to 149.7 N to get it
+  EXPECT_EQ(out.status, kTiltDiffAtLimit | kThrustRaised);
+  EXPECT_TRUE(CompareNear(out.achieved[3], 2.0, 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(out.achieved[0], 149.665, 0.0, 1e-3));
+  EXPECT_TRUE(OutputIsConsistent(alloc, u, in, out));
+}
+
+TEST(AllocationSaturationTest, WhenDeltaCannotCancelTheCantYawIsGivenUpNotThrust) {
+  // GIVEN a_c = -20 deg: a_1 = a_c - delta >= -30 deg leaves delta <= 10 deg, short of the
+  // 12.6 deg that cancels the rear cant's yaw
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const auto in = Demand<double>(kWeightN, 1, -1, 0, -20);
+  // WHEN allocated
+  const auto out = alloc.Allocate(in);
+  // THEN thrust, roll and pitch are met, delta is at 10 deg, the cant's residual yaw reported
+  EXPECT_EQ(out.status, kTiltDiffAtLimit | kYawReduced);
+  EXPECT_TRUE(CompareNear(out.achieved[0], kWeightN, 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(out.achieved[1], 1.0, 0.0, 1e-9));
+  EXPECT_TRUE(CompareNear(out.achieved[2], -1.0, 0.0, 1e-9));
+  EXPECT_LT(out.achieved[3], -0.3);
+  EXPECT_TRUE(CompareNear(out.tilt_rad[1], c.tilt_min_rad, 0.0, 1e-12));
+  EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+}
+
+// ---- Guards ----
+
+TEST(AllocationGuardTest, FixedWingTiltGivesNoRotorThrustAndReportsIt) {
+  // GIVEN the front rotors at 90 deg (fixed-wing), hover thrust and some roll/pitch, at
+  // rest and at 20 m/s
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  for (double va : {0.0, 20.0}) {
+    const auto in = Demand<double>(kWeightN, 5, -2, 0, 90, va);
+    // WHEN allocated
+    const auto out = alloc.Allocate(in);
+    // THEN the rotors are at zero, the tilts at 90 deg, the thrust demand is the shortfall
+    EXPECT_NE(out.status & kFixedWingGuard, 0u);
+    EXPECT_NE(out.status & kThrustReduced, 0u);
+    EXPECT_NE(out.status & kRotorAtZero, 0u);
+    for (double w : out.rotor_speed_rad_s) EXPECT_EQ(w, 0.0);
+    EXPECT_TRUE(CompareNear(out.tilt_rad[0], 90 * kDeg, 0.0, 1e-15));
+    EXPECT_EQ(out.shortfall[0], kWeightN);
+    EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+    if (va > 0) {
+      // AND at 20 m/s the elevons give the roll and pitch
+      EXPECT_TRUE(CompareNear(out.achieved[1], 5.0, 0.0, 1e-12));
+      EXPECT_TRUE(CompareNear(out.achieved[2], -2.0, 0.0, 1e-12));
+    } else {
+      // AND at rest nothing: the moments are reported as not achieved
+      EXPECT_NE(out.status & kRollPitchReduced, 0u);
+      EXPECT_EQ(out.elevon_rad[0], 0.0);
+    }
+  }
+}
+
+TEST(AllocationGuardTest, ApproachingFixedWingTheThrustFadesContinuously) {
+  // GIVEN hover demand at a_c rising towards the guard (cos a_c = 0.01, 89.43 deg)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  double previous = 1e9;
+  for (double tilt : {70.0, 80.0, 85.0, 88.0, 89.0, 89.4}) {
+    const auto out = alloc.Allocate(Demand<double>(kWeightN, 0, 0, 0, tilt));
+    // THEN the achieved thrust decreases, the moments are kept, and just below the guard
+    // it is under 3 N, so the guard's switch to zero is a step of at most that
+    EXPECT_LT(out.achieved[0], previous) << tilt;
+    previous = out.achieved[0];
+    for (int i = 1; i < 4; ++i) EXPECT_TRUE(CompareNear(out.achieved[i], 0.0, 0.0, 1e-9)) << tilt;
+    EXPECT_EQ(out.status & kFixedWingGuard, 0u) << tilt;
+  }
+  EXPECT_LT(previous, 3.0);
+}
+
+TEST(AllocationGuardTest, NonFiniteInputsAreReplacedAndReported) {
+  // GIVEN NaN and infinite inputs
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const AllocationInput<double> cases[] = {{nan, {0, 0, 0}, 0, 0},
+                                           {kWeightN, {inf, 0, 0}, 0, 0},
+                                           {kWeightN, {0, 0, 0}, nan, 0},
+                                           {kWeightN, {0, 0, 0}, 0, nan},
+                                           {kWeightN, {0, -inf, nan}, inf, -inf}};
+  for (const auto& in : cases) {
+    // WHEN allocated
+    const auto out = alloc.Allocate(in);
+    // THEN the input is flagged, the outputs are finite and within their limits
+    EXPECT_NE(out.status & kInputInvalid, 0u);
+    EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+  }
+}
+
+TEST(AllocationGuardTest, CollectiveTiltOutsideTheRangeIsClamped) {
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  // GIVEN a_c = 130 deg and -45 deg WHEN allocated THEN a_c is clamped and reported
+  const auto high = alloc.Allocate(Demand<double>(kWeightN, 0, 0, 0, 130));
+  EXPECT_NE(high.status & kCollectiveTiltClamped, 0u);
+  EXPECT_TRUE(CompareNear(high.tilt_rad[0], c.tilt_max_rad, 0.0, 1e-15));
+  const auto low = alloc.Allocate(Demand<double>(kWeightN, 0, 0, 0, -45));
+  EXPECT_NE(low.status & kCollectiveTiltClamped, 0u);
+  EXPECT_TRUE(CompareNear(low.tilt_rad[0], c.tilt_min_rad, 0.0, 1e-15));
+  EXPECT_TRUE(CompareNear(low.achieved[0], kWeightN, 0.0, 1e-9));
+}
+
+TEST(AllocationGuardTest, TheStepAllocatesNothing) {
+  // GIVEN an allocator built on the host (construction may allocate; the step may not)
+  const AllocationConfig c;
+  const ControlAllocator<double> alloc(c);
+  const ControlAllocator<float> alloc_f(c);
+  // WHEN saturated and unsaturated demands are allocated many times
+  const long before = g_allocations.load();
+  double sink = 0;
+  for (int k = 0; k < 200; ++k) {
+    sink += alloc.Allocate(Demand<double>(60 + k, 100 - k, 3, -50 + k * 0.5, 0.3 * k, 0.1 * k))
+                .achieved[0];
+    sink += alloc_f.Allocate(Demand<float>(60 + k, 3, 2, 1, 0.3 * k, 0.1 * k)).achieved[1];
+  }
+  // THEN not one allocation happened
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+// ---- Over the scalar list ----
+
+template <typename T>
+class AllocationAllScalarsTest : public ::testing::Test {};
+using AllScalars = ::testing::Types<double, float>;
+TYPED_TEST_SUITE(AllocationAllScalarsTest, AllScalars);
+
+TYPED_TEST(AllocationAllScalarsTest, RandomDemandsStayWithinTheLimits) {
+  using T = TypeParam;
+  // GIVEN 10000 seeded random demands, most far outside the attainable set: thrust
+  // -100..400 N, moments +-150 N m, a_c -40..130 deg, Va 0..40 m/s, and every 97th
+  // demand huge (1e20)
+  const AllocationConfig c;
+  const ControlAllocator<T> alloc(c);
+  const CounterRng rng(2026, 33);
+  for (std::uint64_t k = 0; k < 10000; ++k) {
+    const double huge = k % 97 == 0 ? 1e20 : 1.0;
+    const auto in = Demand<T>(huge * (-100 + 500 * rng.Uniform(k, 0)),
+                              -150 + 300 * rng.Uniform(k, 1), huge * (-150 + 300 * rng.Uniform(k, 2)),
+                              -80 + 160 * rng.Uniform(k, 3), -40 + 170 * rng.Uniform(k + 50000, 0),
+                              40 * rng.Uniform(k + 50000, 1));
+    // WHEN allocated
+    const auto out = alloc.Allocate(in);
+    // THEN every output is finite and within its limits, and achieved/shortfall are exact
+    EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out)) << "k " << k;
+  }
+}
+
+template <typename T>
+class AllocationFloatTest : public ::testing::Test {};
+using FloatScalars = ::testing::Types<float>;
+TYPED_TEST_SUITE(AllocationFloatTest, FloatScalars);
+
+TYPED_TEST(AllocationFloatTest, MatchesTheDoubleReference) {
+  using T = TypeParam;
+  // GIVEN feasible demands at a_c = 0, 30, 60 deg, with and without airspeed, and
+  // saturated ones (thrust, roll and yaw beyond reach)
+  const AllocationConfig c;
+  const ControlAllocator<double> ref(c);
+  const ControlAllocator<T> alloc(c);
+  struct Case {
+    double z, mx, my, mz, tilt_deg, va;
+  };
+  const Case cases[] = {{88.2, 0, 0, 0, 0, 0},    {120, 8, -6, -4, 0, 0},  {60, -9, 9, 0.3, 0, 0},
+                        {88.2, 3, 2, -2, 30, 0},  {70, -5, 4, 0, 60, 0},   {88.2, 3, 2, 0, 0, 15},
+                        {88.2, 20, -3, 0, 0, 15}, {300, 0, 0, 0, 0, 0},    {240, 5, 0, 0, 0, 0},
+                        {88.2, 100, 0, 0, 0, 0},  {88.2, 0, 0, 50, 0, 0},  {88.2, 1, -1, 0, -20, 0}};
+  // Tolerance: the float solve stops at float round-off like the double one at double's,
+  // so the difference is float rounding of quantities up to 225 N (measured 0.5 epsilon x
+  // 225 N on the feasible cases), except where roll/pitch is reduced: there the allocator
+  // backs the roll/pitch scale off its vertex by 64 epsilon, and the thrust at the vertex
+  // moves ~100 N per unit scale (measured 0.78 mN at roll 100 N m). So 64 float epsilons x
+  // 225 N = 1.7 mN (N m) on thrusts and wrench, 16 epsilons on the angles (measured 1.2).
+  const double tol_n = Tolerance<T>::Rel(64) * kScaleN;
+  const double tol_rad = Tolerance<T>::Rel(16);
+  double worst_n = 0, worst_rad = 0;
+  for (const Case& k : cases) {
+    // WHEN allocated in T and in double
+    const auto in = Demand<T>(k.z, k.mx, k.my, k.mz, k.tilt_deg, k.va);
+    const auto out = alloc.Allocate(in);
+    const auto exp = ref.Allocate(Demand<double>(k.z, k.mx, k.my, k.mz, k.tilt_deg, k.va));
+    // THEN the same status, thrusts, tilts, elevons and achieved wrench within T's tolerance
+    EXPECT_EQ(out.status, exp.status) << k.z << " " << k.mx << " " << k.mz;
+    const auto t = Thrusts(out), te = Thrusts(exp);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(CompareNear(t[i], te[i], 0.0, tol_n)) << k.z << " rotor " << i;
+      worst_n = std::max(worst_n, std::abs(t[i] - te[i]));
+    }
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(CompareNear(out.tilt_rad[i], exp.tilt_rad[i], 0.0, tol_rad)) << k.z;
+      EXPECT_TRUE(CompareNear(out.elevon_rad[i], exp.elevon_rad[i], 0.0, tol_rad)) << k.z;
+      worst_rad = std::max({worst_rad, std::abs(out.tilt_rad[i] - exp.tilt_rad[i]),
+                            std::abs(out.elevon_rad[i] - exp.elevon_rad[i])});
+    }
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_TRUE(CompareNear(out.achieved[i], exp.achieved[i], 0.0, tol_n)) << k.z << " " << i;
+      worst_n = std::max(worst_n, std::abs(static_cast<double>(out.achieved[i]) - exp.achieved[i]));
+    }
+  }
+  std::printf("[ measured ] float vs double: worst %.3g N (tol %.3g), %.3g rad (tol %.3g)\n",
+              worst_n, tol_n, worst_rad, tol_rad);
+}
+
+}  // namespace
+}  // namespace tricert::controller

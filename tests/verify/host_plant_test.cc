@@ -1,0 +1,117 @@
+// Tests of verify/host_plant: the control-oriented model and the full vehicle behind one
+// interface (initial state, the control-oriented view and its rate, the allocation path).
+
+#include "verify/host_plant.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "tests/common/compare.h"
+#include "tests/common/files.h"
+#include "verify/simulate.h"
+
+namespace tricert::verify {
+namespace {
+
+using tricert::testing::CompareNear;
+using tricert::testing::kSourceDir;
+using tricert::testing::ReadText;
+
+const std::string kFullHover = kSourceDir + "/scenarios/paper_case1_full_hover.toml";
+
+TEST(HostPlantTest, FullVehicleStartsAtTheScenariosInitialState) {
+  // GIVEN Case 1 on the full vehicle (off the reference, tilted, with an initial yaw)
+  Scenario s = LoadScenario(kFullHover);
+  s.initial[1] = 0.3;   // h' [m/s]
+  s.initial[3] = -0.5;  // x'
+  s.initial[7] = 0.2;   // phi' [rad/s]
+  s.initial[11] = -0.1; // psi'
+  const auto plant = MakeHostPlant(s);
+  ASSERT_EQ(plant->size(), model::full_state::kSize);
+  // WHEN its initial state is seen through the control-oriented view
+  const auto x0 = plant->InitialState();
+  const auto view = plant->ControlView(x0.data());
+  // THEN it is the scenario's [initial] table: NED velocity and Euler rates round-trip
+  // through the body velocity and body rates (a few roundings)
+  for (int i = 0; i < model::kPlantStateSize; ++i) {
+    EXPECT_TRUE(CompareNear(view[i], s.initial[i], 0.0, 1e-14)) << "state " << i;
+  }
+}
+
+TEST(HostPlantTest, ControlViewRateIsKinematicallyConsistent) {
+  // GIVEN the full vehicle in a moving, rotating state and its derivative at hover thrust
+  Scenario s = LoadScenario(kFullHover);
+  s.initial = {10.0, 0.4, 1.0, 2.0, -1.0, -0.7, 0.1, 0.3, -0.15, -0.2, 0.4, 0.25};
+  const auto plant = MakeHostPlant(s);
+  const auto x = plant->InitialState();
+  model::PlantInput u;
+  u.u1_N = 95.0;
+  u.moment_Nm = {1.0, -2.0, 0.5};
+  const HeldInput held = plant->Command(0.0, x.data(), u);
+  std::vector<double> xdot(x.size());
+  plant->Derivative(0.0, x.data(), held, {}, 0.0, xdot.data());
+  // WHEN the view's rate is taken along that derivative
+  const auto view = plant->ControlView(x.data());
+  const auto rate = plant->ControlViewRate(x.data(), xdot.data());
+  // THEN d/dt of each x1 is that channel's x2 (h, x, y: NED velocity; angles: Euler rates);
+  // the central difference with step 1e-6 is exact to ~1e-9 here
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_TRUE(CompareNear(rate[2 * i], view[2 * i + 1], 1e-8, 1e-9)) << model::ChannelName(i);
+  }
+}
+
+TEST(HostPlantTest, FullVehicleCommandsGoThroughTheAllocation) {
+  // GIVEN the full vehicle level at the initial state and a hover demand
+  Scenario s = LoadScenario(kFullHover);
+  s.initial = {10.0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const auto plant = MakeHostPlant(s);
+  const auto x = plant->InitialState();
+  model::PlantInput u;
+  u.u1_N = s.vehicle.mass_kg * s.vehicle.gravity_m_s2;
+  u.moment_Nm = {2.0, -3.0, 0.5};
+  // WHEN it is commanded
+  const HeldInput h = plant->Command(0.0, x.data(), u);
+  // THEN the allocation ran, achieved the feasible demand, and the rotors' force for the
+  // commanded actuators has the demanded component along -z_b
+  EXPECT_TRUE(h.allocated);
+  EXPECT_TRUE(CompareNear(h.allocation_achieved[0], u.u1_N, 1e-9, 0.0));
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(CompareNear(h.commanded_moment_Nm[i], u.moment_Nm[i], 1e-9, 1e-9)) << i;
+  EXPECT_TRUE(CompareNear(-h.commanded_force_body_N[2], u.u1_N, 1e-9, 0.0));
+  // AND the control-oriented plant passes the input through untouched
+  Scenario c = LoadScenario(kSourceDir + "/scenarios/paper_case1.toml");
+  const auto cp = MakeHostPlant(c);
+  const auto xc = cp->InitialState();
+  const HeldInput hc = cp->Command(0.0, xc.data(), u);
+  EXPECT_FALSE(hc.allocated);
+  EXPECT_EQ(hc.control.u1_N, u.u1_N);
+}
+
+TEST(HostPlantTest, FullVehicleFlightRunsAndReportsTheAllocation) {
+  // GIVEN the full-vehicle hover circle cut to 2 s
+  std::string text = ReadText(kFullHover);
+  const std::string from = "duration_s = 12.0";
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "duration_s = 2.0");
+  const Scenario s = LoadScenarioFromString(text, "full_hover_2s.toml");
+  // WHEN it is flown in sampled-data mode
+  RunOptions opt;
+  opt.mode = Mode::kSampled;
+  const auto r = Simulate(s, opt);
+  // THEN the integration completes, every sample carries the commanded collective tilt (0)
+  // and the measured airspeed, and the first second stays inside every barrier
+  ASSERT_TRUE(r.integration_ok) << r.integration_message;
+  ASSERT_EQ(r.samples.size(), 201u);
+  for (const auto& smp : r.samples) {
+    EXPECT_EQ(smp.collective_tilt_rad, 0.0);
+    EXPECT_GE(smp.airspeed_m_s, 0.0);
+    if (smp.t <= 1.0) {
+      for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(smp.e1_true[i]), s.kb[i]) << smp.t << " " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tricert::verify

@@ -1,0 +1,170 @@
+#include "verify/host_plant.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace tricert::verify {
+
+namespace {
+
+class ControlOrientedPlant final : public HostPlant {
+ public:
+  explicit ControlOrientedPlant(const Scenario& s) : s_(s), plant_(s.vehicle, s.tilt, s.plant) {}
+  int size() const override { return model::kPlantStateSize; }
+  std::vector<double> InitialState() const override {
+    return {s_.initial.begin(), s_.initial.end()};
+  }
+  model::PlantState ControlView(const double* x) const override {
+    model::PlantState v;
+    std::memcpy(v.data(), x, sizeof(v));
+    return v;
+  }
+  HeldInput Command(double t, const double*, const model::PlantInput& u) const override {
+    HeldInput h;
+    h.control = u;
+    h.collective_tilt_rad = s_.tilt.TiltAt(t);
+    return h;
+  }
+  void Derivative(double t, const double* x, const HeldInput& u, const std::array<double, 6>& d,
+                  double segment_t, double* xdot) const override {
+    model::PlantState xs, dx;
+    std::memcpy(xs.data(), x, sizeof(xs));
+    plant_.CalcDerivative(t, xs, u.control, d, &dx, segment_t);
+    std::memcpy(xdot, dx.data(), sizeof(dx));
+  }
+  model::PlantState ControlViewRate(const double*, const double* xdot) const override {
+    return ControlView(xdot);
+  }
+  double Airspeed(const double*) const override { return 0.0; }
+
+ private:
+  const Scenario& s_;
+  model::ControlPlant plant_;
+};
+
+class FullVehicle final : public HostPlant {
+ public:
+  explicit FullVehicle(const Scenario& s)
+      : s_(s), plant_(s.vehicle), allocator_(AllocatorConfig(s)) {}
+  static controller::AllocationConfig AllocatorConfig(const Scenario& s) {
+    auto c = controller::FromVehicle(s.vehicle);
+    c.tilt_diff_max_rad = 0.5235987755982988;
+    return c;
+  }
+  int size() const override { return model::full_state::kSize; }
+
+  std::vector<double> InitialState() const override {
+    using namespace model::full_state;
+    model::FullState x{};
+    const auto& c = s_.initial;  // control-oriented layout
+    x[kPhi] = c[6];
+    x[kTheta] = c[8];
+    x[kPsi] = c[10];
+    x[kNorth] = c[2];
+    x[kEast] = c[4];
+    x[kDown] = -c[0];
+    // Body velocity from the NED velocity (x', y', -h'); body rates from the Euler rates
+    // (omega = E(phi, theta) * euler_rates).
+    const auto r = model::BodyToNed(c[6], c[8], c[10]);
+    const std::array<double, 3> v_ned{c[3], c[5], -c[1]};
+    for (int i = 0; i < 3; ++i) x[kU + i] = r[0][i] * v_ned[0] + r[1][i] * v_ned[1] + r[2][i] * v_ned[2];
+    const double sphi = std::sin(c[6]), cphi = std::cos(c[6]), sth = std::sin(c[8]), cth = std::cos(c[8]);
+    x[kP] = c[7] - sth * c[11];
+    x[kQ] = cphi * c[9] + sphi * cth * c[11];
+    x[kR] = -sphi * c[9] + cphi * cth * c[11];
+    // Actuators where the allocation puts them for hover thrust at the initial attitude.
+    model::PlantInput hover;
+    hover.u1_N = s_.vehicle.mass_kg * s_.vehicle.gravity_m_s2 / std::max(0.5, cphi * cth);
+    const HeldInput h = Command(0.0, x.data(), hover);
+    for (int i = 0; i < 3; ++i) x[kRotor0 + i] = h.actuators.rotor_speed_rad_s[i];
+    for (int i = 0; i < 2; ++i) x[kTilt0 + i] = h.actuators.tilt_rad[i];
+    for (int i = 0; i < 2; ++i) x[kElevonL + i] = h.actuators.elevon_rad[i];
+    return {x.begin(), x.end()};
+  }
+
+  model::PlantState ControlView(const double* x) const override {
+    return model::ToControlState(Full(x));
+  }
+
+  HeldInput Command(double t, const double* x, const model::PlantInput& u) const override {
+    HeldInput h;
+    h.control = u;
+    h.collective_tilt_rad = s_.tilt.TiltAt(t);
+    controller::AllocationInput<double> in;
+    in.thrust_N = u.u1_N;
+    in.moment_Nm = u.moment_Nm;
+    in.collective_tilt_rad = h.collective_tilt_rad;
+    in.airspeed_m_s = Airspeed(x);
+    const auto out = allocator_.Allocate(in);
+    h.actuators.rotor_speed_rad_s = out.rotor_speed_rad_s;
+    h.actuators.tilt_rad = out.tilt_rad;
+    h.actuators.elevon_rad = out.elevon_rad;
+    h.allocation_status = out.status;
+    h.allocation_shortfall = out.shortfall;
+    h.allocated = true;
+    h.allocation_achieved = out.achieved;
+    // The rotors' force for the commanded actuators; the moments as the allocation achieved
+    // them (rotors and elevons).
+    h.commanded_force_body_N = model::CalcRotorWrench(s_.vehicle, h.actuators).force_N;
+    h.commanded_moment_Nm = {out.achieved[1], out.achieved[2], out.achieved[3]};
+    return h;
+  }
+
+  void Derivative(double, const double* x, const HeldInput& u, const std::array<double, 6>& d,
+                  double, double* xdot) const override {
+    const model::FullState xs = Full(x);
+    // The injected channel disturbances as an external force (NED accelerations d4, d5, d6
+    // times m, h = -down) and moment (angular accelerations d1..d3 times J, rotor mode).
+    model::ExternalInput ext;
+    ext.wind_ned_m_s = s_.wind_ned_m_s;
+    const auto r = model::BodyToNed(xs[model::full_state::kPhi], xs[model::full_state::kTheta],
+                                    xs[model::full_state::kPsi]);
+    const double m = s_.vehicle.mass_kg;
+    const std::array<double, 3> f_ned{m * d[model::kX], m * d[model::kY], -m * d[model::kAltitude]};
+    for (int i = 0; i < 3; ++i) {
+      ext.force_body_N[i] = r[0][i] * f_ned[0] + r[1][i] * f_ned[1] + r[2][i] * f_ned[2];
+      ext.moment_body_Nm[i] = s_.vehicle.inertia_rotor_mode_kg_m2[i] * d[model::kRoll + i];
+    }
+    model::FullState dx;
+    plant_.CalcDerivative(xs, u.actuators, ext, &dx);
+    std::memcpy(xdot, dx.data(), sizeof(dx));
+  }
+
+  model::PlantState ControlViewRate(const double* x, const double* xdot) const override {
+    // Central difference of the view along xdot: the view is smooth (kinematics only).
+    constexpr double h = 1e-6;
+    model::FullState a = Full(x), b = Full(x);
+    for (int i = 0; i < model::full_state::kSize; ++i) {
+      a[i] += h * xdot[i];
+      b[i] -= h * xdot[i];
+    }
+    const auto va = model::ToControlState(a), vb = model::ToControlState(b);
+    model::PlantState rate;
+    for (int i = 0; i < model::kPlantStateSize; ++i) rate[i] = (va[i] - vb[i]) / (2 * h);
+    return rate;
+  }
+
+  double Airspeed(const double* x) const override {
+    const auto va = plant_.AirspeedBody(Full(x), s_.wind_ned_m_s);
+    return std::sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+  }
+
+ private:
+  static model::FullState Full(const double* x) {
+    model::FullState s;
+    std::memcpy(s.data(), x, sizeof(s));
+    return s;
+  }
+  const Scenario& s_;
+  model::FullPlant plant_;
+  controller::ControlAllocator<double> allocator_;
+};
+
+}  // namespace
+
+std::unique_ptr<HostPlant> MakeHostPlant(const Scenario& scenario) {
+  if (scenario.full_vehicle) return std::make_unique<FullVehicle>(scenario);
+  return std::make_unique<ControlOrientedPlant>(scenario);
+}
+
+}  // namespace tricert::verify

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// The plant as the simulator flies it: the control-oriented model (doc 01 s4) or the full
+/// vehicle (doc 01 s3: rigid body, actuators, aerodynamics) behind one interface. The full
+/// vehicle receives the controller's thrust and moments through the control allocation,
+/// computed once per sample in sampled-data mode (as the firmware would) and inside the
+/// right-hand side in continuous mode.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "controller/allocation.h"
+#include "model/control_plant.h"
+#include "model/full_plant.h"
+#include "verify/scenario.h"
+
+namespace tricert::verify {
+
+/// What the plant receives over one segment.
+struct HeldInput {
+  model::PlantInput control;          ///< u1, ux, uy, moments (with the input noise)
+  model::ActuatorCommand actuators;   ///< full vehicle: the allocation's commands
+  std::uint32_t allocation_status{0}; ///< controller::AllocationStatusBit
+  std::array<double, 4> allocation_shortfall{};  ///< thrust, Mx, My, Mz demanded - achieved
+  /// The allocation ran (full vehicle): allocation_achieved is what the actuators were asked
+  /// to produce (thrust along -z_b [N], Mx, My, Mz [N m]).
+  bool allocated{false};
+  std::array<double, 4> allocation_achieved{};
+  /// The rotors' force (FRD) for the commanded actuators, with the forward and side
+  /// components a tilt-rotor's rotors produce, and the achieved moments.
+  std::array<double, 3> commanded_force_body_N{};
+  std::array<double, 3> commanded_moment_Nm{};
+  double collective_tilt_rad{0};      ///< the tilt the schedule commanded
+};
+
+class HostPlant {
+ public:
+  virtual ~HostPlant() = default;
+  virtual int size() const = 0;
+  /// The state at t = 0 from the scenario's [initial] table.
+  virtual std::vector<double> InitialState() const = 0;
+  /// The control-oriented view (h, h', x, x', y, y', phi, phi', ...): what is measured and
+  /// what the barriers are checked on.
+  virtual model::PlantState ControlView(const double* x) const = 0;
+  /// The input over a segment starting at (t, x) for the controller's (noisy) command.
+  virtual HeldInput Command(double t, const double* x, const model::PlantInput& u) const = 0;
+  /// dx/dt with a held input and the injected channel disturbances d (doc 01 s4 order);
+  /// segment_t selects the piece of piecewise schedules (model::ControlPlant).
+  virtual void Derivative(double t, const double* x, const HeldInput& u,
+                          const std::array<double, 6>& d, double segment_t, double* xdot) const = 0;
+  /// d/dt of the control-oriented view along xdot (for the effective disturbance).
+  virtual model::PlantState ControlViewRate(const double* x, const double* xdot) const = 0;
+  /// Airspeed magnitude [m/s] (0 for the control-oriented model).
+  virtual double Airspeed(const double* x) const = 0;
+};
+
+/// Makes the scenario's plant.
+std::unique_ptr<HostPlant> MakeHostPlant(const Scenario& scenario);
+
+}  // namespace tricert::verify
