@@ -128,8 +128,10 @@ AllocationConfigIssue CheckAllocationConfig(const AllocationConfig& c) noexcept 
          "a number in (blend_airspeed_m_s, 1e12)");
   k.Closed("yaw_thrust_band", c.yaw_thrust_band, 0, kBig, "a number in [0, 1e12]");
   k.Open("front_cos_guard", c.front_cos_guard, 0, 1, "a number in (0, 1)");
-  k.Closed("newton_iterations", static_cast<double>(c.newton_iterations), 1, 50, "an integer in [1, 50]");
-  k.Closed("desaturation_passes", static_cast<double>(c.desaturation_passes), 1, 20, "an integer in [1, 20]");
+  k.Closed("newton_iterations", static_cast<double>(c.newton_iterations), 1, 50,
+           "an integer in [1, 50]");
+  k.Closed("desaturation_passes", static_cast<double>(c.desaturation_passes), 1, 20,
+           "an integer in [1, 20]");
   k.Closed("limit_tolerance", c.limit_tolerance, 0, 0.1, "a number in [0, 0.1]");
   k.Closed("shortfall_tolerance", c.shortfall_tolerance, 0, kBig, "a number in [0, 1e12]");
   return k.issue;
@@ -147,6 +149,15 @@ AllocationConfig FromVehicle(const model::VehicleParams& p) {
   c.wing_span_m = p.wing_span_m;
   c.mean_chord_m = p.mean_chord_m;
   c.wing_area_m2 = p.WingArea();
+  c.rear_cant_plane = p.rear_cant_plane;
+  c.tilt_min_rad = p.tilt_min_rad;
+  c.tilt_max_rad = p.tilt_max_rad;
+  c.tilt_diff_max_rad = p.tilt_diff_max_rad;
+  c.elevon_max_rad = p.elevon_max_rad;
+  c.air_density_kg_m3 = p.air_density_kg_m3;
+  c.c_ell_delta_a = p.aero.c_ell_delta_a;
+  c.c_m_delta_e = p.aero.cm_delta_e;
+  c.c_n_delta_a = p.aero.cn_delta_a;
   return c;
 }
 
@@ -312,8 +323,7 @@ typename ControlAllocator<T>::Rotors ControlAllocator<T>::Solve(const std::array
 }
 
 template <typename T>
-typename ControlAllocator<T>::Mat4 ControlAllocator<T>::Sensitivity(const Rotors& x,
-                                                                    const T& ca,
+typename ControlAllocator<T>::Mat4 ControlAllocator<T>::Sensitivity(const Rotors& x, const T& ca,
                                                                     const T& sa) const noexcept {
   using std::cos;
   using std::sin;
@@ -357,9 +367,10 @@ T ControlAllocator<T>::Violation(const Rotors& x, const T& d_lo, const T& d_hi) 
 }
 
 template <typename T>
-typename ControlAllocator<T>::Rotors ControlAllocator<T>::ColdSolve(
-    const std::array<T, 4>& v, const T& ca, const T& sa, const T& d_lo,
-    const T& d_hi) const noexcept {
+typename ControlAllocator<T>::Rotors ControlAllocator<T>::ColdSolve(const std::array<T, 4>& v,
+                                                                    const T& ca, const T& sa,
+                                                                    const T& d_lo,
+                                                                    const T& d_hi) const noexcept {
   using std::cos;
   using std::sin;
   // Eliminating T_i = V_i / cos a_i leaves one smooth scalar equation in delta,
@@ -440,12 +451,12 @@ typename ControlAllocator<T>::Rotors ControlAllocator<T>::ColdSolve(
       x.thrust_N[2] = t2;
       if (!IsLess(Abs(t.c0), Abs(t.c1))) {
         x.thrust_N[0] = v0 / t.c0;
-        x.thrust_N[1] = IsLess(Abs(t.c1), T(0.5)) ? T((x.thrust_N[0] * t.s0 - d) / t.s1)
-                                                  : T(v1 / t.c1);
+        x.thrust_N[1] =
+            IsLess(Abs(t.c1), T(0.5)) ? T((x.thrust_N[0] * t.s0 - d) / t.s1) : T(v1 / t.c1);
       } else {
         x.thrust_N[1] = v1 / t.c1;
-        x.thrust_N[0] = IsLess(Abs(t.c0), T(0.5)) ? T((d + x.thrust_N[1] * t.s1) / t.s0)
-                                                  : T(v0 / t.c0);
+        x.thrust_N[0] =
+            IsLess(Abs(t.c0), T(0.5)) ? T((d + x.thrust_N[1] * t.s1) / t.s0) : T(v0 / t.c0);
       }
       x.residual = Abs(T(x.thrust_N[0] * t.c0 - v0)) + Abs(T(x.thrust_N[1] * t.c1 - v1)) +
                    Abs(T(x.thrust_N[0] * t.s0 - x.thrust_N[1] * t.s1 - d));
@@ -482,19 +493,18 @@ typename ControlAllocator<T>::Rotors ControlAllocator<T>::FrozenDeltaSolve(
   T det = b[0][0] * c00 + b[0][1] * c01 + b[0][2] * c02;
   if (IsLess(Abs(det), det_min_)) det = IsLess(det, T(0)) ? T(-det_min_) : det_min_;
   const T inv = T(1) / det;
-  const T binv[3][3] = {
-      {c00 * inv, (b[0][2] * b[2][1] - b[0][1] * b[2][2]) * inv,
-       (b[0][1] * b[1][2] - b[0][2] * b[1][1]) * inv},
-      {c01 * inv, (b[0][0] * b[2][2] - b[0][2] * b[2][0]) * inv,
-       (b[0][2] * b[1][0] - b[0][0] * b[1][2]) * inv},
-      {c02 * inv, (b[0][1] * b[2][0] - b[0][0] * b[2][1]) * inv,
-       (b[0][0] * b[1][1] - b[0][1] * b[1][0]) * inv}};
+  const T binv[3][3] = {{c00 * inv, (b[0][2] * b[2][1] - b[0][1] * b[2][2]) * inv,
+                         (b[0][1] * b[1][2] - b[0][2] * b[1][1]) * inv},
+                        {c01 * inv, (b[0][0] * b[2][2] - b[0][2] * b[2][0]) * inv,
+                         (b[0][2] * b[1][0] - b[0][0] * b[1][2]) * inv},
+                        {c02 * inv, (b[0][1] * b[2][0] - b[0][0] * b[2][1]) * inv,
+                         (b[0][0] * b[1][1] - b[0][1] * b[1][0]) * inv}};
   // T_i = binv_i0 Z + s (binv_i1 Mx_rotor + binv_i2 My_rotor): maximise s, then the Z
   // closest to the demand. (s = 0, Z = 0, T = 0 is always feasible.)
   std::array<LpRow<T>, 3> rows{};
   for (int i = 0; i < 3; ++i) {
-    rows[i] = {T(0), T(binv[i][1] * share[0] + binv[i][2] * share[1]), binv[i][0],
-               T(-lp_slack_t_), T(t_max_ + lp_slack_t_)};
+    rows[i] = {T(0), T(binv[i][1] * share[0] + binv[i][2] * share[1]), binv[i][0], T(-lp_slack_t_),
+               T(t_max_ + lp_slack_t_)};
   }
   T s(0);
   if (!MaxFeasibleScale(rows, tiny_, &s)) s = T(0);
@@ -577,8 +587,8 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
         const std::array<T, 4> x0{x.thrust_N[0], x.thrust_N[1], x.thrust_N[2], x.delta};
         std::array<T, 4> c{}, a{}, b{}, e{}, lo{}, hi{};
         for (int i = 0; i < 4; ++i) {
-          c[i] = x0[i] - (sens[i][0] * v[0] + sens[i][1] * v[1] + sens[i][2] * v[2] +
-                          sens[i][3] * v[3]);
+          c[i] = x0[i] -
+                 (sens[i][0] * v[0] + sens[i][1] * v[1] + sens[i][2] * v[2] + sens[i][3] * v[3]);
           a[i] = sens[i][0];
           b[i] = sens[i][1] * share[0] + sens[i][2] * share[1];
           e[i] = sens[i][3];

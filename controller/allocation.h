@@ -52,14 +52,16 @@
 /// transition, doc 01 s8, so the rotors keep filling in rather than let the loop saturate.)
 ///
 /// Saturation, with the STATED PRIORITY roll/pitch > yaw > thrust, yaw's claim on the thrust
-/// bounded (PX4's sequential desaturation, ControlAllocationSequentialDesaturation, with
-/// MC_AIRMODE letting the thrust move both ways and its mixer's 15 % limit on the thrust
-/// given up for yaw; Durham 1993 for the attainable moment set): when a rotor would leave
-/// [0, w_max] or delta its range, first the thrust is lowered or raised with the moments
-/// kept: without limit for roll and pitch, within +-yaw_thrust_band x |demand| for yaw;
-/// if that does not do it, the rotors' yaw share is scaled down (toward zero yaw from the
-/// rotors); if roll and pitch cannot be kept at any thrust, the rotors' roll/pitch share is
-/// scaled down (direction kept), and then as much yaw is restored as fits. Each stage is a
+/// bounded (PX4's sequential desaturation, ControlAllocationSequentialDesaturation: roll and
+/// pitch with the thrust moving both ways as with MC_AIRMODE, then yaw, which may cut the
+/// thrust by up to 15 % of the range, MINIMUM_YAW_MARGIN; Durham 1993 for the attainable
+/// moment set): when a rotor would leave [0, w_max] or delta its range, first the thrust is
+/// lowered or raised with the moments kept: without limit for roll and pitch, within
+/// +-yaw_thrust_band x |demand| for yaw (both ways, unlike PX4's cut-only); if that does not
+/// do it, the rotors' yaw share is scaled down (toward zero yaw from the rotors); if roll
+/// and pitch cannot be kept at any thrust, the rotors' roll/pitch share is scaled down
+/// (direction kept; maximised with the rotors' yaw share at zero, which keeps the answer
+/// independent of the iteration's path), and then as much yaw is restored as fits. Each stage is a
 /// two-variable LP (a scale and the thrust, by Fourier-Motzkin elimination of the thrust)
 /// on the map linearised at the current solution; the exact map is re-solved at the chosen
 /// demand, and this is repeated a fixed number of passes (a sequential-LP iteration: the
@@ -85,17 +87,16 @@
 #include <cstdint>
 #include <numbers>
 
+#include "model/vehicle_params.h"
+
 namespace tricert::model {
 struct VehicleParams;
 }  // namespace tricert::model
 
 namespace tricert::controller {
 
-/// The plane in which the rear thrust line is canted by rear_cant_rad (doc 01 s2, s8).
-enum class RearCantPlane : std::uint8_t {
-  kYZ,  ///< d_2 = (0, sin g3, -cos g3)
-  kXZ,  ///< d_2 = (sin g3, 0, -cos g3)
-};
+/// The plane of the rear rotor's cant: the plant's own enum (one definition).
+using RearCantPlane = model::RearCantPlane;
 
 /// Host-side configuration of the allocation. Sources: "T2" = the paper's Table 2 (through
 /// model::VehicleParams); "doc01 sN"; "B&M E.2" = Beard & McLain, "Small Unmanned
@@ -107,9 +108,9 @@ struct AllocationConfig {
   double rear_rotor_offset_m{0.532};   ///< L3, rear rotor behind the CG [m], > 0. T2.
   double rear_cant_rad{0.349065850};   ///< g3, rear cant [rad], in (-pi/2, pi/2). T2.
   RearCantPlane rear_cant_plane{RearCantPlane::kYZ};  ///< doc01 s2 default.
-  double thrust_coeff_N_s2{8.017e-5};  ///< kf [N/(rad/s)^2], > 0. T2.
-  double torque_coeff_Nm_s2{1.6606e-6};///< km [N m/(rad/s)^2], >= 0. T2.
-  double rotor_max_thrust_N{75.0};     ///< kf w_max^2 [N], > 0. doc01 s8.
+  double thrust_coeff_N_s2{8.017e-5};                 ///< kf [N/(rad/s)^2], > 0. T2.
+  double torque_coeff_Nm_s2{1.6606e-6};               ///< km [N m/(rad/s)^2], >= 0. T2.
+  double rotor_max_thrust_N{75.0};                    ///< kf w_max^2 [N], > 0. doc01 s8.
 
   // Tilts (documented defaults, doc01 s8's independent model; the plant will carry them).
   double tilt_min_rad{-30.0 * std::numbers::pi / 180.0};  ///< [rad], < tilt_max_rad
@@ -119,21 +120,21 @@ struct AllocationConfig {
 
   // Elevons and air.
   double elevon_max_rad{25.0 * std::numbers::pi / 180.0};  ///< |e_L|, |e_R| [rad], (0, pi/2)
-  double air_density_kg_m3{1.225};     ///< rho [kg/m^3], > 0. ISA sea level.
-  double wing_area_m2{0.5746};         ///< S = span x chord [m^2], > 0. doc01 s2.
-  double wing_span_m{2.6};             ///< b [m], > 0. T1.
-  double mean_chord_m{0.221};          ///< c [m], > 0. T1.
-  double c_ell_delta_a{0.08};          ///< roll per aileron [1/rad]. B&M E.2.
-  double c_m_delta_e{-0.5};            ///< pitch per elevator [1/rad], < 0 nose down. B&M E.2.
-  double c_n_delta_a{0.06};            ///< yaw per aileron [1/rad]. B&M E.2.
+  double air_density_kg_m3{1.225};                         ///< rho [kg/m^3], > 0. ISA sea level.
+  double wing_area_m2{0.5746};  ///< S = span x chord [m^2], > 0. doc01 s2.
+  double wing_span_m{2.6};      ///< b [m], > 0. T1.
+  double mean_chord_m{0.221};   ///< c [m], > 0. T1.
+  double c_ell_delta_a{0.08};   ///< roll per aileron [1/rad]. B&M E.2.
+  double c_m_delta_e{-0.5};     ///< pitch per elevator [1/rad], < 0 nose down. B&M E.2.
+  double c_n_delta_a{0.06};     ///< yaw per aileron [1/rad]. B&M E.2.
 
   // Blend (PX4 VT_ARSP_BLEND and VT_ARSP_TRANS defaults).
-  double blend_airspeed_m_s{8.0};       ///< elevons start taking roll/pitch [m/s], >= 0
-  double transition_airspeed_m_s{10.0}; ///< elevons asked for all of it [m/s], > blend
+  double blend_airspeed_m_s{8.0};        ///< elevons start taking roll/pitch [m/s], >= 0
+  double transition_airspeed_m_s{10.0};  ///< elevons asked for all of it [m/s], > blend
 
   /// How far the thrust may move to keep yaw, as a fraction of |thrust demand|, >= 0.
-  /// Roll and pitch move the thrust without limit. Default 0.15, as PX4's multicopter mixer
-  /// limits the thrust it gives up for yaw to 15 %. 1e12 gives the unbounded order
+  /// Roll and pitch move the thrust without limit. Default 0.15, after PX4's mixer, which
+  /// lets yaw cut the thrust by up to 15 % (MINIMUM_YAW_MARGIN). 1e12 gives the unbounded order
   /// roll/pitch > yaw > thrust, with which the hover allocation trades +61 N of thrust for
   /// +0.8 N m of yaw at the 15 deg delta limit, and cuts the thrust to zero at a_c = -20 deg
   /// (where delta cannot cancel the rear cant's yaw, zero yaw exists only at zero thrust).
@@ -172,33 +173,33 @@ struct AllocationConfigIssue {
 };
 AllocationConfigIssue CheckAllocationConfig(const AllocationConfig& config) noexcept;
 
-/// Host side: the config with the fields that model::VehicleParams has today (L1, L2, L3,
-/// rear_cant_rad, kf, km, rotor_max_thrust_N, wing_span_m, mean_chord_m, WingArea()); the
-/// rest keep the documented defaults above.
+/// Host side: the config from the vehicle's parameters (geometry, rotors, tilt and elevon
+/// limits, the differential tilt limit, air density, the elevon effectiveness of its
+/// aerodynamic coefficients); the blend airspeeds and numerics keep the defaults above.
 AllocationConfig FromVehicle(const model::VehicleParams& params);
 
 /// Status bits of one allocation (its own word; the controller's are in status.h).
 enum AllocationStatusBit : std::uint32_t {
   kAllocationOk = 0,
-  kRotorAtMax = 1u << 0,        ///< a rotor is at w_max
-  kRotorAtZero = 1u << 1,       ///< a rotor is at zero speed
-  kTiltDiffAtLimit = 1u << 2,   ///< delta is at its limit (tilt_diff_max or the tilt range)
-  kElevonAtLimit = 1u << 3,     ///< an elevon is at +-elevon_max
-  kThrustReduced = 1u << 4,     ///< achieved thrust below the demand (shortfall > tol)
-  kThrustRaised = 1u << 5,      ///< achieved thrust above the demand (shortfall < -tol)
-  kYawReduced = 1u << 6,        ///< |Mz shortfall| > tol
-  kRollPitchReduced = 1u << 7,  ///< |Mx| or |My shortfall| > tol
-  kFixedWingGuard = 1u << 8,    ///< cos(a_c) < front_cos_guard: rotors at zero
+  kRotorAtMax = 1u << 0,             ///< a rotor is at w_max
+  kRotorAtZero = 1u << 1,            ///< a rotor is at zero speed
+  kTiltDiffAtLimit = 1u << 2,        ///< delta is at its limit (tilt_diff_max or the tilt range)
+  kElevonAtLimit = 1u << 3,          ///< an elevon is at +-elevon_max
+  kThrustReduced = 1u << 4,          ///< achieved thrust below the demand (shortfall > tol)
+  kThrustRaised = 1u << 5,           ///< achieved thrust above the demand (shortfall < -tol)
+  kYawReduced = 1u << 6,             ///< |Mz shortfall| > tol
+  kRollPitchReduced = 1u << 7,       ///< |Mx| or |My shortfall| > tol
+  kFixedWingGuard = 1u << 8,         ///< cos(a_c) < front_cos_guard: rotors at zero
   kCollectiveTiltClamped = 1u << 9,  ///< a_c was outside [tilt_min, tilt_max]
-  kInputInvalid = 1u << 10,     ///< a non-finite input was replaced by 0
+  kInputInvalid = 1u << 10,          ///< a non-finite input was replaced by 0
 };
 
 template <typename T>
 struct AllocationInput {
-  T thrust_N{0};                  ///< u1, force along -z_b the rotors are to produce [N]
-  std::array<T, 3> moment_Nm{};   ///< Mx, My, Mz about the CG, FRD [N m]
-  T collective_tilt_rad{0};       ///< a_c from the transition manager [rad]
-  T airspeed_m_s{0};              ///< Va [m/s], >= 0
+  T thrust_N{0};                 ///< u1, force along -z_b the rotors are to produce [N]
+  std::array<T, 3> moment_Nm{};  ///< Mx, My, Mz about the CG, FRD [N m]
+  T collective_tilt_rad{0};      ///< a_c from the transition manager [rad]
+  T airspeed_m_s{0};             ///< Va [m/s], >= 0
 };
 
 template <typename T>
@@ -209,7 +210,7 @@ struct AllocationOutput {
   /// Thrust along -z_b [N], Mx, My, Mz [N m] produced by the outputs above (the forward
   /// map CalcProducedWrench of this allocator, at the input's airspeed).
   std::array<T, 4> achieved{};
-  std::array<T, 4> shortfall{};          ///< demand - achieved (demand after kInputInvalid)
+  std::array<T, 4> shortfall{};  ///< demand - achieved (demand after kInputInvalid)
   std::uint32_t status{kAllocationOk};
 };
 

@@ -74,6 +74,11 @@ struct VehicleParams {
   /// Front tilt servo rate limit [rad/s], > 0. Documented default 10.5 (doc01 s8; below
   /// about 4 rad/s the yaw channel fails).
   double tilt_rate_limit_rad_s{10.5};
+  /// |differential front tilt| the allocation may use for yaw [rad], in [0, pi/4].
+  /// Documented default 30 deg: with the rear cant in the y-z plane the hover trim alone
+  /// needs 12.6 deg (the cant's yaw), so 15 deg left about 1.4 N m of yaw authority and the
+  /// full-vehicle hover circle lost its yaw barrier within seconds.
+  double tilt_diff_max_rad{0.52359877559829887};
   /// Elevon deflection limit, symmetric [rad], in (0, pi/2). Documented default 25 deg
   /// (this project's choice, a common hobby-servo elevon throw; the paper has no elevons).
   double elevon_max_rad{0.43633231299858238};

@@ -45,12 +45,7 @@ class ControlOrientedPlant final : public HostPlant {
 class FullVehicle final : public HostPlant {
  public:
   explicit FullVehicle(const Scenario& s)
-      : s_(s), plant_(s.vehicle), allocator_(AllocatorConfig(s)) {}
-  static controller::AllocationConfig AllocatorConfig(const Scenario& s) {
-    auto c = controller::FromVehicle(s.vehicle);
-    c.tilt_diff_max_rad = 0.5235987755982988;
-    return c;
-  }
+      : s_(s), plant_(s.vehicle), allocator_(controller::FromVehicle(s.vehicle)) {}
   int size() const override { return model::full_state::kSize; }
 
   std::vector<double> InitialState() const override {

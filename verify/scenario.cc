@@ -116,6 +116,7 @@ void ReadVehicle(ConfigReader& t, model::VehicleParams* p) {
   p->tilt_min_rad = t.Angle("tilt_min", p->tilt_min_rad, Range::Closed(-kHalfPi, kHalfPi));
   p->tilt_max_rad = t.Angle("tilt_max", p->tilt_max_rad, Range::Closed(p->tilt_min_rad, std::numbers::pi));
   p->tilt_rate_limit_rad_s = t.Number("tilt_rate_limit_rad_s", p->tilt_rate_limit_rad_s, Range::Positive());
+  p->tilt_diff_max_rad = t.Angle("tilt_diff_max", p->tilt_diff_max_rad, Range::Closed(0, std::numbers::pi / 4));
   p->elevon_max_rad = t.Angle("elevon_max", p->elevon_max_rad, Range::Open(0, kHalfPi));
   p->elevon_rate_limit_rad_s = t.Number("elevon_rate_limit_rad_s", p->elevon_rate_limit_rad_s, Range::Positive());
   p->Jxz_kg_m2 = t.Number("Jxz_kg_m2", p->Jxz_kg_m2, Range::Any());

@@ -93,9 +93,8 @@ std::array<double, 4> ReferenceWrench(const AllocationConfig& c, const std::arra
   const double l3 = c.rear_rotor_offset_m, g3 = c.rear_cant_rad;
   const double ratio = c.torque_coeff_Nm_s2 / c.thrust_coeff_N_s2;
   const std::array<Vec, 3> r{Vec{l2, -l1 / 2, 0}, Vec{l2, l1 / 2, 0}, Vec{-l3, 0, 0}};
-  const Vec rear = c.rear_cant_plane == RearCantPlane::kYZ
-                       ? Vec{0, std::sin(g3), -std::cos(g3)}
-                       : Vec{std::sin(g3), 0, -std::cos(g3)};
+  const Vec rear = c.rear_cant_plane == RearCantPlane::kYZ ? Vec{0, std::sin(g3), -std::cos(g3)}
+                                                           : Vec{std::sin(g3), 0, -std::cos(g3)};
   const std::array<Vec, 3> d{Vec{std::sin(a0), 0, -std::cos(a0)},
                              Vec{std::sin(a1), 0, -std::cos(a1)}, rear};
   const std::array<double, 3> spin{+1, -1, +1};
@@ -118,11 +117,11 @@ std::array<double, 4> ReferenceWrench(const AllocationConfig& c, const std::arra
 
 // The step and the forward map never throw (doc 00), for every scalar.
 template <typename T>
-constexpr bool kStepIsNoexcept =
-    noexcept(std::declval<const ControlAllocator<T>&>().Allocate(
-        std::declval<const AllocationInput<T>&>())) &&
-    noexcept(std::declval<const ControlAllocator<T>&>().CalcProducedWrench(
-        std::declval<const AllocationOutput<T>&>(), std::declval<const T&>()));
+constexpr bool kStepIsNoexcept = noexcept(std::declval<const ControlAllocator<T>&>().Allocate(
+    std::declval<const AllocationInput<
+        T>&>())) && noexcept(std::declval<const ControlAllocator<T>&>()
+                                 .CalcProducedWrench(std::declval<const AllocationOutput<T>&>(),
+                                                     std::declval<const T&>()));
 static_assert(kStepIsNoexcept<double>);
 static_assert(kStepIsNoexcept<float>);
 
@@ -139,8 +138,8 @@ template <typename T>
   for (int i = 0; i < 3; ++i) {
     const double w = static_cast<double>(out.rotor_speed_rad_s[i]);
     if (!(w >= 0.0 && w <= w_max)) {
-      return ::testing::AssertionFailure() << "rotor " << i << " speed " << w << " outside [0, "
-                                           << w_max << "]";
+      return ::testing::AssertionFailure()
+             << "rotor " << i << " speed " << w << " outside [0, " << w_max << "]";
     }
   }
   const double a0 = static_cast<double>(out.tilt_rad[0]), a1 = static_cast<double>(out.tilt_rad[1]);
@@ -151,8 +150,8 @@ template <typename T>
     }
   }
   if (!(std::abs(a0 - a1) <= 2 * c.tilt_diff_max_rad + tilt_slack)) {
-    return ::testing::AssertionFailure() << "|a0 - a1| = " << std::abs(a0 - a1)
-                                         << " beyond 2 tilt_diff_max";
+    return ::testing::AssertionFailure()
+           << "|a0 - a1| = " << std::abs(a0 - a1) << " beyond 2 tilt_diff_max";
   }
   for (int i = 0; i < 2; ++i) {
     const double e = static_cast<double>(out.elevon_rad[i]);
@@ -169,8 +168,8 @@ template <typename T>
       return ::testing::AssertionFailure() << "non-finite achieved/shortfall " << i;
     }
     if (!(w[i] == out.achieved[i])) {
-      return ::testing::AssertionFailure() << "achieved[" << i << "] = " << out.achieved[i]
-                                           << " is not the forward map " << w[i];
+      return ::testing::AssertionFailure()
+             << "achieved[" << i << "] = " << out.achieved[i] << " is not the forward map " << w[i];
     }
     if (valid && !(out.shortfall[i] == T(demand[i] - out.achieved[i]))) {
       return ::testing::AssertionFailure() << "shortfall[" << i << "] is not demand - achieved";
@@ -237,6 +236,15 @@ TEST(AllocationConfigTest, FromVehicleTakesTheFieldsTheVehicleHas) {
   p.rotor_max_thrust_N = 80.0;
   p.wing_span_m = 2.5;
   p.mean_chord_m = 0.2;
+  p.rear_cant_plane = model::RearCantPlane::kXZ;
+  p.tilt_min_rad = -0.4;
+  p.tilt_max_rad = 1.9;
+  p.tilt_diff_max_rad = 0.45;
+  p.elevon_max_rad = 0.35;
+  p.air_density_kg_m3 = 1.1;
+  p.aero.c_ell_delta_a = 0.15;
+  p.aero.cm_delta_e = -0.8;
+  p.aero.cn_delta_a = 0.05;
   // WHEN converted
   const AllocationConfig c = FromVehicle(p);
   // THEN those fields are copied, S = span x chord, and the rest keep their defaults
@@ -250,9 +258,18 @@ TEST(AllocationConfigTest, FromVehicleTakesTheFieldsTheVehicleHas) {
   EXPECT_EQ(c.wing_span_m, 2.5);
   EXPECT_EQ(c.mean_chord_m, 0.2);
   EXPECT_EQ(c.wing_area_m2, 2.5 * 0.2);
+  EXPECT_EQ(c.rear_cant_plane, model::RearCantPlane::kXZ);
+  EXPECT_EQ(c.tilt_min_rad, -0.4);
+  EXPECT_EQ(c.tilt_max_rad, 1.9);
+  EXPECT_EQ(c.tilt_diff_max_rad, 0.45);
+  EXPECT_EQ(c.elevon_max_rad, 0.35);
+  EXPECT_EQ(c.air_density_kg_m3, 1.1);
+  EXPECT_EQ(c.c_ell_delta_a, 0.15);
+  EXPECT_EQ(c.c_m_delta_e, -0.8);
+  EXPECT_EQ(c.c_n_delta_a, 0.05);
   const AllocationConfig d;
-  EXPECT_EQ(c.tilt_diff_max_rad, d.tilt_diff_max_rad);
-  EXPECT_EQ(c.c_m_delta_e, d.c_m_delta_e);
+  EXPECT_EQ(c.blend_airspeed_m_s, d.blend_airspeed_m_s);
+  EXPECT_EQ(c.transition_airspeed_m_s, d.transition_airspeed_m_s);
   EXPECT_TRUE(CheckAllocationConfig(c).ok());
 }
 
@@ -268,9 +285,12 @@ TEST(AllocationForwardMapTest, MatchesTheCrossProductsOfTheConventions) {
     const double w_max = alloc.rotor_max_speed_rad_s();
     for (std::uint64_t k = 0; k < 200; ++k) {
       AllocationOutput<double> out;
-      for (int i = 0; i < 3; ++i) out.rotor_speed_rad_s[i] = w_max * rng.Uniform(k, 0) * (i + 1) / 3;
-      out.tilt_rad = {(-30 + 150 * rng.Uniform(k, 1)) * kDeg, (-30 + 150 * rng.Uniform(k, 2)) * kDeg};
-      out.elevon_rad = {(2 * rng.Uniform(k, 3) - 1) * 0.4, (2 * rng.Uniform(k + 1000, 3) - 1) * 0.4};
+      for (int i = 0; i < 3; ++i)
+        out.rotor_speed_rad_s[i] = w_max * rng.Uniform(k, 0) * (i + 1) / 3;
+      out.tilt_rad = {(-30 + 150 * rng.Uniform(k, 1)) * kDeg,
+                      (-30 + 150 * rng.Uniform(k, 2)) * kDeg};
+      out.elevon_rad = {(2 * rng.Uniform(k, 3) - 1) * 0.4,
+                        (2 * rng.Uniform(k + 1000, 3) - 1) * 0.4};
       const double va = k % 2 ? 17.0 : 0.0;
       // WHEN the allocator's forward map and the cross products are evaluated
       const auto w = alloc.CalcProducedWrench(out, va);
@@ -372,8 +392,8 @@ TEST(AllocationTiltTest, RoundTripAtThirtyAndSixtyDegrees) {
     double tilt, z_min, z_max;
     std::array<double, 4> yaw;
   };
-  for (const Grid& g : {Grid{30, 60, 150, {-7.0, -5.0, -4.0, -3.0}},
-                        Grid{60, 50, 100, {-9.0, -4.0, 0.0, 0.8}}}) {
+  for (const Grid& g :
+       {Grid{30, 60, 150, {-7.0, -5.0, -4.0, -3.0}}, Grid{60, 50, 100, {-9.0, -4.0, 0.0, 0.8}}}) {
     const double tilt = g.tilt;
     for (double z = g.z_min; z <= g.z_max; z += 10) {
       for (double mx : {-5.0, -2.5, 0.0, 2.5, 5.0}) {
@@ -383,13 +403,13 @@ TEST(AllocationTiltTest, RoundTripAtThirtyAndSixtyDegrees) {
             // WHEN allocated
             const auto out = alloc.Allocate(in);
             // THEN no limit is reached and the demand is reproduced
-            EXPECT_EQ(out.status, kAllocationOk) << tilt << ": " << z << " " << mx << " " << my
-                                                 << " " << mz;
+            EXPECT_EQ(out.status, kAllocationOk)
+                << tilt << ": " << z << " " << mx << " " << my << " " << mz;
             EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol)) << tilt << ": " << z;
             EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
             // AND the front tilts straddle the collective: a_0 + a_1 = 2 a_c
-            EXPECT_TRUE(CompareNear(out.tilt_rad[0] + out.tilt_rad[1], 2 * tilt * kDeg, 0.0,
-                                    1e-14));
+            EXPECT_TRUE(
+                CompareNear(out.tilt_rad[0] + out.tilt_rad[1], 2 * tilt * kDeg, 0.0, 1e-14));
           }
         }
       }
@@ -418,8 +438,7 @@ TEST(AllocationTiltTest, ReproducesEveryAttainableDemandUpToSeventyFiveDegrees) 
     // THEN the demand is met (not necessarily by the same settings) and nothing is reported
     // reduced
     EXPECT_TRUE(MeetsDemand(in, out, kRoundTripTol)) << "k " << k;
-    EXPECT_EQ(out.status & (kThrustReduced | kThrustRaised | kYawReduced | kRollPitchReduced),
-              0u)
+    EXPECT_EQ(out.status & (kThrustReduced | kThrustRaised | kYawReduced | kRollPitchReduced), 0u)
         << "k " << k;
     for (double s : out.shortfall) worst = std::max(worst, std::abs(s));
     ++n;
@@ -453,8 +472,8 @@ TEST(AllocationAirspeedTest, AtFifteenMetresPerSecondTheElevonsCarryRollAndPitch
   const double de = 2.0 / (q * c.wing_area_m2 * c.mean_chord_m * c.c_m_delta_e);
   EXPECT_TRUE(CompareNear(out.elevon_rad[0], de + da, 0.0, 1e-12));
   EXPECT_TRUE(CompareNear(out.elevon_rad[1], de - da, 0.0, 1e-12));
-  EXPECT_TRUE(CompareNear(rotors[3], -q * c.wing_area_m2 * c.wing_span_m * c.c_n_delta_a * da,
-                          0.0, kRoundTripTol));
+  EXPECT_TRUE(CompareNear(rotors[3], -q * c.wing_area_m2 * c.wing_span_m * c.c_n_delta_a * da, 0.0,
+                          kRoundTripTol));
   // AND compared with the same demand at hover, the rotors differ (their share was reduced)
   const auto hover = alloc.Allocate(Demand<double>(kWeightN, 3, 2, 0, 0, 0));
   EXPECT_GT(std::abs(Thrusts(hover)[0] - Thrusts(hover)[1]), 0.5);
@@ -474,8 +493,10 @@ TEST(AllocationAirspeedTest, BetweenBlendAndTransitionTheElevonsTakeTheirShare) 
   const double q = 0.5 * 1.225 * 81;
   const double da = 0.5 * (out.elevon_rad[0] - out.elevon_rad[1]);
   const double de = 0.5 * (out.elevon_rad[0] + out.elevon_rad[1]);
-  EXPECT_TRUE(CompareNear(q * c.wing_area_m2 * c.wing_span_m * c.c_ell_delta_a * da, 1.0, 0.0, 1e-12));
-  EXPECT_TRUE(CompareNear(q * c.wing_area_m2 * c.mean_chord_m * c.c_m_delta_e * de, 0.5, 0.0, 1e-12));
+  EXPECT_TRUE(
+      CompareNear(q * c.wing_area_m2 * c.wing_span_m * c.c_ell_delta_a * da, 1.0, 0.0, 1e-12));
+  EXPECT_TRUE(
+      CompareNear(q * c.wing_area_m2 * c.mean_chord_m * c.c_m_delta_e * de, 0.5, 0.0, 1e-12));
   // AND below the blend airspeed the elevons stay at zero
   const auto slow = alloc.Allocate(Demand<double>(kWeightN, 2, 1, 0, 0, 7.9));
   EXPECT_EQ(slow.elevon_rad[0], 0.0);
@@ -744,10 +765,10 @@ TYPED_TEST(AllocationAllScalarsTest, RandomDemandsStayWithinTheLimits) {
   const CounterRng rng(2026, 33);
   for (std::uint64_t k = 0; k < 10000; ++k) {
     const double huge = k % 97 == 0 ? 1e20 : 1.0;
-    const auto in = Demand<T>(huge * (-100 + 500 * rng.Uniform(k, 0)),
-                              -150 + 300 * rng.Uniform(k, 1), huge * (-150 + 300 * rng.Uniform(k, 2)),
-                              -80 + 160 * rng.Uniform(k, 3), -40 + 170 * rng.Uniform(k + 50000, 0),
-                              40 * rng.Uniform(k + 50000, 1));
+    const auto in =
+        Demand<T>(huge * (-100 + 500 * rng.Uniform(k, 0)), -150 + 300 * rng.Uniform(k, 1),
+                  huge * (-150 + 300 * rng.Uniform(k, 2)), -80 + 160 * rng.Uniform(k, 3),
+                  -40 + 170 * rng.Uniform(k + 50000, 0), 40 * rng.Uniform(k + 50000, 1));
     // WHEN allocated
     const auto out = alloc.Allocate(in);
     // THEN every output is finite and within its limits, and achieved/shortfall are exact
@@ -770,10 +791,10 @@ TYPED_TEST(AllocationFloatTest, MatchesTheDoubleReference) {
   struct Case {
     double z, mx, my, mz, tilt_deg, va;
   };
-  const Case cases[] = {{88.2, 0, 0, 0, 0, 0},    {120, 8, -6, -4, 0, 0},  {60, -9, 9, 0.3, 0, 0},
-                        {88.2, 3, 2, -2, 30, 0},  {70, -5, 4, 0, 60, 0},   {88.2, 3, 2, 0, 0, 15},
-                        {88.2, 20, -3, 0, 0, 15}, {300, 0, 0, 0, 0, 0},    {240, 5, 0, 0, 0, 0},
-                        {88.2, 100, 0, 0, 0, 0},  {88.2, 0, 0, 50, 0, 0},  {88.2, 1, -1, 0, -20, 0}};
+  const Case cases[] = {{88.2, 0, 0, 0, 0, 0},    {120, 8, -6, -4, 0, 0}, {60, -9, 9, 0.3, 0, 0},
+                        {88.2, 3, 2, -2, 30, 0},  {70, -5, 4, 0, 60, 0},  {88.2, 3, 2, 0, 0, 15},
+                        {88.2, 20, -3, 0, 0, 15}, {300, 0, 0, 0, 0, 0},   {240, 5, 0, 0, 0, 0},
+                        {88.2, 100, 0, 0, 0, 0},  {88.2, 0, 0, 50, 0, 0}, {88.2, 1, -1, 0, -20, 0}};
   // Tolerance: the float solve stops at float round-off like the double one at double's,
   // so the difference is float rounding of quantities up to 225 N (measured 0.5 epsilon x
   // 225 N on the feasible cases), except where roll/pitch is reduced: there the allocator
