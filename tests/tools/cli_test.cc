@@ -363,4 +363,36 @@ TEST(CliTest, IntegrationFailureExitsThree) {
   EXPECT_NE(j["integration"]["message"].get<std::string>().find("mxstep"), std::string::npos);
 }
 
+TEST(CliTest, CompareWritesTheThreeControllerTable) {
+  // GIVEN Case 1 (IAOBS, BS and [pid])
+  const fs::path dir = FreshDir();
+  // WHEN compared over the steady state
+  const CliRun r = Tricert({"compare", kCase1, "--from", "4", "--out", (dir / "cmp").string()}, dir);
+  // THEN it exits 0, prints a row per controller and channel, and writes the CSV (header +
+  // 3 x 6 rows), the JSON and one result folder per controller
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (const char* c : {"IAOBS", "BS", "PID"}) {
+    EXPECT_NE(r.out.find(c), std::string::npos) << c;
+    EXPECT_TRUE(fs::exists(dir / "cmp" / c / "result.json")) << c;
+  }
+  const std::string csv = ReadText(dir / "cmp" / "compare.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 6) << csv;
+  EXPECT_EQ(csv.rfind("controller,channel,unit,e0,iae,itae,rms,max_abs,overshoot", 0), 0u) << csv;
+  const auto j = nlohmann::json::parse(ReadText(dir / "cmp" / "compare.json"));
+  EXPECT_EQ(j["schema"], "tricert.compare/1");
+  EXPECT_EQ(j["rows"].size(), 18u);
+}
+
+TEST(CliTest, TrimReportsHoverAndLevelTrimsOrTheBindingLimit) {
+  const fs::path dir = FreshDir();
+  // GIVEN the full-vehicle scenario WHEN trimmed at 18 m/s THEN it converges and exits 0
+  const CliRun ok = Tricert({"trim", "scenarios/paper_case1_full.toml", "--airspeed", "18"}, dir);
+  ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
+  EXPECT_NE(ok.out.find("delta = +12.6"), std::string::npos) << ok.out;  // doc 01 s8's asymmetry
+  // WHEN asked for 110 m/s THEN it says which limit binds and exits 1
+  const CliRun no = Tricert({"trim", "scenarios/paper_case1_full.toml", "--airspeed", "110"}, dir);
+  EXPECT_EQ(no.exit_code, 1) << Describe(no);
+  EXPECT_NE(no.out.find("front rotor at max speed"), std::string::npos) << no.out;
+}
+
 }  // namespace

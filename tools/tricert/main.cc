@@ -19,6 +19,7 @@
 #include "common/errors.h"
 #include "controller/gains.h"
 #include "model/control_plant.h"
+#include "model/trim.h"
 #include "reports/run_writer.h"
 #include "reports/version.h"
 #include "verify/compare.h"
@@ -131,6 +132,21 @@ int Compare(const std::string& file, const std::string& mode, std::optional<std:
   return kExitPass;
 }
 
+int Trim(const std::string& file, const std::vector<double>& airspeeds) {
+  const auto s = verify::LoadScenario(file);
+  const auto hover = model::SolveHoverTrim(s.vehicle);
+  std::printf("%s: hover trim (collective tilt 0, doc 01 s8)\n%s\n", s.name.c_str(), model::Describe(hover).c_str());
+  bool all = hover.converged;
+  for (double v : airspeeds) {
+    model::LevelTrimRequest req;
+    req.airspeed_m_s = v;
+    const auto level = model::SolveLevelTrim(s.vehicle, req);
+    std::printf("level flight in fixed-wing mode at %s m/s\n%s\n", FormatNumber(v).c_str(), model::Describe(level).c_str());
+    all = all && level.converged;
+  }
+  return all ? kExitPass : kExitFail;
+}
+
 int Run(const std::vector<std::string>& files, const std::string& out, bool strict) {
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   bool all_pass = true;
@@ -197,6 +213,11 @@ int main(int argc, char** argv) {
   cmp->add_option("--from", window_start_s, "Metrics from this time [s] (default: the whole flight)");
   cmp->add_option("--out", out, "Output folder: compare.csv, compare.json, one folder per controller")->required();
 
+  std::vector<double> airspeeds{15.0, 18.0, 22.0, 25.0};
+  auto* trim = app.add_subcommand("trim", "Hover trim and level-flight trims of the scenario's full vehicle, or which limit binds");
+  trim->add_option("scenario", file, "Scenario TOML file (its [vehicle])")->required();
+  trim->add_option("--airspeed", airspeeds, "Level-flight airspeeds [m/s] (default 15 18 22 25)");
+
   std::vector<std::string> files;
   bool strict = false;
   auto* run = app.add_subcommand("run", "Fly every gain set of each scenario in both modes; print the verdicts");
@@ -217,6 +238,7 @@ int main(int argc, char** argv) {
       return Simulate(file, gains, mode, seed, out);
     }
     if (*chk) return CheckGains(file, gains);
+    if (*trim) return Trim(file, airspeeds);
     if (*cmp) {
       std::optional<std::uint64_t> seed;
       if (cmp_seed->count() > 0) seed = seed_value;
