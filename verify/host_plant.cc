@@ -45,7 +45,7 @@ class ControlOrientedPlant final : public HostPlant {
 class FullVehicle final : public HostPlant {
  public:
   explicit FullVehicle(const Scenario& s)
-      : s_(s), plant_(s.vehicle), allocator_(controller::FromVehicle(s.vehicle)) {}
+      : s_(s), plant_(s.vehicle, s.full_options), allocator_(controller::FromVehicle(s.vehicle)) {}
   int size() const override { return model::full_state::kSize; }
 
   std::vector<double> InitialState() const override {

@@ -372,6 +372,11 @@ Scenario Load(ConfigReader& root) {
                         "\": expected one of the [gains.NAME] tables: " + names);
     }
   }
+  if (auto t = root.OptTable("plant_options")) {  // full vehicle: isolate a mechanism
+    s.full_options.aerodynamics = t->Bool("aerodynamics", true);
+    s.full_options.ideal_actuators = t->Bool("ideal_actuators", false);
+    t->Finish();
+  }
   if (auto t = root.OptTable("wind")) {  // steady wind in NED, full vehicle only
     s.wind_ned_m_s = {t->Number("north_m_s", 0.0, Range::Any()), t->Number("east_m_s", 0.0, Range::Any()),
                       t->Number("down_m_s", 0.0, Range::Any())};

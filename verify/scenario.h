@@ -16,6 +16,7 @@
 #include "controller/blf_controller.h"
 #include "controller/pid_controller.h"
 #include "model/control_plant.h"
+#include "model/full_plant.h"
 
 namespace tricert::verify {
 
@@ -88,6 +89,8 @@ struct Scenario {
   /// plant = "full": the full vehicle of doc 01 s3 through the allocation (cascade control).
   bool full_vehicle{false};
   std::array<double, 3> wind_ned_m_s{};  ///< steady wind (full vehicle) [m/s]
+  /// Full vehicle: switch parts of the physics off to isolate a mechanism ([plant_options]).
+  model::FullPlantOptions full_options;
   double duration_s{12.0};
   std::uint64_t seed{1};
   IntegrationConfig integration;

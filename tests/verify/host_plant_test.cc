@@ -113,5 +113,27 @@ TEST(HostPlantTest, FullVehicleFlightRunsAndReportsTheAllocation) {
   }
 }
 
+TEST(FullVehicleFindingTest, ActuatorLagsAreWhatTheHoverCircleCannotAbsorbAt100Hz) {
+  // GIVEN Case 1's circle on the full vehicle with the tilt held in rotor mode (doc 01 s8
+  // expects it to stay inside every barrier)
+  const Scenario real = LoadScenario(kFullHover);
+  RunOptions opt;
+  opt.mode = Mode::kSampled;
+  // WHEN the actuators are made ideal (infinite bandwidth; limits kept)
+  Scenario ideal = real;
+  ideal.full_options.ideal_actuators = true;
+  const auto ri = Simulate(ideal, opt);
+  // THEN every channel stays inside its barrier (measured: pitch 0.41, altitude 0.63 kb)
+  EXPECT_EQ(ri.verdict, "pass");
+  // AND with the real rotor (16.7 ms) and tilt-servo (30 ms, 10.5 rad/s) lags at the 100 Hz
+  // sample rate the paper's attitude gains let roll and pitch oscillate until they leave
+  // their barriers (measured: first at 11.1 s, yaw; roll 1.66 kb, pitch 1.37 kb): this
+  // records the finding, and fails when a change of the loop makes it fly
+  const auto rr = Simulate(real, opt);
+  EXPECT_EQ(rr.verdict, "fail");
+  EXPECT_GT(rr.channels[model::kRoll].max_barrier_ratio, 1.0);
+  EXPECT_GT(*rr.channels[model::kRoll].first_violation_s, 6.0);  // flies the first 6 s
+}
+
 }  // namespace
 }  // namespace tricert::verify
