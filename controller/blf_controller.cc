@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "common/scalars.h"
+#include "controller/attitude_reference.h"
 
 namespace tricert::controller {
 
@@ -38,25 +39,6 @@ ControllerState<T> BlfController<T>::InitialState(const Measurement<T>& y,
 }
 
 template <typename T>
-void BlfController<T>::AttitudeReference(const T& ux, const T& uy, const T& yaw,
-                                         ControllerOutput<T>* out) const noexcept {
-  using std::asin;
-  using std::cos;
-  using std::sin;
-  // Heading-frame components: a_right = sin(phi_d), a_fwd = cos(phi_d) sin(theta_d)
-  // (invert doc 01 s4: sin(phi_d) = -ux sin(psi_d) + uy cos(psi_d), ...).
-  const T sy = sin(yaw), cy = cos(yaw);
-  const T a_right = -ux * sy + uy * cy;
-  const T a_fwd = -(ux * cy + uy * sy);
-  bool sat = false;
-  const T s_phi = Clamp(a_right, T(-sin_limit_), sin_limit_, &sat);
-  const T phi = asin(s_phi);
-  const T s_theta = Clamp(a_fwd / cos(phi), T(-sin_limit_), sin_limit_, &sat);
-  out->attitude_cmd = {phi, asin(s_theta), yaw};
-  if (sat) out->status |= kAttitudeRefSaturated;
-}
-
-template <typename T>
 ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const Reference<T>& ref,
                                                  const ControllerState<T>& state) const noexcept {
   using std::cos;
@@ -80,7 +62,9 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
     }
     const T tx = m_ * v_x, ty = m_ * v_y;
     const T norm = sqrt(tx * tx + ty * ty + tz * tz);
-    AttitudeReference(tx / norm, ty / norm, ref.yaw, &out);
+    if (AttitudeFromThrustDirection(T(tx / norm), T(ty / norm), ref.yaw, sin_limit_, &out.attitude_cmd)) {
+      out.status |= kAttitudeRefSaturated;
+    }
     const T cphi = cos(out.attitude_cmd[0]), sphi = sin(out.attitude_cmd[0]);
     const T cth = cos(out.attitude_cmd[1]), sth = sin(out.attitude_cmd[1]);
     const T cy = cos(ref.yaw), sy = sin(ref.yaw);
@@ -112,7 +96,9 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
   }
   out.ux = m_ * v_x / u1_dir;
   out.uy = m_ * v_y / u1_dir;
-  AttitudeReference(out.ux, out.uy, ref.yaw, &out);
+  if (AttitudeFromThrustDirection(out.ux, out.uy, ref.yaw, sin_limit_, &out.attitude_cmd)) {
+    out.status |= kAttitudeRefSaturated;
+  }
 
   // Attitude channels track the filtered references.
   for (int i = 0; i < 3; ++i) {

@@ -117,8 +117,6 @@ class BlfController {
   int num_active_channels() const { return ideal_attitude_ ? 3 : 6; }
 
  private:
-  /// Attitude references from the thrust direction with the attitude limit (doc 01 s4).
-  void AttitudeReference(const T& ux, const T& uy, const T& yaw, ControllerOutput<T>* out) const noexcept;
 
   std::array<BlfChannel<T>, 6> channels_;
   CommandFilter<T> filter_;

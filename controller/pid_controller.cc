@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/scalars.h"
+#include "controller/attitude_reference.h"
 
 
 namespace tricert::controller {
@@ -57,26 +58,6 @@ PidState<T> PidController<T>::InitialState(const Measurement<T>& y,
     s.rate_filter[i] = y[7 + 2 * i];
   }
   return s;
-}
-
-template <typename T>
-bool PidController<T>::AttitudeReference(const T& ux, const T& uy, const T& yaw,
-                                         ControllerOutput<T>* out) const noexcept {
-  using std::asin;
-  using std::cos;
-  using std::sin;
-  // doc 01 s4 inverted, as BlfController::AttitudeReference: a_right = sin(phi_d),
-  // a_fwd = cos(phi_d) sin(theta_d).
-  const T sy = sin(yaw), cy = cos(yaw);
-  const T a_right = -ux * sy + uy * cy;
-  const T a_fwd = -(ux * cy + uy * sy);
-  bool sat = false;
-  const T s_phi = Clamp(a_right, T(-sin_limit_), sin_limit_, &sat);
-  const T phi = asin(s_phi);
-  const T s_theta = Clamp(T(a_fwd / cos(phi)), T(-sin_limit_), sin_limit_, &sat);
-  out->attitude_cmd = {phi, asin(s_theta), yaw};
-  if (sat) out->status |= kAttitudeRefSaturated;
-  return sat;
 }
 
 namespace {
@@ -156,7 +137,10 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
   }
   const T norm = sqrt(a[1] * a[1] + a[2] * a[2] + tz * tz);
   const T ux_cmd = a[1] / norm, uy_cmd = a[2] / norm;
-  if (AttitudeReference(ux_cmd, uy_cmd, ref.yaw, &out)) sat_xy = true;
+  if (AttitudeFromThrustDirection(ux_cmd, uy_cmd, ref.yaw, sin_limit_, &out.attitude_cmd)) {
+    out.status |= kAttitudeRefSaturated;
+    sat_xy = true;
+  }
 
   bool thrust_sat = false;
   if (ideal_attitude_) {

@@ -189,10 +189,6 @@ class PidController {
   int num_active_channels() const { return ideal_attitude_ ? 3 : 6; }
 
  private:
-  /// Attitude references from the thrust direction with the attitude limit (doc 01 s4),
-  /// the same conversion as BlfController::AttitudeReference. Returns true if it clamped.
-  bool AttitudeReference(const T& ux, const T& uy, const T& yaw,
-                         ControllerOutput<T>* out) const noexcept;
 
   // Position and velocity loops, per channel (h, x, y).
   std::array<T, 3> pos_p_, vel_p_, vel_i_, vel_d_;

@@ -29,17 +29,9 @@
 #include "model/vehicle_params.h"
 #include "tests/common/compare.h"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "tests/common/allocation_counter.h"
 
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using tricert::testing::g_allocations;
 
 namespace tricert::controller {
 namespace {

@@ -32,16 +32,9 @@
 
 // The step allocates nothing (doc 00): this program counts the global operator new, as
 // tests/controller/no_heap_test.cc does for the BLF controller.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/common/allocation_counter.h"
+
+using tricert::testing::g_allocations;
 
 namespace tricert::controller {
 namespace {
