@@ -9,12 +9,8 @@
 namespace tricert::controller {
 
 template <typename T>
-BlfController<T>::BlfController(const ControllerConfig& c)
-    : channels_{BlfChannel<T>(c.channels[0]), BlfChannel<T>(c.channels[1]),
-                BlfChannel<T>(c.channels[2]), BlfChannel<T>(c.channels[3]),
-                BlfChannel<T>(c.channels[4]), BlfChannel<T>(c.channels[5])},
-      filter_(c.command_filter_wn_rad_s, c.command_filter_zeta),
-      m_(Cast<T>(c.mass_kg)),
+VehicleTerms<T>::VehicleTerms(const ControllerConfig& c)
+    : m_(Cast<T>(c.mass_kg)),
       g_(Cast<T>(c.gravity_m_s2)),
       sin_limit_(Cast<T>(std::sin(c.attitude_limit_rad))),
       thrust_min_(Cast<T>(c.thrust_min_N)),
@@ -25,6 +21,14 @@ BlfController<T>::BlfController(const ControllerConfig& c)
       moment_limit_{Cast<T>(c.moment_limit_Nm[0]), Cast<T>(c.moment_limit_Nm[1]),
                     Cast<T>(c.moment_limit_Nm[2])},
       ideal_attitude_(c.ideal_attitude) {}
+
+template <typename T>
+BlfController<T>::BlfController(const ControllerConfig& c)
+    : VehicleTerms<T>(c),
+      channels_{BlfChannel<T>(c.channels[0]), BlfChannel<T>(c.channels[1]),
+                BlfChannel<T>(c.channels[2]), BlfChannel<T>(c.channels[3]),
+                BlfChannel<T>(c.channels[4]), BlfChannel<T>(c.channels[5])},
+      filter_(c.command_filter_wn_rad_s, c.command_filter_zeta) {}
 
 template <typename T>
 ControllerState<T> BlfController<T>::InitialState(const Measurement<T>& y,
@@ -181,6 +185,7 @@ void BlfController<T>::SetAppliedInput(const Measurement<T>& y, const std::array
   for (int i = 0; i < 3; ++i) out->v_applied[3 + i] = moment_Nm[i] / j_[i];
 }
 
+TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(struct VehicleTerms)
 TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class BlfController)
 
 }  // namespace tricert::controller

@@ -79,8 +79,23 @@ struct ControllerOutput {
   std::uint32_t status{0};
 };
 
+/// The vehicle-side terms every controller casts once from its ControllerConfig: mass,
+/// gravity, attitude limit, thrust and moment limits, the guards, the controller's inertia.
 template <typename T>
-class BlfController {
+struct VehicleTerms {
+  explicit VehicleTerms(const ControllerConfig& c);
+  T m_, g_, sin_limit_, thrust_min_, thrust_max_, tilt_guard_, thrust_floor_;
+  std::array<T, 3> j_, moment_limit_;
+  bool ideal_attitude_;
+};
+
+template <typename T>
+class BlfController : private VehicleTerms<T> {
+  using VehicleTerms<T>::m_, VehicleTerms<T>::g_, VehicleTerms<T>::sin_limit_,
+      VehicleTerms<T>::thrust_min_, VehicleTerms<T>::thrust_max_, VehicleTerms<T>::tilt_guard_,
+      VehicleTerms<T>::thrust_floor_, VehicleTerms<T>::j_, VehicleTerms<T>::moment_limit_,
+      VehicleTerms<T>::ideal_attitude_;
+
  public:
   /// @pre ValidateOrThrow(config) passed.
   explicit BlfController(const ControllerConfig& config);
@@ -120,9 +135,6 @@ class BlfController {
 
   std::array<BlfChannel<T>, 6> channels_;
   CommandFilter<T> filter_;
-  T m_, g_, sin_limit_, thrust_min_, thrust_max_, tilt_guard_, thrust_floor_;
-  std::array<T, 3> j_, moment_limit_;
-  bool ideal_attitude_;
 };
 
 }  // namespace tricert::controller

@@ -10,7 +10,8 @@ namespace tricert::controller {
 
 template <typename T>
 PidController<T>::PidController(const PidGains& p, const ControllerConfig& c)
-    : pos_p_{Cast<T>(p.pos_p_z), Cast<T>(p.pos_p_xy), Cast<T>(p.pos_p_xy)},
+    : VehicleTerms<T>(c),
+      pos_p_{Cast<T>(p.pos_p_z), Cast<T>(p.pos_p_xy), Cast<T>(p.pos_p_xy)},
       vel_p_{Cast<T>(p.vel_p_z), Cast<T>(p.vel_p_xy), Cast<T>(p.vel_p_xy)},
       vel_i_{Cast<T>(p.vel_i_z), Cast<T>(p.vel_i_xy), Cast<T>(p.vel_i_xy)},
       vel_d_{Cast<T>(p.vel_d_z), Cast<T>(p.vel_d_xy), Cast<T>(p.vel_d_xy)},
@@ -33,18 +34,7 @@ PidController<T>::PidController(const PidGains& p, const ControllerConfig& c)
       rate_int_lim_{Cast<T>(p.rate_integrator_limit_rad_s2[0]),
                     Cast<T>(p.rate_integrator_limit_rad_s2[1]),
                     Cast<T>(p.rate_integrator_limit_rad_s2[2])},
-      inv_tau_w_(Cast<T>(1.0 / p.rate_d_filter_tau_s)),
-      m_(Cast<T>(c.mass_kg)),
-      g_(Cast<T>(c.gravity_m_s2)),
-      sin_limit_(Cast<T>(std::sin(c.attitude_limit_rad))),
-      thrust_min_(Cast<T>(c.thrust_min_N)),
-      thrust_max_(Cast<T>(c.thrust_max_N)),
-      tilt_guard_(Cast<T>(c.tilt_cos_guard)),
-      thrust_floor_(Cast<T>(c.thrust_floor_fraction * c.mass_kg * c.gravity_m_s2)),
-      j_{Cast<T>(c.inertia_kg_m2[0]), Cast<T>(c.inertia_kg_m2[1]), Cast<T>(c.inertia_kg_m2[2])},
-      moment_limit_{Cast<T>(c.moment_limit_Nm[0]), Cast<T>(c.moment_limit_Nm[1]),
-                    Cast<T>(c.moment_limit_Nm[2])},
-      ideal_attitude_(c.ideal_attitude) {}
+      inv_tau_w_(Cast<T>(1.0 / p.rate_d_filter_tau_s)) {}
 
 template <typename T>
 PidState<T> PidController<T>::InitialState(const Measurement<T>& y,

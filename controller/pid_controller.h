@@ -163,7 +163,12 @@ struct PidState {
 };
 
 template <typename T>
-class PidController {
+class PidController : private VehicleTerms<T> {
+  using VehicleTerms<T>::m_, VehicleTerms<T>::g_, VehicleTerms<T>::sin_limit_,
+      VehicleTerms<T>::thrust_min_, VehicleTerms<T>::thrust_max_, VehicleTerms<T>::tilt_guard_,
+      VehicleTerms<T>::thrust_floor_, VehicleTerms<T>::j_, VehicleTerms<T>::moment_limit_,
+      VehicleTerms<T>::ideal_attitude_;
+
  public:
   /// @param gains    the PID gains; @pre ValidateOrThrow(gains) passed.
   /// @param vehicle  the vehicle side and the limits (the channel gains and the command
@@ -197,10 +202,6 @@ class PidController {
   // Attitude and rate loops, per axis (roll, pitch, yaw).
   std::array<T, 3> att_p_, rate_max_, rate_p_, rate_i_, rate_d_, rate_int_lim_;
   T inv_tau_w_;
-  // Vehicle side.
-  T m_, g_, sin_limit_, thrust_min_, thrust_max_, tilt_guard_, thrust_floor_;
-  std::array<T, 3> j_, moment_limit_;
-  bool ideal_attitude_;
 };
 
 }  // namespace tricert::controller
