@@ -163,6 +163,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
                       {"ok", r.integration_ok},
                       {"message", r.integration_message},
                       {"t_end_s", r.t_end},
+                      {"diverged_at_s", Opt(r.diverged_at_s)},
                       {"steps", r.stats.steps},
                       {"rhs_evals", r.stats.rhs_evals},
                       {"error_test_failures", r.stats.error_test_failures},

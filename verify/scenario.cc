@@ -238,6 +238,7 @@ Scenario Load(ConfigReader& root) {
     default_gains_where = t.Where("default_gains");
     s.steady_state_after_s = t.Number("steady_state_after_s", 4.0, Range::NonNegative());
     s.observer_after_s = t.Number("observer_after_s", 2.0, Range::NonNegative());
+    s.divergence_stop_ratio = t.Number("divergence_stop_ratio", s.divergence_stop_ratio, Range::Open(1, 1e308));
     t.Finish();
   }
   if (auto t = root.OptTable("integration")) {

@@ -108,6 +108,9 @@ struct Scenario {
   NoiseConfig noise;
   double steady_state_after_s{4.0};  ///< RMS errors are also reported after this time
   double observer_after_s{2.0};      ///< observer errors are reported after this time
+  /// The flight stops once a true |e1| exceeds this many kb (it has failed already; a
+  /// diverging flight would otherwise take the integrator minutes). > 1.
+  double divergence_stop_ratio{10.0};
 
   /// The gain set by name ("" = the default); throws ConfigError listing the known names.
   const GainSet& Gains(const std::string& name) const;

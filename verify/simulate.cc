@@ -66,6 +66,14 @@ class Monitor {
     }
   }
 
+  /// True once a true error passed the scenario's divergence_stop_ratio kb.
+  bool Diverged() const {
+    for (int i = 0; i < n_; ++i) {
+      if (r_->channels[i].max_barrier_ratio > s_.divergence_stop_ratio) return true;
+    }
+    return false;
+  }
+
   void Finish() {
     for (int i = 0; i < n_; ++i) {
       auto& c = r_->channels[i];
@@ -142,6 +150,11 @@ void SetVerdict(const Scenario& s, SimulationResult* r) {
       r->reasons.push_back(os.str());
     }
   }
+  if (r->diverged_at_s) {
+    r->reasons.push_back("the flight was stopped at t = " + FormatMeasured(*r->diverged_at_s, 4) +
+                         " s: an error passed " + FormatNumber(s.divergence_stop_ratio) +
+                         " kb (scenario.divergence_stop_ratio); it had failed already");
+  }
   if (violated) {
     r->verdict = "fail";
   } else if (!r->integration_ok) {
@@ -214,14 +227,20 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         ctrl.Advance(dt, out, cstate.data());
         loop.set_segment(k);
         mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input), dt);
+        if (mon.Diverged()) {
+          r.diverged_at_s = tk;
+          break;
+        }
         if (k > 0) integ->Restart(tk, x.data());
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
-      const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
-      auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
-      const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
-      mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last), 0.0);
+      if (!r.diverged_at_s) {
+        const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
+        auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
+        const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
+        mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last), 0.0);
+      }
     } else {
       std::vector<double> z(static_cast<std::size_t>(loop.continuous_size()));
       const std::vector<double> x0 = plant.InitialState();
@@ -253,11 +272,15 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
         record(k, tk, dt);
+        if (mon.Diverged()) {
+          r.diverged_at_s = tk;
+          break;
+        }
         if (k > 0 && jumps_at(k)) integ->Restart(tk, z.data());
         integ->AdvanceTo(time_of(k + 1), z.data(), next_jump_after(k));
         t_reached = time_of(k + 1);
       }
-      record(n_samples, t_reached, 0.0);
+      if (!r.diverged_at_s) record(n_samples, t_reached, 0.0);
     }
   } catch (const SimulationError& e) {
     r.integration_ok = false;

@@ -63,6 +63,9 @@ struct SimulationResult {
   bool integration_ok{true};
   std::string integration_message;   ///< SUNDIALS' message on failure
   double t_end{0};                   ///< last time reached
+  /// Set when the flight was stopped early because an error passed
+  /// scenario.divergence_stop_ratio kb (the time it did).
+  std::optional<double> diverged_at_s;
   int num_channels{6};
   std::array<ChannelSummary, 6> channels{};
   double peak_thrust_N{0};

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -133,6 +134,28 @@ TEST(FullVehicleFindingTest, ActuatorLagsAreWhatTheHoverCircleCannotAbsorbAt100H
   EXPECT_EQ(rr.verdict, "fail");
   EXPECT_GT(rr.channels[model::kRoll].max_barrier_ratio, 1.0);
   EXPECT_GT(*rr.channels[model::kRoll].first_violation_s, 6.0);  // flies the first 6 s
+}
+
+TEST(FullVehicleFindingTest, ADivergingFlightStopsOnceItHasFailed) {
+  // GIVEN the paper's 0 -> 90 deg tilt schedule on the full vehicle (doc 01 s8: it cannot be
+  // flown), in continuous mode, where the integrator would crawl through the divergence
+  const Scenario s = LoadScenario(kSourceDir + "/scenarios/paper_case1_full.toml");
+  RunOptions opt;
+  opt.mode = Mode::kContinuous;
+  // WHEN flown
+  const auto r = Simulate(s, opt);
+  // THEN it fails, stops once an error passes divergence_stop_ratio kb (default 10), says so,
+  // and the recording ends there
+  EXPECT_EQ(r.verdict, "fail");
+  ASSERT_TRUE(r.diverged_at_s.has_value());
+  EXPECT_LT(*r.diverged_at_s, s.duration_s);
+  EXPECT_EQ(r.samples.back().t, *r.diverged_at_s);
+  double worst = 0;
+  for (int i = 0; i < 6; ++i) worst = std::max(worst, r.channels[i].max_barrier_ratio);
+  EXPECT_GT(worst, s.divergence_stop_ratio);
+  bool said = false;
+  for (const auto& why : r.reasons) said = said || why.find("divergence_stop_ratio") != std::string::npos;
+  EXPECT_TRUE(said);
 }
 
 }  // namespace
