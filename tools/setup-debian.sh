@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev                                     # linear algebra (model, allocation)
   libsundials-dev                                   # CVODE, ARKODE (integration)
   libboost-dev                                      # Boost.Odeint (benchmark peer), Interval
+  libmpfr-dev                                       # correctly rounded interval bounds (doc 02 s2)
   libcli11-dev                                      # command line
   nlohmann-json3-dev                                # result.json
   libtomlplusplus-dev                               # scenario files

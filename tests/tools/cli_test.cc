@@ -395,4 +395,27 @@ TEST(CliTest, TrimReportsHoverAndLevelTrimsOrTheBindingLimit) {
   EXPECT_NE(no.out.find("front rotor at max speed"), std::string::npos) << no.out;
 }
 
+TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1's IAOBS roll channel WHEN proved with the paper's rho and M THEN exit 0 and
+  // proof.json says proved, with every box proved and the largest closing rho above the paper's
+  const CliRun ok = Tricert({"prove", kCase1, "--channel", "roll", "--out", (dir / "ok").string()}, dir);
+  ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
+  const auto j = nlohmann::json::parse(ReadText(dir / "ok" / "proof.json"));
+  EXPECT_EQ(j["verdict"], "proved");
+  EXPECT_EQ(j["result"]["refuted_boxes"], 0);
+  EXPECT_EQ(j["result"]["inconclusive_boxes"], 0);
+  EXPECT_GT(j["result"]["proved_boxes"].get<int>(), 0);
+  EXPECT_GT(j["largest_closing_rho"].get<double>(), j["problem"]["paper_rho"].get<double>());
+  EXPECT_TRUE(j["counterexample"].is_null());
+  // WHEN rho is set to 3 c_a THEN a counterexample is reported and the exit code is 1
+  const CliRun bad = Tricert({"prove", kCase1, "--channel", "roll", "--rho", "22.3", "--out", (dir / "bad").string()}, dir);
+  EXPECT_EQ(bad.exit_code, 1) << Describe(bad);
+  const auto jb = nlohmann::json::parse(ReadText(dir / "bad" / "proof.json"));
+  EXPECT_EQ(jb["verdict"], "refuted");
+  EXPECT_GT(jb["counterexample"]["rigorous_lower"].get<double>(), 0.0);
+  // AND an unknown channel is bad input
+  EXPECT_EQ(Tricert({"prove", kCase1, "--channel", "rol", "--out", (dir / "x").string()}, dir).exit_code, 2);
+}
+
 }  // namespace

@@ -23,6 +23,7 @@
 #include "reports/run_writer.h"
 #include "reports/version.h"
 #include "verify/compare.h"
+#include "verify/interval_proof.h"
 #include "verify/metrics.h"
 #include "verify/scenario.h"
 #include "verify/simulate.h"
@@ -147,6 +148,93 @@ int Trim(const std::string& file, const std::vector<double>& airspeeds) {
   return all ? kExitPass : kExitFail;
 }
 
+struct ProveOptions {
+  std::string channel{"roll"};
+  double eps{0.05}, e2_max{1.0}, dtilde_max{1.0}, ef_max{1.0}, xi{0.5}, r_d{0.5};
+  std::optional<double> rho, m;
+  int max_depth{60};
+  std::size_t max_boxes{200000};
+};
+
+const char* StatusName(verify::BoxStatus b) {
+  return b == verify::BoxStatus::kProved ? "proved" : b == verify::BoxStatus::kRefuted ? "refuted" : "inconclusive";
+}
+
+int Prove(const std::string& file, const std::string& gains, const std::string& out, const ProveOptions& o) {
+  const auto s = verify::LoadScenario(file);
+  int ch = -1;
+  for (int i = 0; i < s.NumChannels(); ++i) {
+    if (o.channel == model::ChannelName(i)) ch = i;
+  }
+  if (ch < 0) throw ConfigError("--channel " + o.channel + ": expected one of the scenario's channels (altitude, x, y, roll, pitch, yaw)");
+  const auto& g = s.Gains(gains);
+  verify::DecayProblem p;
+  p.gains = g.channel[ch];
+  p.kb = s.kb[ch];
+  p.eps = o.eps;
+  p.e2_max = o.e2_max;
+  p.dtilde_max = o.dtilde_max;
+  p.ef_max = o.ef_max;
+  p.xi = o.xi;
+  p.r_d = o.r_d;
+  const auto analysis = controller::AnalyzeGains(p.gains);
+  p.rho = o.rho.value_or(analysis.rho);
+  p.m = o.m.value_or(verify::PaperM(o.xi, o.r_d));
+  verify::ProofLimits lim;
+  lim.max_depth = o.max_depth;
+  lim.max_boxes = o.max_boxes;
+  const auto r = verify::ProveDecay(p, lim);
+  const auto search = verify::LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, 20, lim);
+  const std::string verdict = r.Proved() ? "proved" : r.counterexample ? "refuted" : "inconclusive";
+  nlohmann::ordered_json boxes = nlohmann::ordered_json::array();
+  for (const auto& b : r.boxes) {
+    boxes.push_back({{"lo", b.box.lo}, {"hi", b.box.hi}, {"depth", b.box.depth}, {"status", StatusName(b.status)},
+                     {"upper", std::isfinite(b.upper) ? nlohmann::ordered_json(b.upper) : nlohmann::ordered_json(nullptr)}});
+  }
+  nlohmann::ordered_json j{
+      {"schema", "tricert.prove/1"},
+      {"scenario", s.name},
+      {"channel", o.channel},
+      {"gains", g.name},
+      {"verdict", verdict},
+      {"inequality", "V' + rho V - M <= 0 with the exact closed-loop V' (doc 01 s5), |d'| <= xi, |alpha''| <= r_d"},
+      {"problem", {{"c_a", p.gains.c_a}, {"c_b", p.gains.c_b}, {"l", p.gains.l}, {"tau_s", p.gains.tau_s},
+                   {"kb", p.kb}, {"e1_max", p.kb * (1 - p.eps)}, {"e2_max", p.e2_max}, {"dtilde_max", p.dtilde_max},
+                   {"ef_max", p.ef_max}, {"xi", p.xi}, {"r_d", p.r_d}, {"rho", p.rho}, {"m", p.m},
+                   {"paper_rho", analysis.rho}, {"paper_rho_binding", analysis.binding}}},
+      {"result", {{"proved_boxes", r.proved}, {"refuted_boxes", r.refuted}, {"inconclusive_boxes", r.inconclusive},
+                  {"enclosures", r.evaluated}, {"seconds", r.seconds}, {"boxes_per_second", r.boxes_per_second}}},
+      {"counterexample", r.counterexample ? nlohmann::ordered_json{{"e1", r.counterexample->point[0]},
+                                                                   {"e2", r.counterexample->point[1]},
+                                                                   {"dtilde", r.counterexample->point[2]},
+                                                                   {"ef", r.counterexample->point[3]},
+                                                                   {"value", r.counterexample->value},
+                                                                   {"rigorous_lower", r.counterexample->interval_lower}}
+                                          : nlohmann::ordered_json(nullptr)},
+      {"largest_closing_rho", search.any_proved ? nlohmann::ordered_json(search.rho) : nlohmann::ordered_json(nullptr)},
+      {"boxes", boxes},
+      {"provenance", reports::Provenance()}};
+  WriteFileAtomically(std::filesystem::path(out) / "proof.json", j.dump(2) + "\n");
+  std::printf("%s  %s  gains %s: V' + rho V - M <= 0 over |e1| <= %g, |e2| <= %g, |dtilde| <= %g, |ef| <= %g "
+              "(xi %g, r_d %g), rho %g (paper %g, %s), M %g\n",
+              s.name.c_str(), o.channel.c_str(), g.name.c_str(), p.kb * (1 - p.eps), p.e2_max, p.dtilde_max,
+              p.ef_max, p.xi, p.r_d, p.rho, analysis.rho, analysis.binding, p.m);
+  std::printf("  %zu boxes proved, %zu refuted, %zu inconclusive (%zu enclosures, %.3f s, %.0f boxes/s)\n",
+              r.proved, r.refuted, r.inconclusive, r.evaluated, r.seconds, r.boxes_per_second);
+  if (r.counterexample) {
+    const auto& c = *r.counterexample;
+    std::printf("  counterexample: e1 %g, e2 %g, dtilde %g, ef %g: F = %g (rigorous lower end %g)\n", c.point[0],
+                c.point[1], c.point[2], c.point[3], c.value, c.interval_lower);
+  }
+  if (search.any_proved) {
+    std::printf("  largest rho the proof closes for at this M: %g\n", search.rho);
+  } else {
+    std::printf("  no rho in [0, %g] closes at this M\n", 2.0 * p.gains.c_a);
+  }
+  std::printf("  verdict: %s\n  wrote %s/proof.json\n", verdict.c_str(), out.c_str());
+  return r.Proved() ? kExitPass : r.counterexample ? kExitFail : kExitInconclusive;
+}
+
 int Run(const std::vector<std::string>& files, const std::string& out, bool strict) {
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   bool all_pass = true;
@@ -218,6 +306,24 @@ int main(int argc, char** argv) {
   trim->add_option("scenario", file, "Scenario TOML file (its [vehicle])")->required();
   trim->add_option("--airspeed", airspeeds, "Level-flight airspeeds [m/s] (default 15 18 22 25)");
 
+  ProveOptions prove_opt;
+  double rho_value = 0.0, m_value = 0.0;
+  auto* prv = app.add_subcommand("prove", "Interval proof of the decay inequality V' + rho V - M <= 0 for one channel (rigorous, MPFR-rounded)");
+  prv->add_option("scenario", file, "Scenario TOML file")->required();
+  prv->add_option("--channel", prove_opt.channel, "altitude | x | y | roll | pitch | yaw (default roll)");
+  prv->add_option("--gains", gains, "Gain set name (default: the scenario's default_gains)");
+  prv->add_option("--eps", prove_opt.eps, "Box: |e1| <= kb (1 - eps) (default 0.05)")->check(CLI::Range(1e-6, 0.999));
+  prv->add_option("--e2-max", prove_opt.e2_max, "Box: |e2| bound (default 1)")->check(CLI::PositiveNumber);
+  prv->add_option("--dtilde-max", prove_opt.dtilde_max, "Box: |dtilde| bound (default 1)")->check(CLI::PositiveNumber);
+  prv->add_option("--ef-max", prove_opt.ef_max, "Box: |ef| bound (default 1)")->check(CLI::PositiveNumber);
+  prv->add_option("--xi", prove_opt.xi, "Bound on |d'| (default 0.5)")->check(CLI::NonNegativeNumber);
+  prv->add_option("--r-d", prove_opt.r_d, "Bound on |alpha''| (default 0.5)")->check(CLI::NonNegativeNumber);
+  auto* rho_opt = prv->add_option("--rho", rho_value, "Decay rate to prove (default: the paper's rho of the gains)");
+  auto* m_opt = prv->add_option("--m", m_value, "M (default: the paper's xi^2/2 + r_d^2/4)");
+  prv->add_option("--max-depth", prove_opt.max_depth, "Branch-and-bound depth limit (default 60)");
+  prv->add_option("--max-boxes", prove_opt.max_boxes, "Enclosure limit (default 200000)");
+  prv->add_option("--out", out, "Output folder for proof.json")->required();
+
   std::vector<std::string> files;
   bool strict = false;
   auto* run = app.add_subcommand("run", "Fly every gain set of each scenario in both modes; print the verdicts");
@@ -239,6 +345,11 @@ int main(int argc, char** argv) {
     }
     if (*chk) return CheckGains(file, gains);
     if (*trim) return Trim(file, airspeeds);
+    if (*prv) {
+      if (rho_opt->count() > 0) prove_opt.rho = rho_value;
+      if (m_opt->count() > 0) prove_opt.m = m_value;
+      return Prove(file, gains, out, prove_opt);
+    }
     if (*cmp) {
       std::optional<std::uint64_t> seed;
       if (cmp_seed->count() > 0) seed = seed_value;
