@@ -69,12 +69,8 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
     if (AttitudeFromThrustDirection(T(tx / norm), T(ty / norm), ref.yaw, sin_limit_, &out.attitude_cmd)) {
       out.status |= kAttitudeRefSaturated;
     }
-    const T cphi = cos(out.attitude_cmd[0]), sphi = sin(out.attitude_cmd[0]);
-    const T cth = cos(out.attitude_cmd[1]), sth = sin(out.attitude_cmd[1]);
-    const T cy = cos(ref.yaw), sy = sin(ref.yaw);
-    out.ux = -(cphi * sth * cy + sphi * sy);
-    out.uy = -(cphi * sth * sy - sphi * cy);
-    const T c = cphi * cth;
+    ThrustDirectionOf(out.attitude_cmd[0], out.attitude_cmd[1], ref.yaw, &out.ux, &out.uy);
+    const T c = cos(out.attitude_cmd[0]) * cos(out.attitude_cmd[1]);
     out.u1_N = Clamp(T(m_ * (v_h + g_) / c), thrust_min_, thrust_max_, &sat);
     if (sat) out.status |= kThrustSaturated;
     out.v_applied[0] = c * out.u1_N / m_ - g_;
@@ -116,10 +112,8 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
     out.v_applied[k] = out.moment_Nm[i] / j_[i];
   }
   // Observers' known part: the thrust as applied, its direction from the measured attitude.
-  const T cphi = cos(y[6]), sphi = sin(y[6]), sth = sin(y[8]);
-  const T cpsi = cos(y[10]), spsi = sin(y[10]);
-  const T ux_meas = -(cphi * sth * cpsi + sphi * spsi);
-  const T uy_meas = -(cphi * sth * spsi - sphi * cpsi);
+  T ux_meas, uy_meas;
+  ThrustDirectionOf(y[6], y[8], y[10], &ux_meas, &uy_meas);
   out.v_applied[0] = c_meas * out.u1_N / m_ - g_;
   out.v_applied[1] = out.u1_N * ux_meas / m_;
   out.v_applied[2] = out.u1_N * uy_meas / m_;

@@ -136,12 +136,8 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
   if (ideal_attitude_) {
     // Ideal attitude: the plant takes (u1, ux, uy); invert the thrust vector through the
     // limited attitude references, exactly as BlfController does.
-    const T cphi = cos(out.attitude_cmd[0]), sphi = sin(out.attitude_cmd[0]);
-    const T cth = cos(out.attitude_cmd[1]), sth = sin(out.attitude_cmd[1]);
-    const T cy = cos(ref.yaw), sy = sin(ref.yaw);
-    out.ux = -(cphi * sth * cy + sphi * sy);
-    out.uy = -(cphi * sth * sy - sphi * cy);
-    const T c = cphi * cth;
+    ThrustDirectionOf(out.attitude_cmd[0], out.attitude_cmd[1], ref.yaw, &out.ux, &out.uy);
+    const T c = cos(out.attitude_cmd[0]) * cos(out.attitude_cmd[1]);
     out.u1_N = Clamp(T(m_ * tz / c), thrust_min_, thrust_max_, &thrust_sat);
     out.v_applied[0] = c * out.u1_N / m_ - g_;
     out.v_applied[1] = out.u1_N * out.ux / m_;
@@ -158,11 +154,11 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
     out.u1_N = Clamp(T(m_ * tz / c), thrust_min_, thrust_max_, &thrust_sat);
     out.ux = ux_cmd;
     out.uy = uy_cmd;
-    const T cphi = cos(y[6]), sphi = sin(y[6]), sth = sin(y[8]);
-    const T cpsi = cos(y[10]), spsi = sin(y[10]);
+    T ux_meas, uy_meas;
+    ThrustDirectionOf(y[6], y[8], y[10], &ux_meas, &uy_meas);
     out.v_applied[0] = c_meas * out.u1_N / m_ - g_;
-    out.v_applied[1] = -out.u1_N * (cphi * sth * cpsi + sphi * spsi) / m_;
-    out.v_applied[2] = -out.u1_N * (cphi * sth * spsi - sphi * cpsi) / m_;
+    out.v_applied[1] = out.u1_N * ux_meas / m_;
+    out.v_applied[2] = out.u1_N * uy_meas / m_;
   }
   if (thrust_sat) {
     out.status |= kThrustSaturated;
