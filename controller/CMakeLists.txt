@@ -1,7 +1,8 @@
 # The controller is the code that flies: float-clean, and its step compiles freestanding
 # (doc 00: -fno-exceptions -fno-rtti, no heap, no host-only headers).
-set(TRICERT_CONTROLLER_STEP_SOURCES blf_channel.cc blf_controller.cc pid_controller.cc allocation.cc)
-add_library(tricert_controller ${TRICERT_CONTROLLER_STEP_SOURCES} gains.cc)
+set(TRICERT_CONTROLLER_STEP_SOURCES blf_channel.cc blf_controller.cc pid_controller.cc allocation.cc
+    transition_manager.cc transition_controller.cc)
+add_library(tricert_controller ${TRICERT_CONTROLLER_STEP_SOURCES} gains.cc transition_config.cc)
 target_link_libraries(tricert_controller PUBLIC tricert_model tricert_common)
 target_compile_options(tricert_controller PRIVATE -Wdouble-promotion -Wfloat-equal -Wconversion)
 

@@ -631,6 +631,25 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
         x = Solve(v, ca, sa, x, false);
       }
     }
+  } else {
+    // Fixed-wing guard with a forward-thrust demand: the front pair pushes along (nearly)
+    // +x_b. Its yaw at a_0 = a_1 = a_c is Mz = (h sin a_c + k cos a_c)(T_0 - T_1) (the rotor
+    // map of the file comment with D = (T_0 - T_1) sin a_c, V_0 - V_1 = (T_0 - T_1) cos a_c);
+    // it takes the yaw the elevons leave, then the sum gives the forward thrust as far as the
+    // rotor limits allow (yaw before forward thrust). The rear rotor stays off.
+    T fwd = in.forward_thrust_N;
+    if (!finite(fwd)) {
+      fwd = T(0);
+      status |= kInputInvalid;
+    }
+    if (IsLess(T(0), fwd)) {
+      const T arm = h_ * sa + k_ * ca;
+      const T diff = IsLess(tiny_, Abs(arm))
+                         ? Clamp(T((dem[3] - surface[2]) / arm), T(-t_max_), t_max_)
+                         : T(0);
+      const T sum = Clamp(fwd, Abs(diff), T(T(2) * t_max_ - Abs(diff)));
+      x.thrust_N = {T(T(0.5) * (sum + diff)), T(T(0.5) * (sum - diff)), T(0)};
+    }
   }
 
   // 4. Outputs, clamped to their limits (removes round-off and any unconverged remainder).

@@ -79,9 +79,10 @@
 /// elevons no authority and no share. When cos(a_c) < front_cos_guard the front rotors
 /// point (nearly) along x_b: no rotor -z_b thrust can be balanced in pitch, so the rotors are
 /// left at zero speed, delta = 0, the elevons take the whole moment demand as far as q
-/// allows, and the thrust shortfall is reported (kFixedWingGuard). This interface carries
-/// no forward-thrust demand: the cruise propulsion command belongs to the fixed-wing outer
-/// loop, not to this allocation.
+/// allows, and the thrust shortfall is reported (kFixedWingGuard). The cruise propulsion
+/// command is the fixed-wing outer loop's (controller/transition_manager.h): in the guard a
+/// forward_thrust_N > 0 spins the two front rotors for it, with their differential thrust
+/// taking the yaw the elevons cannot give.
 
 #include <array>
 #include <cstdint>
@@ -200,6 +201,12 @@ struct AllocationInput {
   std::array<T, 3> moment_Nm{};  ///< Mx, My, Mz about the CG, FRD [N m]
   T collective_tilt_rad{0};      ///< a_c from the transition manager [rad]
   T airspeed_m_s{0};             ///< Va [m/s], >= 0
+  /// Front rotors' force along +x_b [N], >= 0 (the transition manager's cruise propulsion
+  /// command). Used only in the fixed-wing guard (cos(a_c) < front_cos_guard) and only when
+  /// > 0: the two front rotors then give T_0 + T_1 = forward_thrust_N and the yaw the
+  /// elevons leave, h (T_0 - T_1) sin(a_c) (yaw before forward thrust when a rotor limit
+  /// binds); the rear rotor stays off. 0 keeps the guard's rotors at zero speed.
+  T forward_thrust_N{0};
 };
 
 template <typename T>

@@ -64,6 +64,21 @@ struct Reference {
   std::array<T, 3> pos{};      ///< h_d, x_d, y_d [m]
   std::array<T, 3> pos_dot{};  ///< their derivatives [m/s]
   T yaw{0};                    ///< psi_d [rad]
+  /// Commanded airspeed [m/s]: > 0 requests the transition to fixed-wing flight at this
+  /// cruise airspeed (controller/transition_controller.h); 0 = multicopter. The BLF and
+  /// PID controllers ignore it.
+  T airspeed_m_s{0};
+};
+
+/// What the transition manager adds to a controller's output (inactive for the BLF and PID
+/// controllers, whose collective tilt comes from the scenario's [tilt] schedule).
+template <typename T>
+struct TransitionCommand {
+  bool active{false};        ///< true: the fields below command the actuators
+  T collective_tilt_rad{0};  ///< front collective tilt a_c for the allocation [rad]
+  T forward_thrust_N{0};     ///< front rotors' force along +x_b in fixed-wing mode [N], >= 0
+  T airspeed_m_s{0};         ///< the airspeed the manager measured [m/s]
+  T blend{0};                ///< outer-loop blend factor in [0, 1] (0 multicopter, 1 fixed-wing)
 };
 
 template <typename T>
@@ -77,6 +92,7 @@ struct ControllerOutput {
   std::array<ChannelOutput<T>, 6> channel{};
   std::array<T, 6> v_applied{};    ///< each channel's input term as applied (observers)
   std::uint32_t status{0};
+  TransitionCommand<T> transition{};  ///< transition manager only
 };
 
 /// The vehicle-side terms every controller casts once from its ControllerConfig: mass,

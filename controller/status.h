@@ -24,6 +24,17 @@ enum StatusBit : std::uint32_t {
   kTiltGuard = 1u << 5,
   /// The thrust was below the floor that makes ux = m v_x / u1 meaningful: the floor was used.
   kThrustFloor = 1u << 6,
+  /// Transition manager (controller/transition_manager.h): the phase of the step. None of
+  /// the three: hover (multicopter). P1: tilted to the transition tilt, accelerating;
+  /// P2: airspeed passed the transition airspeed, tilting to fixed-wing; fixed-wing: the
+  /// commanded tilt is within the fixed-wing tolerance of the fixed-wing tilt.
+  kTransitionP1 = 1u << 8,
+  kTransitionP2 = 1u << 9,
+  kFixedWing = 1u << 10,
+  /// Channel i (model::Channel order) is not in charge at this step: it was released to
+  /// another loop (the x channel to the airspeed loop once the transition starts) and its
+  /// barrier is not checked. Bit kChannelReleased << i.
+  kChannelReleased = 1u << 16,
 };
 
 }  // namespace tricert::controller

@@ -53,6 +53,11 @@ struct PlantInput {
   double ux{0.0};                   ///< thrust direction, NED x component (doc 01 s4)
   double uy{0.0};                   ///< thrust direction, NED y component
   std::array<double, 3> moment_Nm{};///< body moments Mx, My, Mz [N m]
+  /// Full vehicle, transition manager: true when the controller commands the collective
+  /// tilt (instead of the scenario's [tilt] schedule) and the forward thrust.
+  bool tilt_commanded{false};
+  double collective_tilt_rad{0.0};  ///< front collective tilt a_c [rad]
+  double forward_thrust_N{0.0};     ///< front rotors' force along +x_b in fixed-wing mode [N]
 };
 
 /// ux, uy of doc 01 s4 from the attitude (thrust along -z_b, expressed in NED).

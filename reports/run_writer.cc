@@ -156,6 +156,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
                                               {"my_Nm", r.max_abs_allocation_shortfall[2]},
                                               {"mz_Nm", r.max_abs_allocation_shortfall[3]}}}};
   }
+  if (r.transition) j["transition"] = verify::TransitionJson(*r.transition);
   j["integration"] = {{"method", r.integrator},
                       {"rtol", s.integration.rtol},
                       {"atol", s.integration.atol},

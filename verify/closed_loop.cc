@@ -2,6 +2,9 @@
 
 #include <cstring>
 
+#include "common/errors.h"
+#include "controller/transition_controller.h"
+
 namespace tricert::verify {
 
 namespace {
@@ -19,11 +22,20 @@ std::array<CounterRng, N> Streams(std::uint64_t seed, std::uint64_t base) {
 namespace {
 std::unique_ptr<HostController> MakeController(const Scenario& s, const std::string& name) {
   if (s.IsPid(name)) {
+    if (s.transition) {
+      throw ConfigError(s.file.string() + ": --gains PID: expected a BLF gain set (the transition manager "
+                        "flies the BLF channels; the PID baseline has no transition)");
+    }
     using Pid = controller::PidController<double>;
     return std::make_unique<ControllerAdapter<Pid, controller::PidState<double>>>(
         Pid(*s.pid, s.ControllerFor(s.Gains(""))), Scenario::kPidName);
   }
   const GainSet& gains = s.Gains(name);
+  if (s.transition) {  // the BLF gain set behind the transition manager
+    using Tc = controller::TransitionController<double>;
+    return std::make_unique<ControllerAdapter<Tc, controller::TransitionControllerState<double>>>(
+        Tc(s.ControllerFor(gains), s.transition->config), gains.name);
+  }
   using Blf = controller::BlfController<double>;
   return std::make_unique<ControllerAdapter<Blf, controller::ControllerState<double>>>(
       Blf(s.ControllerFor(gains)), gains.name);
@@ -54,6 +66,7 @@ controller::Reference<double> ClosedLoop::ReferenceAt(double t) const {
   controller::Reference<double> r;
   scenario_.reference.At(t, &r.pos, &r.pos_dot);
   r.yaw = scenario_.reference.yaw_rad;
+  r.airspeed_m_s = scenario_.reference.AirspeedAt(t);
   return r;
 }
 
@@ -72,6 +85,9 @@ model::PlantInput ClosedLoop::AppliedInput(std::int64_t k, const controller::Con
   auto noise = [&](int i) { return input_std_[i] > 0 ? input_std_[i] * input_rng_[i].Normal(idx) : 0.0; };
   model::PlantInput u;
   u.u1_N = out.u1_N + noise(0);
+  u.tilt_commanded = out.transition.active;
+  u.collective_tilt_rad = out.transition.collective_tilt_rad;
+  u.forward_thrust_N = out.transition.forward_thrust_N;
   if (scenario_.plant == model::PlantKind::kCascade) {
     for (int i = 0; i < 3; ++i) u.moment_Nm[i] = out.moment_Nm[i] + noise(1 + i);
   } else {

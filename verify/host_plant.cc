@@ -42,10 +42,21 @@ class ControlOrientedPlant final : public HostPlant {
   model::ControlPlant plant_;
 };
 
+/// The allocation of the vehicle; with a transition manager its elevon blend uses the
+/// manager's blend and transition airspeeds (one pair of speeds for both blends).
+controller::AllocationConfig AllocationFor(const Scenario& s) {
+  controller::AllocationConfig c = controller::FromVehicle(s.vehicle);
+  if (s.transition) {
+    c.blend_airspeed_m_s = s.transition->config.blend_airspeed_m_s;
+    c.transition_airspeed_m_s = s.transition->config.transition_airspeed_m_s;
+  }
+  return c;
+}
+
 class FullVehicle final : public HostPlant {
  public:
   explicit FullVehicle(const Scenario& s)
-      : s_(s), plant_(s.vehicle, s.full_options), allocator_(controller::FromVehicle(s.vehicle)) {}
+      : s_(s), plant_(s.vehicle, s.full_options), allocator_(AllocationFor(s)) {}
   int size() const override { return model::full_state::kSize; }
 
   std::vector<double> InitialState() const override {
@@ -84,8 +95,9 @@ class FullVehicle final : public HostPlant {
   HeldInput Command(double t, const double* x, const model::PlantInput& u) const override {
     HeldInput h;
     h.control = u;
-    h.collective_tilt_rad = s_.tilt.TiltAt(t);
+    h.collective_tilt_rad = u.tilt_commanded ? u.collective_tilt_rad : s_.tilt.TiltAt(t);
     controller::AllocationInput<double> in;
+    in.forward_thrust_N = u.tilt_commanded ? u.forward_thrust_N : 0.0;
     in.thrust_N = u.u1_N;
     in.moment_Nm = u.moment_Nm;
     in.collective_tilt_rad = h.collective_tilt_rad;

@@ -5,6 +5,9 @@
 
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "controller/allocation.h"
+#include "controller/transition_config.h"
+#include "model/aerodynamics.h"
 
 namespace tricert::verify {
 
@@ -221,6 +224,56 @@ void ReadNoise(ConfigReader& t, NoiseConfig* n) {
   t.Finish();
 }
 
+/// [transition]: every field of controller::TransitionConfig (angles as _deg/_rad) and the
+/// stated bounds; the cross-field conditions located at the field they are reported on.
+void ReadTransition(ConfigReader& t, Scenario* s) {
+  if (s->reference.type != "transition") {
+    throw ConfigError(t.Where() + "[transition]: expected reference.type = \"transition\" (got \"" +
+                      s->reference.type + "\")");
+  }
+  TransitionSettings ts;
+  auto& c = ts.config;
+  const Range pos = Range::Positive();
+  c.blend_airspeed_m_s = t.Number("blend_airspeed_m_s", c.blend_airspeed_m_s, Range::Closed(0, 100));
+  c.transition_airspeed_m_s =
+      t.Number("transition_airspeed_m_s", c.transition_airspeed_m_s, Range::Open(c.blend_airspeed_m_s, 100));
+  c.fixed_wing_tilt_rad = t.Angle("fixed_wing_tilt", c.fixed_wing_tilt_rad, Range::LeftOpen(0, kHalfPi));
+  c.transition_tilt_rad = t.Angle("transition_tilt", c.transition_tilt_rad, Range::Open(0, c.fixed_wing_tilt_rad));
+  c.fixed_wing_tilt_tolerance_rad =
+      t.Angle("fixed_wing_tilt_tolerance", c.fixed_wing_tilt_tolerance_rad, Range::LeftOpen(0, 0.1));
+  c.tilt_rate_rad_s = t.Number("tilt_rate_rad_s", c.tilt_rate_rad_s, Range::LeftOpen(0, s->vehicle.tilt_rate_limit_rad_s));
+  const double dt = s->integration.sample_period_s;
+  c.tilt_gain_1_s = t.Number("tilt_gain_1_s", c.tilt_gain_1_s, Range::Open(0, 1.0 / dt));
+  c.p2_duration_s = t.Number("p2_duration_s", c.p2_duration_s, pos);
+  c.transition_pitch_rad = t.Angle("transition_pitch", c.transition_pitch_rad,
+                                   Range::Open(-std::numbers::pi / 4, std::numbers::pi / 4));
+  const double stall = model::StallAngle(s->vehicle.aero);
+  c.alpha_min_rad = t.Angle("alpha_min", c.alpha_min_rad, Range::Open(-kHalfPi, 0.0));
+  c.alpha_max_transition_rad =
+      t.Angle("alpha_max_transition", c.alpha_max_transition_rad, Range::Open(c.alpha_min_rad, stall));
+  c.alpha_max_rad = t.Angle("alpha_max", c.alpha_max_rad, Range::LeftOpen(c.alpha_max_transition_rad, stall));
+  c.airspeed_gain_1_s = t.Number("airspeed_gain_1_s", c.airspeed_gain_1_s, pos);
+  c.forward_thrust_max_N = t.Number("forward_thrust_max_N", 2.0 * s->vehicle.rotor_max_thrust_N,
+                                    Range::LeftOpen(0, 2.0 * s->vehicle.rotor_max_thrust_N));
+  ts.max_altitude_loss_m = t.Number("max_altitude_loss_m", ts.max_altitude_loss_m, pos);
+  ts.cruise_airspeed_min_m_s = t.Number("cruise_airspeed_min_m_s", ts.cruise_airspeed_min_m_s, pos);
+  ts.cruise_airspeed_max_m_s =
+      t.Number("cruise_airspeed_max_m_s", ts.cruise_airspeed_max_m_s, Range::Open(ts.cruise_airspeed_min_m_s, 1e308));
+  const double v = s->reference.airspeed_m_s;
+  if (!(v > c.transition_airspeed_m_s) || v < ts.cruise_airspeed_min_m_s || v > ts.cruise_airspeed_max_m_s) {
+    throw ConfigError(t.Where("transition_airspeed_m_s") + "reference.airspeed_m_s = " + FormatNumber(v) +
+                      ": expected a cruise airspeed above transition.transition_airspeed_m_s = " +
+                      FormatNumber(c.transition_airspeed_m_s) + " and in [cruise_airspeed_min_m_s, "
+                      "cruise_airspeed_max_m_s] = [" + FormatNumber(ts.cruise_airspeed_min_m_s) + ", " +
+                      FormatNumber(ts.cruise_airspeed_max_m_s) + "]");
+  }
+  t.Finish();
+  c = controller::TransitionAeroFromVehicle(s->vehicle, c);
+  c.fixed_wing_cos_guard = controller::FromVehicle(s->vehicle).front_cos_guard;
+  controller::ValidateOrThrow(c, t.Where() + "transition");
+  s->transition = ts;
+}
+
 Scenario Load(ConfigReader& root) {
   Scenario s;
   std::string default_gains_where;
@@ -264,7 +317,7 @@ Scenario Load(ConfigReader& root) {
   {
     auto t = root.Table("reference");
     auto& r = s.reference;
-    r.type = t.Choice("type", "circle", {"circle", "hover"});
+    r.type = t.Choice("type", "circle", {"circle", "hover", "transition"});
     r.altitude_m = t.Number("altitude_m", Range::Any());
     r.yaw_rad = t.Angle("yaw", 0.0, Range::Closed(-std::numbers::pi, std::numbers::pi));
     if (r.type == "circle") {
@@ -274,8 +327,20 @@ Scenario Load(ConfigReader& root) {
       r.x_m = t.Number("x_m", 0.0, Range::Any());
       r.y_m = t.Number("y_m", 0.0, Range::Any());
     }
+    if (r.type == "transition") {
+      r.start_s = t.Number("start_s", Range::NonNegative());
+      r.airspeed_m_s = t.Number("airspeed_m_s", Range::Open(0, 100));
+      if (!s.full_vehicle) {
+        throw ConfigError(t.Where("type") + "reference.type = \"transition\": expected scenario.plant = \"full\" "
+                          "(the transition needs the full vehicle's wing, tilts and allocation)");
+      }
+      if (!root.Has("transition")) {
+        throw ConfigError(t.Where("type") + "reference.type = \"transition\": expected a [transition] table");
+      }
+    }
     t.Finish();
   }
+  if (auto t = root.OptTable("transition")) ReadTransition(*t, &s);
   // Controller settings before the initial state: the initial check needs kb.
   auto& c = s.controller;
   c.mass_kg = s.vehicle.mass_kg;

@@ -15,6 +15,7 @@
 
 #include "controller/blf_controller.h"
 #include "controller/pid_controller.h"
+#include "controller/transition_manager.h"
 #include "model/control_plant.h"
 #include "model/full_plant.h"
 
@@ -34,18 +35,36 @@ struct IntegrationConfig {
 };
 
 /// x_d = R sin(w t), y_d = R (1 - cos(w t)), h_d = altitude, w = 2 pi / period (doc 01 s7);
-/// "hover" holds (x0_ref, y0_ref, altitude).
+/// "hover" holds (x0_ref, y0_ref, altitude); "transition" holds them too and from start_s on
+/// commands the cruise airspeed (the transition manager converts to fixed-wing flight;
+/// position x is then released to the airspeed loop, y and the altitude stay held).
 struct ReferenceConfig {
-  std::string type{"circle"};  ///< "circle" | "hover"
+  std::string type{"circle"};  ///< "circle" | "hover" | "transition"
   double radius_m{5.0};
   double period_s{12.0};
   double altitude_m{10.0};
   double x_m{0.0};             ///< hover only
   double y_m{0.0};             ///< hover only
   double yaw_rad{0.0};
+  double start_s{0.0};         ///< transition only: when the cruise airspeed is commanded [s]
+  double airspeed_m_s{0.0};    ///< transition only: the commanded cruise airspeed [m/s]
 
   /// Position reference and its derivative at t (h_d, x_d, y_d).
   void At(double t, std::array<double, 3>* pos, std::array<double, 3>* pos_dot) const;
+  /// The commanded airspeed at t: airspeed_m_s from start_s on ("transition"), else 0.
+  double AirspeedAt(double t) const {
+    return type == "transition" && t >= start_s - 1e-12 ? airspeed_m_s : 0.0;
+  }
+};
+
+/// [transition] (full vehicle, reference type "transition"): the transition manager's
+/// configuration (controller/transition_manager.h) and the stated bounds its result is
+/// judged against (verify/transition_report.h).
+struct TransitionSettings {
+  controller::TransitionConfig config;  ///< wing terms filled from [vehicle]
+  double max_altitude_loss_m{5.0};      ///< stated bound on the drop below the start altitude [m]
+  double cruise_airspeed_min_m_s{15.0}; ///< the final airspeed must be in this band [m/s]
+  double cruise_airspeed_max_m_s{25.0};
 };
 
 /// One term a cos(w t) + b sin(w t) of an injected disturbance.
@@ -102,6 +121,8 @@ struct Scenario {
   std::array<double, 6> kb{0.5, 1.0, 1.0, 0.35, 0.35, 0.5};
   std::vector<GainSet> gain_sets;
   std::string default_gains;
+  /// [transition]: fly the transition manager (controller/transition_controller.h).
+  std::optional<TransitionSettings> transition;
   /// The cascaded PID baseline's gains ([pid]); flown as the controller named "PID".
   std::optional<controller::PidGains> pid;
   DisturbanceConfig disturbance;

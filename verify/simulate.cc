@@ -23,11 +23,15 @@ namespace {
 /// Streaming barrier and observer monitor over the recorded samples.
 class Monitor {
  public:
-  Monitor(const Scenario& s, SimulationResult* r) : s_(s), r_(r), n_(s.NumChannels()) {}
+  Monitor(const Scenario& s, SimulationResult* r) : s_(s), r_(r), n_(s.NumChannels()) {
+    if (s.transition) transition_.emplace(s);
+  }
 
   void Add(const Sample& smp, double dt) {
     if (keep_) r_->samples.push_back(smp);
+    if (transition_) transition_->Add(smp, dt);
     for (int i = 0; i < n_; ++i) {
+      if (smp.status & (controller::kChannelReleased << i)) continue;  // not in charge: unchecked
       auto& c = r_->channels[i];
       const double kb = s_.kb[i];
       // A non-finite error (a diverged state) counts as a violation, never as a pass.
@@ -75,6 +79,7 @@ class Monitor {
   }
 
   void Finish() {
+    if (transition_) r_->transition = transition_->Finish(r_->t_end, s_.duration_s);
     for (int i = 0; i < n_; ++i) {
       auto& c = r_->channels[i];
       c.rms_error = count_ ? std::sqrt(sum_e2_[i] / count_) : 0.0;
@@ -89,6 +94,7 @@ class Monitor {
   const Scenario& s_;
   SimulationResult* r_;
   int n_;
+  std::optional<TransitionMonitor> transition_;
   std::array<double, 6> sum_e2_{}, sum_e2_steady_{}, sum_di_{}, sum_de_{};
   long count_{0}, count_steady_{0}, count_obs_{0};
 };
@@ -290,6 +296,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   r.t_end = t_reached;
   mon.Finish();
   SetVerdict(scenario, &r);
+  ApplyTransitionVerdict(&r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

@@ -16,6 +16,7 @@
 #include "verify/closed_loop.h"
 #include "verify/integrators.h"
 #include "verify/scenario.h"
+#include "verify/transition_report.h"
 
 namespace tricert::verify {
 
@@ -81,6 +82,8 @@ struct SimulationResult {
   std::vector<std::string> reasons;  ///< why, in words
   double wall_time_s{0};
   std::vector<Sample> samples;
+  /// Scenarios with [transition]: what the transition achieved (verify/transition_report.h).
+  std::optional<TransitionSummary> transition;
 };
 
 /// Makes the integrator for a run (the default builds SUNDIALS from the scenario's

@@ -58,6 +58,7 @@ void PrintSummary(const verify::Scenario& s, const verify::SimulationResult& r) 
   }
   std::printf("  peak thrust %.1f N, peak |M| %.1f %.1f %.1f N m\n", r.peak_thrust_N,
               r.peak_moment_Nm[0], r.peak_moment_Nm[1], r.peak_moment_Nm[2]);
+  if (r.transition) std::printf("  (transition: see the lines starting \"transition\" below; result.json \"transition\")\n");
   for (const auto& why : r.reasons) std::printf("  - %s\n", why.c_str());
   std::printf("  verdict: %s\n", r.verdict.c_str());
 }

@@ -1,0 +1,157 @@
+#include "controller/transition_controller.h"
+
+#include <cmath>
+
+#include "common/scalars.h"
+#include "controller/attitude_reference.h"
+#include "controller/status.h"
+
+namespace tricert::controller {
+
+namespace {
+constexpr std::uint32_t kAnyPhase = kTransitionP1 | kTransitionP2 | kFixedWing;
+}  // namespace
+
+template <typename T>
+TransitionController<T>::TransitionController(const ControllerConfig& c, const TransitionConfig& t)
+    : VehicleTerms<T>(c),
+      blf_(c),
+      filter_(c.command_filter_wn_rad_s, c.command_filter_zeta),
+      manager_(t),
+      pitch_limit_(Cast<T>(c.attitude_limit_rad)) {}
+
+template <typename T>
+TransitionControllerState<T> TransitionController<T>::InitialState(const Measurement<T>& y,
+                                                                   const Reference<T>& ref) const noexcept {
+  TransitionControllerState<T> s;
+  s.blf = blf_.InitialState(y, ref);
+  return s;
+}
+
+template <typename T>
+ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y, const Reference<T>& ref,
+                                                        const TransitionControllerState<T>& state) const noexcept {
+  using std::sqrt;
+  ControllerOutput<T> out;
+  const bool requested = IsLess(T(0), ref.airspeed_m_s);
+  const TransitionState<T>& ms = state.manager;
+  const T tilt = ms.tilt_rad;
+  const bool fixed_wing = manager_.FixedWingGuard(tilt);
+  const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5]);
+  const KnownAeroForce<T> aero = manager_.CalcKnownAero(air, y[6], y[8], y[10]);
+  const T blend = requested ? manager_.BlendFactor(air.airspeed_m_s) : T(0);
+  out.status |= manager_.PhaseBits(requested, ms);
+
+  // Position channels; x is released to the airspeed loop once the transition is requested
+  // (it then tracks itself: e1 = 0, its output unused, its barrier not checked).
+  for (int i = 0; i < 3; ++i) out.input[i] = {y[2 * i], y[2 * i + 1], ref.pos[i], ref.pos_dot[i]};
+  if (requested) {
+    out.input[1] = {y[2], y[3], y[2], y[3]};
+    out.status |= kChannelReleased << 1;
+  }
+  for (int i = 0; i < 3; ++i) out.channel[i] = blf_.channel(i).CalcOutput(out.input[i], state.blf.channel[i]);
+  const T v_h = out.channel[0].v, v_x = out.channel[1].v, v_y = out.channel[2].v;
+  const T up_required = m_ * (v_h + g_);
+
+  // Propulsion: forward thrust in the fixed-wing guard, else the rotors' -z_b thrust with the
+  // wing's lift known (transition_manager.h).
+  const T forward = fixed_wing ? manager_.ForwardThrust(ref.airspeed_m_s, air, aero, m_, g_) : T(0);
+  out.u1_N = fixed_wing ? T(0)
+                        : manager_.ThrustWithKnownLift(up_required, aero.Up(), y[6], y[8], tilt, tilt_guard_,
+                                                       thrust_min_, thrust_max_);
+  if (!IsLess(out.u1_N, thrust_max_)) out.status |= kThrustSaturated;
+
+  // Attitude references from the required force direction (the x part dropped once released).
+  T tz = up_required;
+  if (IsLess(tz, thrust_floor_)) {
+    tz = thrust_floor_;
+    out.status |= kThrustFloor;
+  }
+  const T tx = requested ? T(0) : T(m_ * v_x - aero.ned_N[0]);
+  const T ty = m_ * v_y - aero.ned_N[1];
+  const T norm = sqrt(tx * tx + ty * ty + tz * tz);
+  if (AttitudeFromThrustDirection(T(tx / norm), T(ty / norm), ref.yaw, sin_limit_, &out.attitude_cmd)) {
+    out.status |= kAttitudeRefSaturated;
+  }
+  if (requested) {
+    const T theta_fw = manager_.FixedWingPitch(up_required, forward, air, y[6], y[8], tilt);
+    bool sat = false;
+    out.attitude_cmd[1] = Clamp(manager_.BlendedPitch(blend, theta_fw), T(-pitch_limit_), pitch_limit_, &sat);
+    if (sat) out.status |= kAttitudeRefSaturated;
+  }
+  ThrustDirectionOf(out.attitude_cmd[0], out.attitude_cmd[1], ref.yaw, &out.ux, &out.uy);
+
+  // Attitude channels (BlfController's, unchanged) track the filtered references.
+  for (int i = 0; i < 3; ++i) {
+    const int k = 3 + i;
+    out.input[k] = {y[6 + 2 * i], y[7 + 2 * i], state.blf.attitude_filter[i].q, state.blf.attitude_filter[i].q_dot};
+    out.channel[k] = blf_.channel(k).CalcOutput(out.input[k], state.blf.channel[k]);
+    bool msat = false;
+    out.moment_Nm[i] = Clamp(T(j_[i] * out.channel[k].v), T(-moment_limit_[i]), moment_limit_[i], &msat);
+    if (msat) out.status |= kMomentSaturated;
+  }
+  out.transition = {true, tilt, forward, air.airspeed_m_s, blend};
+  // Observers' known part before the allocation reports: the rotors' force as commanded
+  // (the tilted pair's forward force s_f u1 tan(a_c), or the forward thrust), the moments.
+  const T fx = fixed_wing ? forward : manager_.TiltedForwardForce(out.u1_N, tilt);
+  const std::array<T, 3> force{fx, T(0), T(-out.u1_N)};
+  SetAppliedInput(y, force, out.moment_Nm, &out);
+  for (int i = 0; i < 6; ++i) {
+    if (i == 1 && requested) continue;  // released: its bits say nothing about this flight
+    out.status |= out.channel[i].status;
+  }
+  return out;
+}
+
+template <typename T>
+TransitionControllerState<T> TransitionController<T>::CalcStateDerivative(
+    const ControllerOutput<T>& out, const TransitionControllerState<T>& state) const noexcept {
+  TransitionControllerState<T> d;
+  for (int i = 0; i < 6; ++i) {
+    d.blf.channel[i] = blf_.channel(i).CalcStateDerivative(out.input[i], out.channel[i], out.v_applied[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    d.blf.attitude_filter[i] = filter_.CalcDerivative(state.blf.attitude_filter[i], out.attitude_cmd[i]);
+  }
+  d.manager = manager_.CalcDerivative(state.manager, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s);
+  return d;
+}
+
+template <typename T>
+ControllerOutput<T> TransitionController<T>::Step(const T& dt, const Measurement<T>& y, const Reference<T>& ref,
+                                                  TransitionControllerState<T>* state) const noexcept {
+  ControllerOutput<T> out = CalcOutput(y, ref, *state);
+  Advance(dt, out, state);
+  return out;
+}
+
+template <typename T>
+void TransitionController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
+                                      TransitionControllerState<T>* state) const noexcept {
+  const TransitionControllerState<T> d = CalcStateDerivative(out, *state);
+  for (int i = 0; i < 6; ++i) {
+    state->blf.channel[i].xc += dt * d.blf.channel[i].xc;
+    state->blf.channel[i].p += dt * d.blf.channel[i].p;
+  }
+  for (int i = 0; i < 3; ++i) {
+    state->blf.attitude_filter[i].q += dt * d.blf.attitude_filter[i].q;
+    state->blf.attitude_filter[i].q_dot += dt * d.blf.attitude_filter[i].q_dot;
+  }
+  manager_.Advance(dt, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s, &state->manager);
+}
+
+template <typename T>
+void TransitionController<T>::SetAppliedInput(const Measurement<T>& y, const std::array<T, 3>& force_body_N,
+                                              const std::array<T, 3>& moment_Nm,
+                                              ControllerOutput<T>* out) const noexcept {
+  blf_.SetAppliedInput(y, force_body_N, moment_Nm, out);
+  const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5]);
+  const KnownAeroForce<T> aero = manager_.CalcKnownAero(air, y[6], y[8], y[10]);
+  out->v_applied[0] += aero.Up() / m_;
+  out->v_applied[1] += aero.ned_N[0] / m_;
+  out->v_applied[2] += aero.ned_N[1] / m_;
+}
+
+TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class TransitionController)
+
+}  // namespace tricert::controller

@@ -1,0 +1,262 @@
+#include "controller/transition_manager.h"
+
+#include <cmath>
+
+namespace tricert::controller {
+
+namespace {
+
+/// "lo < v < hi" style checks that also reject NaN.
+bool In(double v, double lo, double hi, bool lo_open, bool hi_open) {
+  const bool above = lo_open ? v > lo : v >= lo;
+  const bool below = hi_open ? v < hi : v <= hi;
+  return above && below;
+}
+
+}  // namespace
+
+TransitionConfigIssue CheckTransitionConfig(const TransitionConfig& c) noexcept {
+  constexpr double kInf = 1e308;
+  constexpr double kHalfPi = std::numbers::pi / 2;
+  struct Rule {
+    const char* field;
+    double value;
+    double lo, hi;
+    bool lo_open, hi_open;
+    const char* expected;
+  };
+  const Rule rules[] = {
+      {"blend_airspeed_m_s", c.blend_airspeed_m_s, 0, kInf, false, true, "a number in [0, inf)"},
+      {"transition_airspeed_m_s", c.transition_airspeed_m_s, c.blend_airspeed_m_s, kInf, true, true,
+       "a number above blend_airspeed_m_s"},
+      {"fixed_wing_tilt_rad", c.fixed_wing_tilt_rad, 0, kHalfPi, true, false, "an angle in (0, pi/2]"},
+      {"transition_tilt_rad", c.transition_tilt_rad, 0, c.fixed_wing_tilt_rad, true, true,
+       "an angle in (0, fixed_wing_tilt_rad)"},
+      {"fixed_wing_tilt_tolerance_rad", c.fixed_wing_tilt_tolerance_rad, 0, 0.1, true, false,
+       "an angle in (0, 0.1]"},
+      {"tilt_rate_rad_s", c.tilt_rate_rad_s, 0, kInf, true, true, "a number in (0, inf)"},
+      {"tilt_gain_1_s", c.tilt_gain_1_s, 0, kInf, true, true, "a number in (0, inf)"},
+      {"p2_duration_s", c.p2_duration_s, 0, kInf, true, true, "a number in (0, inf)"},
+      {"transition_pitch_rad", c.transition_pitch_rad, -std::numbers::pi / 4, std::numbers::pi / 4, true,
+       true, "an angle in (-pi/4, pi/4)"},
+      {"alpha_min_rad", c.alpha_min_rad, -kHalfPi, kHalfPi, true, true, "an angle in (-pi/2, pi/2)"},
+      {"alpha_max_transition_rad", c.alpha_max_transition_rad, c.alpha_min_rad, kHalfPi, true, true,
+       "an angle above alpha_min_rad"},
+      {"alpha_max_rad", c.alpha_max_rad, c.alpha_max_transition_rad, kHalfPi, false, true,
+       "an angle >= alpha_max_transition_rad"},
+      {"airspeed_gain_1_s", c.airspeed_gain_1_s, 0, kInf, true, true, "a number in (0, inf)"},
+      {"forward_thrust_max_N", c.forward_thrust_max_N, 0, kInf, true, true, "a number in (0, inf)"},
+      {"fixed_wing_cos_guard", c.fixed_wing_cos_guard, 0, 1, true, true, "a number in (0, 1)"},
+      {"front_thrust_share", c.front_thrust_share, 0, 1, true, false, "a number in (0, 1]"},
+      {"cl_alpha", c.cl_alpha, 0, kInf, true, true, "a number in (0, inf)"},
+      {"cd_p", c.cd_p, 0, kInf, false, true, "a number in [0, inf)"},
+      {"oswald_e", c.oswald_e, 0, 1, true, false, "a number in (0, 1]"},
+      {"blend_m_1_rad", c.blend_m_1_rad, 0, kInf, true, true, "a number in (0, inf)"},
+      {"alpha0_rad", c.alpha0_rad, 0, kHalfPi, true, true, "an angle in (0, pi/2)"},
+      {"wing_area_m2", c.wing_area_m2, 0, kInf, true, true, "a number in (0, inf)"},
+      {"aspect_ratio", c.aspect_ratio, 0, kInf, true, true, "a number in (0, inf)"},
+      {"air_density_kg_m3", c.air_density_kg_m3, 0, kInf, true, true, "a number in (0, inf)"},
+      {"cl0", c.cl0, -kInf, kInf, true, true, "a finite number"},
+  };
+  for (const Rule& r : rules) {
+    if (!In(r.value, r.lo, r.hi, r.lo_open, r.hi_open)) return {r.field, r.value, r.expected};
+  }
+  return {};
+}
+
+template <typename T>
+TransitionManager<T>::TransitionManager(const TransitionConfig& c)
+    : v_blend_(Cast<T>(c.blend_airspeed_m_s)),
+      inv_blend_span_(Cast<T>(1.0 / (c.transition_airspeed_m_s - c.blend_airspeed_m_s))),
+      v_trans_(Cast<T>(c.transition_airspeed_m_s)),
+      a_tr_(Cast<T>(c.transition_tilt_rad)),
+      a_fw_(Cast<T>(c.fixed_wing_tilt_rad)),
+      a_tol_(Cast<T>(c.fixed_wing_tilt_tolerance_rad)),
+      rate_(Cast<T>(c.tilt_rate_rad_s)),
+      k_tilt_(Cast<T>(c.tilt_gain_1_s)),
+      p2_rate_(Cast<T>(1.0 / c.p2_duration_s)),
+      theta_tr_(Cast<T>(c.transition_pitch_rad)),
+      alpha_min_(Cast<T>(c.alpha_min_rad)),
+      alpha_max_tr_(Cast<T>(c.alpha_max_transition_rad)),
+      alpha_max_(Cast<T>(c.alpha_max_rad)),
+      k_v_(Cast<T>(c.airspeed_gain_1_s)),
+      f_max_(Cast<T>(c.forward_thrust_max_N)),
+      cos_guard_(Cast<T>(c.fixed_wing_cos_guard)),
+      share_(Cast<T>(c.front_thrust_share)),
+      cl0_(Cast<T>(c.cl0)),
+      cl_alpha_(Cast<T>(c.cl_alpha)),
+      cd_p_(Cast<T>(c.cd_p)),
+      induced_(Cast<T>(1.0 / (std::numbers::pi * c.oswald_e * c.aspect_ratio))),
+      blend_m_(Cast<T>(c.blend_m_1_rad)),
+      alpha0_(Cast<T>(c.alpha0_rad)),
+      wing_area_(Cast<T>(c.wing_area_m2)),
+      half_rho_(Cast<T>(0.5 * c.air_density_kg_m3)) {}
+
+template <typename T>
+T TransitionManager<T>::BlendFactor(const T& va) const noexcept {
+  return Clamp(T((va - v_blend_) * inv_blend_span_), T(0), T(1));
+}
+
+template <typename T>
+T TransitionManager<T>::TiltTarget(bool requested, const T& p2) const noexcept {
+  if (!requested) return T(0);
+  return a_tr_ + Clamp(p2, T(0), T(1)) * (a_fw_ - a_tr_);
+}
+
+template <typename T>
+T TransitionManager<T>::TiltProgress(const T& tilt) const noexcept {
+  return Clamp(T((tilt - a_tr_) / (a_fw_ - a_tr_)), T(0), T(1));
+}
+
+template <typename T>
+TransitionState<T> TransitionManager<T>::CalcDerivative(const TransitionState<T>& s, bool requested,
+                                                        const T& va) const noexcept {
+  TransitionState<T> d;
+  d.tilt_rad = Clamp(T(k_tilt_ * (TiltTarget(requested, s.p2) - s.tilt_rad)), T(-rate_), rate_);
+  // P2 latches: once started it runs to p = 1 whatever the airspeed does.
+  const bool run = requested && (!IsLess(va, v_trans_) || IsLess(T(0), s.p2)) && IsLess(s.p2, T(1));
+  d.p2 = run ? p2_rate_ : T(0);
+  return d;
+}
+
+template <typename T>
+void TransitionManager<T>::Advance(const T& dt, bool requested, const T& va,
+                                   TransitionState<T>* s) const noexcept {
+  const TransitionState<T> d = CalcDerivative(*s, requested, va);
+  const T gap = TiltTarget(requested, s->p2) - s->tilt_rad;
+  s->tilt_rad += Clamp(T(dt * d.tilt_rad), T(-Abs(gap)), Abs(gap));  // never past the target
+  s->p2 = Clamp(T(s->p2 + dt * d.p2), T(0), T(1));
+}
+
+template <typename T>
+std::uint32_t TransitionManager<T>::PhaseBits(bool requested, const TransitionState<T>& s) const noexcept {
+  if (!requested) return 0;
+  if (!IsLess(s.tilt_rad, T(a_fw_ - a_tol_))) return kFixedWing;
+  return IsLess(T(0), s.p2) ? kTransitionP2 : kTransitionP1;
+}
+
+template <typename T>
+bool TransitionManager<T>::FixedWingGuard(const T& tilt) const noexcept {
+  using std::cos;
+  return IsLess(T(cos(tilt)), cos_guard_);
+}
+
+template <typename T>
+T TransitionManager<T>::LiftCoefficient(const T& alpha) const noexcept {
+  using std::exp;
+  using std::sin;
+  using std::cos;
+  // sigma of B&M eq. 4.10 as 1 - s(-M (alpha - alpha0)) s(M (alpha + alpha0)), s logistic
+  // with its argument clamped (no overflow in float).
+  const auto logistic = [](const T& x) { return T(1) / (T(1) + exp(-Clamp(x, T(-60), T(60)))); };
+  const T sigma = T(1) - logistic(T(-blend_m_ * (alpha - alpha0_))) * logistic(T(blend_m_ * (alpha + alpha0_)));
+  const T sa = sin(alpha);
+  return (T(1) - sigma) * (cl0_ + cl_alpha_ * alpha) + sigma * T(2) * sa * Abs(sa) * cos(alpha);
+}
+
+template <typename T>
+T TransitionManager<T>::DragCoefficient(const T& alpha) const noexcept {
+  using std::exp;
+  using std::sin;
+  const auto logistic = [](const T& x) { return T(1) / (T(1) + exp(-Clamp(x, T(-60), T(60)))); };
+  const T sigma = T(1) - logistic(T(-blend_m_ * (alpha - alpha0_))) * logistic(T(blend_m_ * (alpha + alpha0_)));
+  const T cl_lin = cl0_ + cl_alpha_ * alpha;
+  const T sa = Abs(T(sin(alpha)));
+  return (T(1) - sigma) * (cd_p_ + cl_lin * cl_lin * induced_) + sigma * (cd_p_ + T(2) * sa * sa * sa);
+}
+
+template <typename T>
+AirData<T> TransitionManager<T>::CalcAirData(const T& phi, const T& theta, const T& psi, const T& h_dot,
+                                             const T& x_dot, const T& y_dot) const noexcept {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  AirData<T> a;
+  const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
+  const T vn = x_dot, ve = y_dot, vd = -h_dot;
+  // v_body = R^T v_ned, R = Rz(psi) Ry(theta) Rx(phi) (doc 01 s1; model::BodyToNed).
+  a.v_body = {ct * cp * vn + ct * sp * ve - st * vd,
+              (sf * st * cp - cf * sp) * vn + (sf * st * sp + cf * cp) * ve + sf * ct * vd,
+              (cf * st * cp + sf * sp) * vn + (cf * st * sp - sf * cp) * ve + cf * ct * vd};
+  const T& u = a.v_body[0];
+  const T& w = a.v_body[2];
+  a.airspeed_m_s = sqrt(u * u + a.v_body[1] * a.v_body[1] + w * w);
+  const T tiny = Cast<T>(0.1);
+  if (IsLess(tiny, a.airspeed_m_s)) {
+    a.alpha_rad = atan2(w, u);
+    a.gamma_rad = atan2(h_dot, T(sqrt(vn * vn + ve * ve)));
+  }
+  a.q_pa = half_rho_ * a.airspeed_m_s * a.airspeed_m_s;
+  return a;
+}
+
+template <typename T>
+KnownAeroForce<T> TransitionManager<T>::CalcKnownAero(const AirData<T>& air, const T& phi, const T& theta,
+                                                      const T& psi) const noexcept {
+  using std::cos;
+  using std::sin;
+  KnownAeroForce<T> f;
+  const T qs = air.q_pa * wing_area_;
+  f.lift_N = qs * LiftCoefficient(air.alpha_rad);
+  f.drag_N = qs * DragCoefficient(air.alpha_rad);
+  const T ca = cos(air.alpha_rad), sa = sin(air.alpha_rad);
+  // B&M eq. 4.19: C_X = -C_D cos(a) + C_L sin(a), C_Z = -C_D sin(a) - C_L cos(a).
+  f.body_N = {f.lift_N * sa - f.drag_N * ca, T(0), T(-f.lift_N * ca - f.drag_N * sa)};
+  const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
+  const T& bx = f.body_N[0];
+  const T& bz = f.body_N[2];
+  f.ned_N = {ct * cp * bx + (cf * st * cp + sf * sp) * bz, ct * sp * bx + (cf * st * sp - sf * cp) * bz,
+             -st * bx + cf * ct * bz};
+  return f;
+}
+
+template <typename T>
+T TransitionManager<T>::ThrustWithKnownLift(const T& up_required, const T& aero_up, const T& phi,
+                                            const T& theta, const T& tilt, const T& cos_floor,
+                                            const T& thrust_min, const T& thrust_max) const noexcept {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  // The tilted front rotors' forward force s_f u1 tan(a_c) along x_b lifts by sin(theta).
+  const T t = FixedWingGuard(tilt) ? T(0) : T(tan(tilt));
+  const T c = Max(T(cos(phi) * cos(theta) + sin(theta) * share_ * t), cos_floor);
+  return Clamp(T((up_required - aero_up) / c), thrust_min, thrust_max);
+}
+
+template <typename T>
+T TransitionManager<T>::TiltedForwardForce(const T& u1, const T& tilt) const noexcept {
+  using std::tan;
+  return FixedWingGuard(tilt) ? T(0) : T(share_ * u1 * tan(tilt));
+}
+
+template <typename T>
+T TransitionManager<T>::FixedWingPitch(const T& up_required, const T& forward_thrust, const AirData<T>& air,
+                                       const T& phi, const T& theta, const T& tilt) const noexcept {
+  using std::cos;
+  using std::sin;
+  const T qs = Max(T(air.q_pa * wing_area_), Cast<T>(1e-3));
+  const T lift = (up_required - sin(theta) * forward_thrust) / Max(T(cos(phi)), T(0.5));
+  const T cap = alpha_max_tr_ + TiltProgress(tilt) * (alpha_max_ - alpha_max_tr_);
+  const T alpha = Clamp(T((lift / qs - cl0_) / cl_alpha_), alpha_min_, cap);
+  return alpha + air.gamma_rad;
+}
+
+template <typename T>
+T TransitionManager<T>::BlendedPitch(const T& blend, const T& theta_fw) const noexcept {
+  return (T(1) - blend) * theta_tr_ + blend * theta_fw;
+}
+
+template <typename T>
+T TransitionManager<T>::ForwardThrust(const T& v_cmd, const AirData<T>& air, const KnownAeroForce<T>& aero,
+                                      const T& m, const T& g) const noexcept {
+  using std::cos;
+  using std::sin;
+  const T f = (m * k_v_ * (v_cmd - air.airspeed_m_s) + aero.drag_N + m * g * sin(air.gamma_rad)) /
+              Max(T(cos(air.alpha_rad)), T(0.5));
+  return Clamp(f, T(0), f_max_);
+}
+
+TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class TransitionManager)
+
+}  // namespace tricert::controller

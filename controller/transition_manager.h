@@ -1,0 +1,227 @@
+#pragma once
+/// @file
+/// The transition manager of the tilt-rotor (issue 3, deliverable 4; doc 01 s8): the front
+/// tilt scheduled with airspeed, the outer-loop blend from multicopter thrust vectoring to
+/// fixed-wing guidance, the wing's lift and drag as KNOWN terms, and the fixed-wing
+/// airspeed and altitude laws. Written once for every scalar T; every function is
+/// noexcept, allocation-free and freestanding (the firmware can run it). The controller
+/// that flies it is controller/transition_controller.h.
+///
+/// Phases (the PX4 tiltrotor front transition, Tiltrotor::update_transition_state, with its
+/// parameters VT_ARSP_BLEND, VT_ARSP_TRANS, VT_TILT_TRANS, VT_TILT_FW, VT_TRANS_P2_DUR):
+///  - hover (no airspeed commanded): tilt target 0; the BLF position loop of doc 01 s4.
+///  - P1 (airspeed commanded, Va below the transition airspeed): tilt target
+///    transition_tilt (the tilted rotors accelerate the vehicle); the x channel is released
+///    (PX4 turns multicopter position control off in the front transition); pitch from
+///    the blend below; altitude by the rotor thrust with the wing's lift known.
+///  - P2 (Va reached the transition airspeed once; latched): the phase variable p goes
+///    0 -> 1 in p2_duration_s and the tilt target transition_tilt -> fixed_wing_tilt.
+///  - fixed-wing (commanded tilt within fixed_wing_tilt_tolerance of fixed_wing_tilt):
+///    airspeed through the front rotors' forward thrust, altitude through pitch, the
+///    cross-track through roll, heading held by the yaw channel.
+///
+/// The equations (sources in brackets):
+///  - blend factor w = clamp((Va - V_blend) / (V_trans - V_blend), 0, 1)  [PX4, the same
+///    two speeds as the allocation's elevon blend, controller/allocation.h];
+///  - tilt target a* = 0 (hover), a_tr + p (a_fw - a_tr) (transition), and the command
+///    a' = clamp(k_a (a* - a), -rate, +rate)  [rate-limited below the servo's 10.5 rad/s,
+///    doc 01 s8]; p' = 1 / p2_duration_s once Va >= V_trans or p > 0, until p = 1;
+///  - known aerodynamic force of the wing (model/aerodynamics.h, the plant's own C_L and
+///    C_D with the B&M eq. 4.9-4.11 post-stall blend, at the measured alpha and Va, no
+///    elevon, rate or side-force terms): body (X, Z) = q S (C_L sin a - C_D cos a,
+///    -C_L cos a - C_D sin a), q = rho Va^2 / 2;
+///  - altitude: the rotors give what the wing does not,
+///    u1 = (m (v_h + g) - F_aero,up) / (cos(phi) cos(theta) + sin(theta) s_f tan(a_c)),
+///    s_f the front pair's share of u1 (their forward force s_f u1 tan(a_c) is along x_b);
+///    so positive lift REDUCES the thrust demand and the altitude observer sees only the
+///    residual (doc 01 s8, mechanism 1);
+///  - attitude from the force direction (m v_x - F_aero,N, m v_y - F_aero,E, m (v_h + g)),
+///    the x component 0 once released (doc 01 s4's conversion with the thrust replaced by
+///    the required vertical force: the same law in hover, and g tan(phi) = a_lateral, the
+///    coordinated turn, in wing-borne flight: no division by u1, doc 01 s8 mechanism 2);
+///  - pitch: theta_d = (1 - w) theta_tr + w theta_fw, theta_fw = alpha_d + gamma (gamma
+///    the measured flight-path angle), alpha_d = (C_L,req - cl0) / cl_alpha clamped to
+///    [alpha_min, alpha_cap], C_L,req = (m (v_h + g) - sin(theta) F_fwd) / (cos(phi) q S);
+///    alpha_cap = alpha_max_transition + s (alpha_max - alpha_max_transition) with s the
+///    tilt's progress from transition_tilt to fixed_wing_tilt: during the acceleration the
+///    wing may not take the whole weight, or the rotors' forward force (their thrust times
+///    tan(a_c)) would vanish before the transition airspeed (the "transition hang");
+///  - forward thrust (fixed-wing): F_fwd = (m k_v (V_cmd - Va) + D + m g sin(gamma)) /
+///    cos(alpha), clamped to [0, forward_thrust_max_N]  [a TECS-like speed loop with the
+///    known drag D as feed-forward; B&M ch. 6.4 airspeed hold with throttle].
+
+#include <array>
+#include <cstdint>
+#include <numbers>
+
+#include "common/scalars.h"
+#include "controller/status.h"
+
+namespace tricert::controller {
+
+/// Host-side configuration. Sources: "PX4" = the VTOL parameters named above (their
+/// defaults are for lighter wings); "doc01 sN"; "aero" = model/aerodynamics.h (filled by
+/// TransitionAeroFromVehicle). Validated by CheckTransitionConfig / ValidateOrThrow.
+struct TransitionConfig {
+  // Schedule.
+  /// Blend airspeed [m/s], >= 0: the fixed-wing pitch law starts to take over. PX4
+  /// VT_ARSP_BLEND (8 m/s); default 10 m/s: this wing stalls in level flight below
+  /// 12.5 m/s (model/trim.h), so PX4's 10 m/s transition airspeed would tilt to fixed-wing
+  /// before the wing can carry the vehicle.
+  double blend_airspeed_m_s{10.0};
+  /// Transition airspeed [m/s], > blend: P2 (tilt to fixed-wing) starts. PX4 VT_ARSP_TRANS
+  /// (10 m/s); default 16 m/s, where level flight needs alpha of about 12 deg (between the
+  /// 15 and 18 m/s trims, 14.2 and 8.3 deg) against the 23.6 deg stall.
+  double transition_airspeed_m_s{16.0};
+  /// Collective tilt of P1 [rad], in (0, fixed_wing_tilt). PX4 VT_TILT_TRANS (0.3 of 90 deg
+  /// = 27 deg); default 40 deg: 0.6 x 88 N x tan(40 deg) = 44 N of forward force in hover.
+  double transition_tilt_rad{40.0 * std::numbers::pi / 180.0};
+  /// Collective tilt of fixed-wing flight [rad], in (0, pi/2]. PX4 VT_TILT_FW (90 deg).
+  double fixed_wing_tilt_rad{std::numbers::pi / 2};
+  /// The command counts as at the fixed-wing tilt within this [rad], in (0, 0.1]. Default
+  /// 0.5 deg (the allocation's fixed-wing guard acts from 89.43 deg).
+  double fixed_wing_tilt_tolerance_rad{0.5 * std::numbers::pi / 180.0};
+  /// Rate limit of the commanded collective tilt [rad/s], > 0; keep it at or below the
+  /// servo's tilt_rate_limit_rad_s (10.5, doc01 s8) so the servo follows. Default 3.
+  double tilt_rate_rad_s{3.0};
+  /// Gain of the command's approach to its target [1/s], > 0 (k_a above); the sampled
+  /// step needs k_a dt < 1. Default 20.
+  double tilt_gain_1_s{20.0};
+  /// Duration of P2's phase ramp [s], > 0. PX4 VT_TRANS_P2_DUR (0.5 s).
+  double p2_duration_s{0.5};
+
+  // Longitudinal and lateral guidance.
+  /// Pitch held in P1 below the blend airspeed [rad], in (-pi/4, pi/4). Default 3 deg (the
+  /// wing at a small positive alpha while the tilted rotors accelerate).
+  double transition_pitch_rad{3.0 * std::numbers::pi / 180.0};
+  /// Angle-of-attack range of the fixed-wing pitch law [rad]: alpha_min < alpha_max_transition
+  /// <= alpha_max < the stall (23.6 deg, model/aerodynamics.h StallAngle). Defaults -5, 8
+  /// and 15 deg (15 deg leaves 8.6 deg to the stall; 8 deg keeps, at the 16 m/s transition
+  /// airspeed, about 20 N on the rotors and so their forward force).
+  double alpha_min_rad{-5.0 * std::numbers::pi / 180.0};
+  double alpha_max_transition_rad{8.0 * std::numbers::pi / 180.0};
+  double alpha_max_rad{15.0 * std::numbers::pi / 180.0};
+  /// Airspeed loop gain k_v [1/s], > 0. Default 0.8 (a ~1.25 s speed time constant).
+  double airspeed_gain_1_s{0.8};
+  /// Forward thrust limit [N], > 0: two front rotors, default 2 x 75 N (doc01 s8).
+  double forward_thrust_max_N{150.0};
+  /// Below this cos(a_c) the rotors give no -z_b thrust (the allocation's front_cos_guard,
+  /// default 0.01): the manager commands u1 = 0 and the forward thrust instead. In (0, 1).
+  double fixed_wing_cos_guard{0.01};
+  /// Front pair's share of u1 in pitch balance, in (0, 1]: L2 V_f = ly T_2 gives
+  /// V_f / u1 = 1 / (1 + cos(g3) L2 / ly) (0.607 for the defaults; TransitionAeroFromVehicle
+  /// derives it). It sizes the tilted rotors' forward force s_f u1 tan(a_c) in the
+  /// altitude law (a feed-forward: the observer sees the real rotor force).
+  double front_thrust_share{0.607};
+
+  // The wing (aero; TransitionAeroFromVehicle copies the plant's values).
+  double cl0{0.28};              ///< lift at alpha = 0. aero
+  double cl_alpha{3.45};         ///< lift slope [1/rad], > 0. aero
+  double cd_p{0.0437};           ///< parasitic drag, >= 0. aero
+  double oswald_e{0.9};          ///< Oswald efficiency, in (0, 1]. aero
+  double blend_m_1_rad{50.0};    ///< stall blend sharpness [1/rad], > 0. aero
+  double alpha0_rad{0.4712};     ///< stall blend angle [rad], in (0, pi/2). aero
+  double wing_area_m2{0.5746};   ///< S [m^2], > 0. doc01 s2
+  double aspect_ratio{11.765};   ///< b^2 / S, > 0. doc01 s2
+  double air_density_kg_m3{1.225};  ///< rho [kg/m^3], > 0. ISA sea level
+};
+
+/// The first invalid field: its name, value and the accepted range (field == nullptr when
+/// valid). Noexcept and freestanding; the host's ValidateOrThrow wraps it.
+struct TransitionConfigIssue {
+  const char* field{nullptr};
+  double value{0.0};
+  const char* expected{""};
+  bool ok() const { return field == nullptr; }
+};
+TransitionConfigIssue CheckTransitionConfig(const TransitionConfig& config) noexcept;
+
+/// The manager's own states (plain scalars, ODE states in continuous mode).
+template <typename T>
+struct TransitionState {
+  T tilt_rad{0};  ///< the commanded collective tilt a_c [rad]
+  T p2{0};        ///< P2 phase variable in [0, 1] (latched once > 0)
+};
+
+/// Air data from the measured state (no wind estimate: the ground velocity stands in for
+/// the airspeed; a flight build would take a pitot and vane).
+template <typename T>
+struct AirData {
+  std::array<T, 3> v_body{};  ///< R^T (x', y', -h') [m/s], FRD
+  T airspeed_m_s{0};          ///< |v_body|
+  T alpha_rad{0};             ///< atan2(w, u); 0 below 0.1 m/s
+  T gamma_rad{0};             ///< flight-path angle atan2(h', |(x', y')|); 0 below 0.1 m/s
+  T q_pa{0};                  ///< rho Va^2 / 2 [Pa]
+};
+
+/// The wing's known force: body (X, 0, Z) and NED (N, E, D) [N].
+template <typename T>
+struct KnownAeroForce {
+  std::array<T, 3> body_N{};
+  std::array<T, 3> ned_N{};
+  T lift_N{0};  ///< q S C_L (perpendicular to the airspeed, in the body x-z plane)
+  T drag_N{0};  ///< q S C_D (along -airspeed)
+  T Up() const { return -ned_N[2]; }
+};
+
+template <typename T>
+class TransitionManager {
+ public:
+  /// @pre CheckTransitionConfig(config).ok() (host side).
+  explicit TransitionManager(const TransitionConfig& config);
+
+  /// w = clamp((Va - V_blend) / (V_trans - V_blend), 0, 1).
+  T BlendFactor(const T& airspeed_m_s) const noexcept;
+  /// The tilt target a*: 0 when not requested, else a_tr + p2 (a_fw - a_tr).
+  T TiltTarget(bool requested, const T& p2) const noexcept;
+  /// Progress of the commanded tilt from a_tr to a_fw, in [0, 1].
+  T TiltProgress(const T& tilt_rad) const noexcept;
+  /// The state's derivative (continuous form).
+  TransitionState<T> CalcDerivative(const TransitionState<T>& s, bool requested,
+                                    const T& airspeed_m_s) const noexcept;
+  /// One sampled step of dt (forward Euler of CalcDerivative, never past the target, p2
+  /// kept in [0, 1]): |tilt change| <= tilt_rate dt.
+  void Advance(const T& dt, bool requested, const T& airspeed_m_s,
+               TransitionState<T>* s) const noexcept;
+  /// kTransitionP1 / P2 / kFixedWing bits (status.h) of a state; 0 in hover.
+  std::uint32_t PhaseBits(bool requested, const TransitionState<T>& s) const noexcept;
+  /// True when the allocation's fixed-wing guard takes this commanded tilt.
+  bool FixedWingGuard(const T& tilt_rad) const noexcept;
+
+  /// C_L(alpha), C_D(alpha) of model/aerodynamics.h (B&M eqs. 4.9-4.11, post-stall blend).
+  T LiftCoefficient(const T& alpha_rad) const noexcept;
+  T DragCoefficient(const T& alpha_rad) const noexcept;
+  /// Air data of a measurement (phi, theta, psi, NED velocity with h' = -down').
+  AirData<T> CalcAirData(const T& phi, const T& theta, const T& psi, const T& h_dot,
+                         const T& x_dot, const T& y_dot) const noexcept;
+  /// The wing's lift and drag at the air data, in body and NED axes.
+  KnownAeroForce<T> CalcKnownAero(const AirData<T>& air, const T& phi, const T& theta,
+                                  const T& psi) const noexcept;
+
+  /// The rotor thrust along -z_b for a required vertical force with the known lift:
+  /// (up_force_required - aero_up) / max(cos(phi) cos(theta) + sin(theta) s_f tan(a_c),
+  /// cos_floor), clamped to [thrust_min, thrust_max]. Positive aero_up reduces it.
+  T ThrustWithKnownLift(const T& up_force_required_N, const T& aero_up_N, const T& phi,
+                        const T& theta, const T& tilt_rad, const T& cos_floor,
+                        const T& thrust_min_N, const T& thrust_max_N) const noexcept;
+  /// The tilted front pair's forward force along +x_b, s_f u1 tan(a_c) [N]; 0 in the guard.
+  T TiltedForwardForce(const T& u1_N, const T& tilt_rad) const noexcept;
+  /// theta_fw = alpha_d + gamma for a required vertical force (see the file comment), the
+  /// alpha cap from the tilt's progress.
+  T FixedWingPitch(const T& up_force_required_N, const T& forward_thrust_N,
+                   const AirData<T>& air, const T& phi, const T& theta,
+                   const T& tilt_rad) const noexcept;
+  /// The blended pitch reference (1 - w) theta_tr + w theta_fw.
+  T BlendedPitch(const T& blend, const T& theta_fw) const noexcept;
+  /// F_fwd of the airspeed loop, in [0, forward_thrust_max].
+  T ForwardThrust(const T& airspeed_cmd_m_s, const AirData<T>& air,
+                  const KnownAeroForce<T>& aero, const T& mass_kg,
+                  const T& gravity_m_s2) const noexcept;
+
+ private:
+  T v_blend_, inv_blend_span_, v_trans_, a_tr_, a_fw_, a_tol_, rate_, k_tilt_, p2_rate_;
+  T theta_tr_, alpha_min_, alpha_max_tr_, alpha_max_, k_v_, f_max_, cos_guard_, share_;
+  T cl0_, cl_alpha_, cd_p_, induced_, blend_m_, alpha0_, wing_area_, half_rho_;
+};
+
+}  // namespace tricert::controller

@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// What a transition flight achieved (issue 3, deliverable 4), from the recorded samples:
+/// the time of each phase, when the commanded tilt reached fixed-wing, the altitude lost,
+/// the airspeeds, each checked channel's barrier use per phase, the actuator saturation
+/// after the transition started, and whether the transition completed within the bounds
+/// the scenario states ([transition]). A transition that does not complete fails the run.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tricert::verify {
+
+struct Sample;
+struct Scenario;
+struct SimulationResult;
+
+/// Phases in the order hover, P1, P2, fixed-wing (controller/status.h bits).
+inline constexpr int kNumTransitionPhases = 4;
+const char* TransitionPhaseName(int phase);
+
+struct TransitionSummary {
+  double start_altitude_m{0};          ///< true h at t = 0 [m]
+  double commanded_altitude_m{0};      ///< h_d at t = 0 [m]
+  double max_drop_below_start_m{0};    ///< max(h(0) - h), >= 0: the altitude loss
+  double max_drop_below_command_m{0};  ///< max(h_d - h), >= 0
+  double max_rise_above_command_m{0};  ///< max(h - h_d), >= 0
+  double altitude_loss_bound_m{0};     ///< the scenario's stated bound
+  std::optional<double> start_s;       ///< first sample of P1 (the transition commanded)
+  std::optional<double> p2_s;          ///< first sample of P2 (transition airspeed reached)
+  std::optional<double> full_tilt_s;   ///< first sample at the fixed-wing tilt (commanded)
+  double final_airspeed_m_s{0};
+  double max_airspeed_m_s{0};
+  std::optional<double> min_airspeed_after_full_tilt_m_s;
+  double final_tilt_rad{0};
+  double cruise_airspeed_min_m_s{0}, cruise_airspeed_max_m_s{0};
+  std::optional<double> x_released_s;  ///< the x channel's barrier is checked until then
+  std::array<double, kNumTransitionPhases> phase_duration_s{};
+  /// Max true |e1|/kb per phase and channel; nullopt where the channel was not checked.
+  std::array<std::array<std::optional<double>, 6>, kNumTransitionPhases> max_barrier_ratio{};
+  /// From the start of the transition on: time any allocation shortfall bit was set, and
+  /// time each actuator sat at a limit (controller/allocation.h status bits).
+  double allocation_short_s{0};
+  double elevon_at_limit_s{0};
+  double rotor_at_max_s{0};
+  double tilt_diff_at_limit_s{0};
+  double moment_saturated_s{0};        ///< controller moment clamp (kMomentSaturated)
+  bool completed{false};
+  std::vector<std::string> not_completed;  ///< why not, one line each
+};
+
+/// Streaming accumulator over the recorded samples of a flight.
+class TransitionMonitor {
+ public:
+  explicit TransitionMonitor(const Scenario& scenario);
+  void Add(const Sample& sample, double dt);
+  /// The summary at the end of a flight that reached t_end of duration_s.
+  TransitionSummary Finish(double t_end, double duration_s) const;
+
+ private:
+  const Scenario& s_;
+  TransitionSummary sum_;
+  bool first_{true};
+};
+
+/// Appends the transition's lines to r->reasons and fails the verdict if it did not
+/// complete (an integration failure stays inconclusive). No-op without a summary.
+void ApplyTransitionVerdict(SimulationResult* r);
+
+/// The "transition" object of result.json.
+nlohmann::ordered_json TransitionJson(const TransitionSummary& t);
+/// The lines the CLI prints.
+std::vector<std::string> TransitionLines(const TransitionSummary& t);
+
+}  // namespace tricert::verify
