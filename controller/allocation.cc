@@ -643,10 +643,21 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
       status |= kInputInvalid;
     }
     if (IsLess(T(0), fwd)) {
-      const T arm = h_ * sa + k_ * ca;
-      const T diff = IsLess(tiny_, Abs(arm))
-                         ? Clamp(T((dem[3] - surface[2]) / arm), T(-t_max_), t_max_)
-                         : T(0);
+      // The differential's roll, (h cos a_c - k sin a_c)(T_0 - T_1), is given back to the
+      // ailerons, whose yaw kn da changes the differential: the 2x2 linear system
+      //   arm diff + kn da = Mz,   ka da + roll_arm diff = beta Mx
+      // solved in closed form, then the aileron kept inside the elevon diamond.
+      const T arm = h_ * sa + k_ * ca, roll_arm = h_ * ca - k_ * sa;
+      T diff(0);
+      if (IsLess(tiny_, Abs(arm))) {
+        if (IsLess(auth_min_, Abs(ka))) {
+          const T det = ka * arm - roll_arm * kn;
+          if (IsLess(tiny_, Abs(det))) da = (beta * dem[1] * arm - roll_arm * dem[3]) / det;
+          const T room = Max(T(e_max_ - Abs(de)), T(0));
+          da = Clamp(da, T(-room), room);
+        }
+        diff = Clamp(T((dem[3] - kn * da) / arm), T(-t_max_), t_max_);
+      }
       const T sum = Clamp(fwd, Abs(diff), T(T(2) * t_max_ - Abs(diff)));
       x.thrust_N = {T(T(0.5) * (sum + diff)), T(T(0.5) * (sum - diff)), T(0)};
     }

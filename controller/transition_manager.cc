@@ -90,7 +90,8 @@ TransitionManager<T>::TransitionManager(const TransitionConfig& c)
       blend_m_(Cast<T>(c.blend_m_1_rad)),
       alpha0_(Cast<T>(c.alpha0_rad)),
       wing_area_(Cast<T>(c.wing_area_m2)),
-      half_rho_(Cast<T>(0.5 * c.air_density_kg_m3)) {}
+      half_rho_(Cast<T>(0.5 * c.air_density_kg_m3)),
+      snap_(Cast<T>(1e-3)) {}
 
 template <typename T>
 T TransitionManager<T>::BlendFactor(const T& va) const noexcept {
@@ -124,7 +125,10 @@ void TransitionManager<T>::Advance(const T& dt, bool requested, const T& va,
                                    TransitionState<T>* s) const noexcept {
   const TransitionState<T> d = CalcDerivative(*s, requested, va);
   const T gap = TiltTarget(requested, s->p2) - s->tilt_rad;
-  s->tilt_rad += Clamp(T(dt * d.tilt_rad), T(-Abs(gap)), Abs(gap));  // never past the target
+  // Never past the target; the last milliradian is closed in one step, so that the
+  // command reaches the target (fixed-wing: exactly 90 deg, no residual -z_b thrust).
+  const T step = Clamp(T(dt * d.tilt_rad), T(-Abs(gap)), Abs(gap));
+  s->tilt_rad = IsLess(Abs(gap), snap_) ? T(s->tilt_rad + gap) : T(s->tilt_rad + step);
   s->p2 = Clamp(T(s->p2 + dt * d.p2), T(0), T(1));
 }
 

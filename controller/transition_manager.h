@@ -180,7 +180,8 @@ class TransitionManager {
   TransitionState<T> CalcDerivative(const TransitionState<T>& s, bool requested,
                                     const T& airspeed_m_s) const noexcept;
   /// One sampled step of dt (forward Euler of CalcDerivative, never past the target, p2
-  /// kept in [0, 1]): |tilt change| <= tilt_rate dt.
+  /// kept in [0, 1]): |tilt change| <= tilt_rate dt, except that a gap below 1 mrad to the
+  /// target is closed at once.
   void Advance(const T& dt, bool requested, const T& airspeed_m_s,
                TransitionState<T>* s) const noexcept;
   /// kTransitionP1 / P2 / kFixedWing bits (status.h) of a state; 0 in hover.
@@ -221,7 +222,7 @@ class TransitionManager {
  private:
   T v_blend_, inv_blend_span_, v_trans_, a_tr_, a_fw_, a_tol_, rate_, k_tilt_, p2_rate_;
   T theta_tr_, alpha_min_, alpha_max_tr_, alpha_max_, k_v_, f_max_, cos_guard_, share_;
-  T cl0_, cl_alpha_, cd_p_, induced_, blend_m_, alpha0_, wing_area_, half_rho_;
+  T cl0_, cl_alpha_, cd_p_, induced_, blend_m_, alpha0_, wing_area_, half_rho_, snap_;
 };
 
 }  // namespace tricert::controller

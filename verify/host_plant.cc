@@ -113,6 +113,19 @@ class FullVehicle final : public HostPlant {
     // The rotors' force for the commanded actuators; the moments as the allocation achieved
     // them (rotors and elevons).
     h.commanded_force_body_N = model::CalcRotorWrench(s_.vehicle, h.actuators).force_N;
+    if (s_.transition && s_.full_options.aerodynamics) {
+      // With the transition manager the wing is a known term of the observers, so the
+      // elevons' own lift and drag (what the commanded surfaces add to the wing's) are part of
+      // the actuators' known force: otherwise the elevator's lift (cl_delta_e, up to 18 N at
+      // 18 m/s) is estimated as a disturbance of the altitude channel in fixed-wing flight.
+      const model::FullState xs = Full(x);
+      const auto air = plant_.AirspeedBody(xs, s_.wind_ned_m_s);
+      const model::Vec3 omega{xs[model::full_state::kP], xs[model::full_state::kQ], xs[model::full_state::kR]};
+      const auto with = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega,
+                                                h.actuators.elevon_rad[0], h.actuators.elevon_rad[1]);
+      const auto without = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega, 0.0, 0.0);
+      for (int i = 0; i < 3; ++i) h.commanded_force_body_N[i] += with.force_body_N[i] - without.force_body_N[i];
+    }
     h.commanded_moment_Nm = {out.achieved[1], out.achieved[2], out.achieved[3]};
     return h;
   }
