@@ -6,3 +6,4 @@ tricert_add_test(controller_command_filter_test SOURCES command_filter_test.cc L
 tricert_add_test(controller_no_heap_test SOURCES no_heap_test.cc LIBS tricert_controller)
 tricert_add_test(controller_pid_controller_test SOURCES pid_controller_test.cc LIBS tricert_controller)
 tricert_add_test(controller_allocation_test SOURCES allocation_test.cc LIBS tricert_controller)
+tricert_add_test(controller_transition_manager_test SOURCES transition_manager_test.cc LIBS tricert_controller)

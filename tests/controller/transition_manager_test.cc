@@ -1,0 +1,276 @@
+// Tests of controller/transition_manager.h and controller/transition_controller.h (issue 3,
+// deliverable 4): the blend factor's endpoints, the tilt schedule (monotone, rate-limited,
+// P2 latched), the known lift term's sign and its agreement with the plant's aerodynamics,
+// the validation messages, and a step that allocates nothing, for every controller scalar.
+//
+// This program replaces the global operator new to count allocations.
+
+#include "controller/transition_manager.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "common/errors.h"
+#include "controller/allocation.h"
+#include "controller/transition_config.h"
+#include "controller/transition_controller.h"
+#include "model/aerodynamics.h"
+#include "model/vehicle_params.h"
+#include "tests/common/allocation_counter.h"
+#include "tests/common/compare.h"
+
+namespace tricert::controller {
+namespace {
+
+using ::tricert::testing::CompareNear;
+using ::tricert::testing::Tolerance;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TransitionConfig Shipped() { return TransitionAeroFromVehicle(model::VehicleParams{}); }
+
+template <typename T>
+class TransitionManagerTest : public ::testing::Test {};
+using ControllerScalars = ::testing::Types<double, float>;
+TYPED_TEST_SUITE(TransitionManagerTest, ControllerScalars);
+
+TYPED_TEST(TransitionManagerTest, BlendFactorEndpoints) {
+  using T = TypeParam;
+  // GIVEN the shipped blend (10 m/s) and transition (16 m/s) airspeeds
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  // THEN w is 0 at and below the blend airspeed, 1 at and above the transition airspeed,
+  // linear in between, and monotone
+  EXPECT_EQ(m.BlendFactor(T(0)), T(0));
+  EXPECT_EQ(m.BlendFactor(T(c.blend_airspeed_m_s)), T(0));
+  EXPECT_EQ(m.BlendFactor(T(c.transition_airspeed_m_s)), T(1));
+  EXPECT_EQ(m.BlendFactor(T(40)), T(1));
+  const double mid = 0.5 * (c.blend_airspeed_m_s + c.transition_airspeed_m_s);
+  EXPECT_TRUE(CompareNear(static_cast<double>(m.BlendFactor(static_cast<T>(mid))), 0.5, 0, Tolerance<T>::Rel(8)));
+  T last(-1);
+  for (int k = 0; k <= 300; ++k) {
+    const T w = m.BlendFactor(static_cast<T>(0.1 * k));
+    EXPECT_LE(last, w) << 0.1 * k;
+    last = w;
+  }
+}
+
+TYPED_TEST(TransitionManagerTest, TiltScheduleIsMonotoneRateLimitedAndLatched) {
+  using T = TypeParam;
+  // GIVEN the shipped schedule, a transition requested and an airspeed that rises from 0 to
+  // 20 m/s over 10 s, then DROPS back below the transition airspeed
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  TransitionState<T> s;
+  const T dt(0.01);
+  double p2_started_at = -1, fw_at = -1;
+  T last = s.tilt_rad;
+  for (int k = 0; k < 1500; ++k) {
+    const double t = 0.01 * k;
+    const double va = t < 10 ? 2.0 * t : 14.0;  // 14 < 16 m/s after t = 10 s
+    m.Advance(dt, true, static_cast<T>(va), &s);
+    // THEN the command never decreases and never moves faster than tilt_rate_rad_s
+    EXPECT_LE(static_cast<double>(last), static_cast<double>(s.tilt_rad) + 1e-12) << t;
+    EXPECT_LE(static_cast<double>(s.tilt_rad - last), c.tilt_rate_rad_s * 0.01 * (1 + 1e-5)) << t;
+    last = s.tilt_rad;
+    if (p2_started_at < 0 && s.p2 > T(0)) p2_started_at = t;
+    if (fw_at < 0 && (m.PhaseBits(true, s) & kFixedWing)) fw_at = t;
+    // AND below the transition airspeed (before P2) it holds at most the transition tilt
+    if (p2_started_at < 0) EXPECT_LE(static_cast<double>(s.tilt_rad), c.transition_tilt_rad * (1 + 1e-6)) << t;
+  }
+  // AND P2 starts when the airspeed reaches 16 m/s (t = 8 s) and, latched, completes at
+  // exactly the fixed-wing tilt although the airspeed fell back to 14 m/s
+  EXPECT_NEAR(p2_started_at, 8.0, 0.011);
+  EXPECT_GT(fw_at, p2_started_at);
+  EXPECT_EQ(s.p2, T(1));
+  EXPECT_EQ(s.tilt_rad, T(c.fixed_wing_tilt_rad));
+  // AND without a request the target is 0 and the command returns to it, rate-limited
+  EXPECT_EQ(m.TiltTarget(false, T(1)), T(0));
+  m.Advance(dt, false, T(20), &s);
+  EXPECT_TRUE(CompareNear(static_cast<double>(s.tilt_rad), c.fixed_wing_tilt_rad - c.tilt_rate_rad_s * 0.01, 0,
+                          Tolerance<T>::Rel(16)));
+}
+
+TYPED_TEST(TransitionManagerTest, TiltTargetIsMonotoneInThePhase) {
+  using T = TypeParam;
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  T last(-1);
+  for (int k = 0; k <= 100; ++k) {
+    const T a = m.TiltTarget(true, static_cast<T>(0.01 * k));
+    EXPECT_LE(last, a);
+    last = a;
+  }
+  EXPECT_EQ(m.TiltTarget(true, T(0)), T(c.transition_tilt_rad));
+  EXPECT_EQ(m.TiltTarget(true, T(1)), T(c.fixed_wing_tilt_rad));
+}
+
+TYPED_TEST(TransitionManagerTest, PositiveLiftReducesTheThrustDemand) {
+  using T = TypeParam;
+  // GIVEN level attitude, rotors vertical and the vehicle's weight to carry
+  const TransitionManager<T> m(Shipped());
+  const T weight(88.2);
+  const T without = m.ThrustWithKnownLift(weight, T(0), T(0), T(0), T(0), T(0.5), T(0), T(225));
+  // WHEN the wing lifts 30 N up
+  const T with = m.ThrustWithKnownLift(weight, T(30), T(0), T(0), T(0), T(0.5), T(0), T(225));
+  // THEN the rotors are asked for exactly 30 N less; a wing lifting more than the weight
+  // asks for none (not a negative thrust); negative lift asks for more
+  EXPECT_TRUE(CompareNear(static_cast<double>(without - with), 30.0, 0, 1e-4));
+  EXPECT_EQ(m.ThrustWithKnownLift(weight, T(100), T(0), T(0), T(0), T(0.5), T(0), T(225)), T(0));
+  EXPECT_GT(m.ThrustWithKnownLift(weight, T(-10), T(0), T(0), T(0), T(0.5), T(0), T(225)), without);
+}
+
+TYPED_TEST(TransitionManagerTest, KnownLiftPointsUpInForwardFlight) {
+  using T = TypeParam;
+  // GIVEN 18 m/s level flight north at the trim pitch (alpha = theta = 8.25 deg)
+  const TransitionManager<T> m(Shipped());
+  const T theta = static_cast<T>(8.25 * kDeg);
+  const AirData<T> air = m.CalcAirData(T(0), theta, T(0), T(0), T(18), T(0));
+  // THEN alpha equals the pitch, the flight path is level, and the lift is up (about the
+  // weight: the 18 m/s trim carries 88 N with the elevator's lift and the rotor's share)
+  EXPECT_TRUE(CompareNear(static_cast<double>(air.alpha_rad), 8.25 * kDeg, 0, 1e-5));
+  EXPECT_TRUE(CompareNear(static_cast<double>(air.gamma_rad), 0.0, 0, 1e-6));
+  EXPECT_TRUE(CompareNear(static_cast<double>(air.airspeed_m_s), 18.0, 0, 1e-4));
+  const KnownAeroForce<T> f = m.CalcKnownAero(air, T(0), theta, T(0));
+  EXPECT_GT(f.Up(), T(70));
+  EXPECT_LT(f.Up(), T(100));
+  EXPECT_LT(f.ned_N[0], T(0));  // drag points back
+}
+
+TEST(TransitionManagerTest, LiftAndDragAreThePlantsAerodynamics) {
+  // GIVEN the shipped wing
+  const model::VehicleParams p;
+  const TransitionManager<double> m(Shipped());
+  // THEN C_L and C_D equal model/aerodynamics.h's over attached flow, the stall and beyond
+  for (double a_deg = -60; a_deg <= 90; a_deg += 2.5) {
+    const double a = a_deg * kDeg;
+    EXPECT_TRUE(CompareNear(m.LiftCoefficient(a), model::LiftCoefficient(p.aero, a), 1e-12, 1e-14)) << a_deg;
+    EXPECT_TRUE(CompareNear(m.DragCoefficient(a), model::DragCoefficient(p.aero, a, p.AeroRef().AspectRatio()), 1e-12,
+                            1e-14))
+        << a_deg;
+  }
+}
+
+TEST(TransitionManagerTest, FrontShareIsThePitchBalance) {
+  // GIVEN the shipped geometry: V_f / u1 = 1 / (1 + cos(g3) L2 / (L3 cos g3 + k sin g3))
+  const TransitionConfig c = Shipped();
+  EXPECT_TRUE(CompareNear(c.front_thrust_share, 0.6067, 0, 5e-4));
+}
+
+TEST(TransitionManagerTest, ValidationNamesFieldValueAndRange) {
+  // GIVEN the shipped configuration THEN it is valid
+  EXPECT_TRUE(CheckTransitionConfig(Shipped()).ok());
+  // WHEN the transition airspeed is not above the blend airspeed
+  TransitionConfig c = Shipped();
+  c.transition_airspeed_m_s = c.blend_airspeed_m_s;
+  const TransitionConfigIssue issue = CheckTransitionConfig(c);
+  ASSERT_FALSE(issue.ok());
+  EXPECT_STREQ(issue.field, "transition_airspeed_m_s");
+  // THEN the host error names where, the field, the value and the expected range
+  try {
+    ValidateOrThrow(c, "scenario.toml: transition");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "scenario.toml: transition.transition_airspeed_m_s = 10: expected a number above blend_airspeed_m_s");
+  }
+  // AND each of these is refused with its own field name
+  struct Bad {
+    const char* field;
+    void (*set)(TransitionConfig*);
+  };
+  const Bad bad[] = {
+      {"transition_tilt_rad", [](TransitionConfig* k) { k->transition_tilt_rad = k->fixed_wing_tilt_rad; }},
+      {"tilt_rate_rad_s", [](TransitionConfig* k) { k->tilt_rate_rad_s = 0; }},
+      {"alpha_max_rad", [](TransitionConfig* k) { k->alpha_max_rad = k->alpha_max_transition_rad - 0.01; }},
+      {"p2_duration_s", [](TransitionConfig* k) { k->p2_duration_s = std::nan(""); }},
+      {"front_thrust_share", [](TransitionConfig* k) { k->front_thrust_share = 1.5; }},
+  };
+  for (const Bad& b : bad) {
+    TransitionConfig k = Shipped();
+    b.set(&k);
+    const auto i = CheckTransitionConfig(k);
+    ASSERT_FALSE(i.ok()) << b.field;
+    EXPECT_STREQ(i.field, b.field);
+  }
+}
+
+template <typename T>
+class TransitionControllerTest : public ::testing::Test {};
+TYPED_TEST_SUITE(TransitionControllerTest, ControllerScalars);
+
+ControllerConfig ShippedController() {
+  ControllerConfig c;
+  for (int i = 0; i < 6; ++i) {
+    c.channels[i].gains = i < 3 ? ChannelGains{1.0, 2.0, 10.0, 0.2} : ChannelGains{};
+    c.channels[i].kb = i < 3 ? 1.0 : 0.35;
+  }
+  c.attitude_limit_rad = 23 * kDeg;
+  return c;
+}
+
+TYPED_TEST(TransitionControllerTest, WingLiftLowersTheRotorThrustAndTheStepDoesNotAllocate) {
+  using T = TypeParam;
+  // GIVEN the controller at the 18 m/s trim attitude with the transition requested
+  const TransitionController<T> ctrl(ShippedController(), Shipped());
+  Measurement<T> y{};
+  y[0] = T(30);
+  y[8] = static_cast<T>(8.25 * kDeg);
+  Reference<T> ref;
+  ref.pos = {T(30), T(0), T(0)};
+  ref.airspeed_m_s = T(18);
+  TransitionControllerState<T> s = ctrl.InitialState(y, ref);
+  const ControllerOutput<T> still = ctrl.CalcOutput(y, ref, s);
+  // WHEN the vehicle moves north at 16 m/s (the wing lifts) instead of standing still
+  y[3] = T(16);
+  s = ctrl.InitialState(y, ref);
+  const long before = ::tricert::testing::AllocationCount();
+  const ControllerOutput<T> moving = ctrl.Step(T(0.01), y, ref, &s);
+  EXPECT_EQ(::tricert::testing::AllocationCount(), before);
+  // THEN the rotors are asked for less thrust, x is released, the phase is P1 and the
+  // manager's tilt command has started toward the transition tilt
+  EXPECT_LT(moving.u1_N, still.u1_N - T(30));
+  EXPECT_NE(moving.status & (kChannelReleased << 1), 0u);
+  EXPECT_NE(moving.status & kTransitionP1, 0u);
+  EXPECT_TRUE(moving.transition.active);
+  EXPECT_GT(s.manager.tilt_rad, T(0));
+}
+
+}  // namespace
+}  // namespace tricert::controller
+
+namespace tricert::controller {
+namespace {
+
+TEST(TransitionAllocationTest, FixedWingGuardGivesTheForwardThrustAndTheYaw) {
+  // GIVEN the vehicle's allocation at 90 deg of collective tilt and 18 m/s
+  const model::VehicleParams p;
+  const ControlAllocator<double> alloc(FromVehicle(p));
+  AllocationInput<double> in;
+  in.collective_tilt_rad = std::numbers::pi / 2;
+  in.airspeed_m_s = 18.0;
+  in.moment_Nm = {0.5, 0.3, 1.2};
+  // WHEN no forward thrust is asked for THEN the guard leaves the rotors at zero (as before)
+  const auto off = alloc.Allocate(in);
+  EXPECT_NE(off.status & kFixedWingGuard, 0u);
+  for (double w : off.rotor_speed_rad_s) EXPECT_EQ(w, 0.0);
+  // WHEN 20 N of forward thrust is asked for
+  in.forward_thrust_N = 20.0;
+  const auto out = alloc.Allocate(in);
+  // THEN the front pair gives 20 N along x_b, the rear is off, and the moments are met
+  // (yaw by the pair's differential, roll and pitch by the elevons): no shortfall
+  const double kf = p.thrust_coeff_N_s2;
+  const double t0 = kf * out.rotor_speed_rad_s[0] * out.rotor_speed_rad_s[0];
+  const double t1 = kf * out.rotor_speed_rad_s[1] * out.rotor_speed_rad_s[1];
+  EXPECT_TRUE(CompareNear(t0 + t1, 20.0, 1e-9, 1e-9));
+  EXPECT_EQ(out.rotor_speed_rad_s[2], 0.0);
+  EXPECT_GT(t0, t1);  // positive yaw (nose right): the left rotor pushes harder
+  for (int i = 1; i < 4; ++i) EXPECT_TRUE(CompareNear(out.shortfall[i], 0.0, 0, 1e-9)) << i;
+  EXPECT_EQ(out.status & (kYawReduced | kRollPitchReduced), 0u);
+}
+
+}  // namespace
+}  // namespace tricert::controller

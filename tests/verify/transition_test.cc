@@ -1,0 +1,142 @@
+// Tests of the transition flight (issue 3, deliverable 4): scenarios/transition.toml flown
+// closed loop (verify/simulate.h with controller/transition_controller.h), its summary
+// (verify/transition_report.h) and result.json block, and the [transition] table's
+// located errors. Each flight is 14 s of the full vehicle (~20 ms in Release).
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/errors.h"
+#include "controller/status.h"
+#include "model/control_plant.h"
+#include "reports/run_writer.h"
+#include "tests/common/files.h"
+#include "verify/scenario.h"
+#include "verify/simulate.h"
+
+namespace tricert::verify {
+namespace {
+
+using tricert::testing::kSourceDir;
+using tricert::testing::ReadText;
+
+const std::string kTransition = kSourceDir + "/scenarios/transition.toml";
+
+SimulationResult Fly(const Scenario& s, const std::string& gains = "") {
+  RunOptions opt;
+  opt.gains = gains;
+  opt.record = false;
+  return Simulate(s, opt);
+}
+
+/// The shipped file with one line replaced (the test fails if the line is not there).
+std::string WithLine(const std::string& from, const std::string& to) {
+  std::string text = ReadText(kTransition);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+void ExpectCompletedInsideEveryBarrier(const Scenario& s, const SimulationResult& r) {
+  ASSERT_TRUE(r.transition.has_value());
+  const TransitionSummary& t = *r.transition;
+  // THEN it reaches full tilt, ends inside the cruise band, loses less altitude than the
+  // scenario states, and every channel in charge stayed inside its barrier
+  ASSERT_TRUE(t.full_tilt_s.has_value());
+  EXPECT_GT(*t.full_tilt_s, *t.start_s);
+  EXPECT_GE(t.final_airspeed_m_s, s.transition->cruise_airspeed_min_m_s);
+  EXPECT_LE(t.final_airspeed_m_s, s.transition->cruise_airspeed_max_m_s);
+  EXPECT_LT(t.max_drop_below_start_m, s.transition->max_altitude_loss_m);
+  EXPECT_TRUE(t.completed);
+  EXPECT_TRUE(r.integration_ok) << r.integration_message;
+  for (int i = 0; i < r.num_channels; ++i) {
+    EXPECT_FALSE(r.channels[i].first_violation_s.has_value()) << model::ChannelName(i);
+    EXPECT_LT(r.channels[i].max_barrier_ratio, 1.0) << model::ChannelName(i);
+    for (int p = 0; p < kNumTransitionPhases; ++p) {
+      if (t.max_barrier_ratio[p][i]) EXPECT_LT(*t.max_barrier_ratio[p][i], 1.0) << model::ChannelName(i) << " " << p;
+    }
+  }
+  // AND the attitude and altitude channels were checked in fixed-wing flight; x was not
+  for (int i : {model::kAltitude, model::kY, model::kRoll, model::kPitch, model::kYaw}) {
+    EXPECT_TRUE(t.max_barrier_ratio[3][i].has_value()) << model::ChannelName(i);
+  }
+  EXPECT_FALSE(t.max_barrier_ratio[3][model::kX].has_value());
+  ASSERT_TRUE(t.x_released_s.has_value());
+  EXPECT_DOUBLE_EQ(*t.x_released_s, s.reference.start_s);
+  EXPECT_EQ(r.verdict, "pass");
+}
+
+TEST(TransitionTest, TransitionScenarioCompletes) {
+  // GIVEN the shipped transition: hover at 30 m, 18 m/s commanded at 1 s, IAOBS, 100 Hz
+  const Scenario s = LoadScenario(kTransition);
+  // WHEN it is flown
+  const SimulationResult r = Fly(s);
+  ExpectCompletedInsideEveryBarrier(s, r);
+  // AND result.json carries the transition's numbers
+  const auto j = reports::ResultJson(s, r);
+  ASSERT_TRUE(j.contains("transition"));
+  EXPECT_TRUE(j["transition"]["completed"].get<bool>());
+  EXPECT_TRUE(j["transition"]["full_tilt_s"].is_number());
+  EXPECT_TRUE(j["transition"]["altitude"]["max_drop_below_start_m"].is_number());
+  EXPECT_TRUE(j["transition"]["phases"]["fixed_wing"]["max_barrier_ratio"]["pitch"].is_number());
+  EXPECT_TRUE(j["transition"]["phases"]["fixed_wing"]["max_barrier_ratio"]["x"].is_null());
+  EXPECT_TRUE(j["transition"]["saturation_after_start_s"]["elevon_at_limit"].is_number());
+}
+
+TEST(TransitionTest, TransitionScenarioCompletesWithTheBsGains) {
+  const Scenario s = LoadScenario(kTransition);
+  ExpectCompletedInsideEveryBarrier(s, Fly(s, "BS"));
+}
+
+TEST(TransitionTest, AStatedBoundTheFlightExceedsFailsIt) {
+  // GIVEN the same flight held to a 1 mm altitude loss
+  const Scenario s = LoadScenarioFromString(WithLine("max_altitude_loss_m = 2.0", "max_altitude_loss_m = 0.001"),
+                                            "transition_tight.toml");
+  const SimulationResult r = Fly(s);
+  // THEN the transition is not completed, and the verdict says why
+  ASSERT_TRUE(r.transition.has_value());
+  EXPECT_FALSE(r.transition->completed);
+  EXPECT_EQ(r.verdict, "fail");
+  bool said = false;
+  for (const auto& why : r.reasons) said = said || why.find("altitude loss") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
+  // GIVEN the flight stopped at 5 s, before the transition airspeed
+  const Scenario s = LoadScenarioFromString(WithLine("duration_s = 14.0", "duration_s = 5.0"), "transition_5s.toml");
+  const SimulationResult r = Fly(s);
+  ASSERT_TRUE(r.transition.has_value());
+  EXPECT_FALSE(r.transition->full_tilt_s.has_value());
+  EXPECT_FALSE(r.transition->completed);
+  EXPECT_EQ(r.verdict, "fail");
+}
+
+TEST(TransitionTest, TransitionTableErrorsAreLocated) {
+  // A tilt beyond fixed-wing: file:line:column, the dotted field, the value, the range.
+  try {
+    LoadScenarioFromString(WithLine("transition_tilt_deg = 40.0", "transition_tilt_deg = 95.0"), "t.toml");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("t.toml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("transition.transition_tilt_deg = 95"), std::string::npos) << m;
+    EXPECT_NE(m.find("expected"), std::string::npos) << m;
+  }
+  // A cruise airspeed below the transition airspeed.
+  EXPECT_THROW(LoadScenarioFromString(WithLine("airspeed_m_s = 18.0", "airspeed_m_s = 15.5"), "t.toml"), ConfigError);
+  // A misspelt field.
+  EXPECT_THROW(LoadScenarioFromString(WithLine("p2_duration_s = 0.5", "p2_duration = 0.5"), "t.toml"), ConfigError);
+  // The transition needs the full vehicle.
+  EXPECT_THROW(LoadScenarioFromString(WithLine("plant = \"full\"", "plant = \"cascade\""), "t.toml"), ConfigError);
+  // The PID baseline has no transition.
+  const Scenario s = LoadScenario(kTransition);
+  RunOptions opt;
+  opt.gains = "PID";
+  EXPECT_THROW(Simulate(s, opt), ConfigError);
+}
+
+}  // namespace
+}  // namespace tricert::verify
