@@ -31,11 +31,12 @@ TransitionControllerState<T> TransitionController<T>::InitialState(const Measure
 template <typename T>
 ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y, const Reference<T>& ref,
                                                         const TransitionControllerState<T>& state) const noexcept {
+  using std::cos;
   using std::sqrt;
   ControllerOutput<T> out;
   const bool requested = IsLess(T(0), ref.airspeed_m_s);
   const TransitionState<T>& ms = state.manager;
-  const T tilt = ms.tilt_rad;
+  const T tilt = manager_.CommandedTilt(requested, ms);
   const bool fixed_wing = manager_.FixedWingGuard(tilt);
   const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5]);
   const KnownAeroForce<T> aero = manager_.CalcKnownAero(air, y[6], y[8], y[10]);
@@ -53,12 +54,27 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   const T v_h = out.channel[0].v, v_x = out.channel[1].v, v_y = out.channel[2].v;
   const T up_required = m_ * (v_h + g_);
 
-  // Propulsion: forward thrust in the fixed-wing guard, else the rotors' -z_b thrust with the
-  // wing's lift known (transition_manager.h).
-  const T forward = fixed_wing ? manager_.ForwardThrust(ref.airspeed_m_s, air, aero, m_, g_) : T(0);
-  out.u1_N = fixed_wing ? T(0)
-                        : manager_.ThrustWithKnownLift(up_required, aero.Up(), y[6], y[8], tilt, tilt_guard_,
-                                                       thrust_min_, thrust_max_);
+  // Propulsion (transition_manager.h): in the fixed-wing guard the forward thrust of the
+  // airspeed loop and no -z_b thrust; before it the rotors' -z_b thrust with the wing's lift
+  // known, and in P2 at least the thrust whose tilted forward force is the airspeed loop's
+  // (so the forward force is continuous across the guard and the thrust goes to zero with
+  // cos(a_c) instead of dropping to it); the extra vertical force is the wing's to shed.
+  const bool p2 = requested && IsLess(T(0), ms.p2);
+  const T forward = (fixed_wing || p2) ? manager_.ForwardThrust(ref.airspeed_m_s, air, aero, m_, g_) : T(0);
+  T rotor_extra_up(0);
+  if (fixed_wing) {
+    out.u1_N = T(0);
+  } else {
+    out.u1_N = manager_.ThrustWithKnownLift(up_required, aero.Up(), y[6], y[8], tilt, tilt_guard_, thrust_min_,
+                                            thrust_max_);
+    if (p2) {
+      const T u1_fwd = Min(manager_.ThrustForForwardForce(forward, tilt), thrust_max_);
+      if (IsLess(out.u1_N, u1_fwd)) {
+        rotor_extra_up = (u1_fwd - out.u1_N) * cos(y[6]) * cos(y[8]);
+        out.u1_N = u1_fwd;
+      }
+    }
+  }
   if (!IsLess(out.u1_N, thrust_max_)) out.status |= kThrustSaturated;
 
   // Attitude references from the required force direction (the x part dropped once released).
@@ -74,7 +90,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
     out.status |= kAttitudeRefSaturated;
   }
   if (requested) {
-    const T theta_fw = manager_.FixedWingPitch(up_required, forward, air, y[6], y[8], tilt);
+    const T theta_fw = manager_.FixedWingPitch(up_required, forward, air, y[6], y[8], tilt, rotor_extra_up);
     bool sat = false;
     out.attitude_cmd[1] = Clamp(manager_.BlendedPitch(blend, theta_fw), T(-pitch_limit_), pitch_limit_, &sat);
     if (sat) out.status |= kAttitudeRefSaturated;

@@ -105,6 +105,12 @@ T TransitionManager<T>::TiltTarget(bool requested, const T& p2) const noexcept {
 }
 
 template <typename T>
+T TransitionManager<T>::CommandedTilt(bool requested, const TransitionState<T>& s) const noexcept {
+  const T target = TiltTarget(requested, s.p2);
+  return IsLess(Abs(T(target - s.tilt_rad)), snap_) ? target : s.tilt_rad;
+}
+
+template <typename T>
 T TransitionManager<T>::TiltProgress(const T& tilt) const noexcept {
   return Clamp(T((tilt - a_tr_) / (a_fw_ - a_tr_)), T(0), T(1));
 }
@@ -135,7 +141,7 @@ void TransitionManager<T>::Advance(const T& dt, bool requested, const T& va,
 template <typename T>
 std::uint32_t TransitionManager<T>::PhaseBits(bool requested, const TransitionState<T>& s) const noexcept {
   if (!requested) return 0;
-  if (!IsLess(s.tilt_rad, T(a_fw_ - a_tol_))) return kFixedWing;
+  if (!IsLess(CommandedTilt(requested, s), T(a_fw_ - a_tol_))) return kFixedWing;
   return IsLess(T(0), s.p2) ? kTransitionP2 : kTransitionP1;
 }
 
@@ -235,12 +241,20 @@ T TransitionManager<T>::TiltedForwardForce(const T& u1, const T& tilt) const noe
 }
 
 template <typename T>
+T TransitionManager<T>::ThrustForForwardForce(const T& forward, const T& tilt) const noexcept {
+  using std::tan;
+  const T t = tan(tilt);
+  return IsLess(Cast<T>(1e-6), t) ? T(forward / (share_ * t)) : T(0);
+}
+
+template <typename T>
 T TransitionManager<T>::FixedWingPitch(const T& up_required, const T& forward_thrust, const AirData<T>& air,
-                                       const T& phi, const T& theta, const T& tilt) const noexcept {
+                                       const T& phi, const T& theta, const T& tilt,
+                                       const T& rotor_up) const noexcept {
   using std::cos;
   using std::sin;
   const T qs = Max(T(air.q_pa * wing_area_), Cast<T>(1e-3));
-  const T lift = (up_required - sin(theta) * forward_thrust) / Max(T(cos(phi)), T(0.5));
+  const T lift = (up_required - sin(theta) * forward_thrust - rotor_up) / Max(T(cos(phi)), T(0.5));
   const T cap = alpha_max_tr_ + TiltProgress(tilt) * (alpha_max_ - alpha_max_tr_);
   const T alpha = Clamp(T((lift / qs - cl0_) / cl_alpha_), alpha_min_, cap);
   return alpha + air.gamma_rad;

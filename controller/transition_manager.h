@@ -174,6 +174,10 @@ class TransitionManager {
   T BlendFactor(const T& airspeed_m_s) const noexcept;
   /// The tilt target a*: 0 when not requested, else a_tr + p2 (a_fw - a_tr).
   T TiltTarget(bool requested, const T& p2) const noexcept;
+  /// The tilt to command for a state: its tilt_rad, or the target once within 1 mrad of it
+  /// (the continuous form approaches its target exponentially; fixed-wing is then exactly
+  /// the fixed-wing tilt, with no residual -z_b thrust).
+  T CommandedTilt(bool requested, const TransitionState<T>& s) const noexcept;
   /// Progress of the commanded tilt from a_tr to a_fw, in [0, 1].
   T TiltProgress(const T& tilt_rad) const noexcept;
   /// The state's derivative (continuous form).
@@ -207,11 +211,15 @@ class TransitionManager {
                         const T& thrust_min_N, const T& thrust_max_N) const noexcept;
   /// The tilted front pair's forward force along +x_b, s_f u1 tan(a_c) [N]; 0 in the guard.
   T TiltedForwardForce(const T& u1_N, const T& tilt_rad) const noexcept;
+  /// The -z_b thrust whose tilted forward force s_f u1 tan(a_c) is forward_N (P2: the
+  /// airspeed loop's thrust, through the tilt, before the fixed-wing guard); 0 at a_c <= 0.
+  T ThrustForForwardForce(const T& forward_N, const T& tilt_rad) const noexcept;
   /// theta_fw = alpha_d + gamma for a required vertical force (see the file comment), the
-  /// alpha cap from the tilt's progress.
+  /// alpha cap from the tilt's progress; rotor_up_N is vertical force the rotors give
+  /// beyond what the altitude law asked of them (P2), which the wing need not carry.
   T FixedWingPitch(const T& up_force_required_N, const T& forward_thrust_N,
                    const AirData<T>& air, const T& phi, const T& theta,
-                   const T& tilt_rad) const noexcept;
+                   const T& tilt_rad, const T& rotor_up_N = T(0)) const noexcept;
   /// The blended pitch reference (1 - w) theta_tr + w theta_fw.
   T BlendedPitch(const T& blend, const T& theta_fw) const noexcept;
   /// F_fwd of the airspeed loop, in [0, forward_thrust_max].

@@ -79,7 +79,9 @@ TYPED_TEST(TransitionManagerTest, TiltScheduleIsMonotoneRateLimitedAndLatched) {
     if (p2_started_at < 0 && s.p2 > T(0)) p2_started_at = t;
     if (fw_at < 0 && (m.PhaseBits(true, s) & kFixedWing)) fw_at = t;
     // AND below the transition airspeed (before P2) it holds at most the transition tilt
-    if (p2_started_at < 0) EXPECT_LE(static_cast<double>(s.tilt_rad), c.transition_tilt_rad * (1 + 1e-6)) << t;
+    if (p2_started_at < 0) {
+      EXPECT_LE(static_cast<double>(s.tilt_rad), c.transition_tilt_rad * (1 + 1e-6)) << t;
+    }
   }
   // AND P2 starts when the airspeed reaches 16 m/s (t = 8 s) and, latched, completes at
   // exactly the fixed-wing tilt although the airspeed fell back to 14 m/s

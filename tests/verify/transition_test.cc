@@ -55,7 +55,9 @@ void ExpectCompletedInsideEveryBarrier(const Scenario& s, const SimulationResult
     EXPECT_FALSE(r.channels[i].first_violation_s.has_value()) << model::ChannelName(i);
     EXPECT_LT(r.channels[i].max_barrier_ratio, 1.0) << model::ChannelName(i);
     for (int p = 0; p < kNumTransitionPhases; ++p) {
-      if (t.max_barrier_ratio[p][i]) EXPECT_LT(*t.max_barrier_ratio[p][i], 1.0) << model::ChannelName(i) << " " << p;
+      if (t.max_barrier_ratio[p][i]) {
+        EXPECT_LT(*t.max_barrier_ratio[p][i], 1.0) << model::ChannelName(i) << " " << p;
+      }
     }
   }
   // AND the attitude and altitude channels were checked in fixed-wing flight; x was not
