@@ -56,8 +56,8 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
 
   // Propulsion (transition_manager.h): in the fixed-wing guard the forward thrust of the
   // airspeed loop and no -z_b thrust; before it the rotors' -z_b thrust with the wing's lift
-  // known, and in P2 at least the thrust whose tilted forward force is the airspeed loop's
-  // (so the forward force is continuous across the guard and the thrust goes to zero with
+  // known, and in P2 at least p times the thrust whose tilted forward force is the airspeed
+  // loop's (so the forward force is continuous across the guard and the thrust goes to zero with
   // cos(a_c) instead of dropping to it); the extra vertical force is the wing's to shed.
   const bool p2 = requested && IsLess(T(0), ms.p2);
   const T forward = (fixed_wing || p2) ? manager_.ForwardThrust(ref.airspeed_m_s, air, aero, m_, g_) : T(0);
@@ -68,7 +68,8 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
     out.u1_N = manager_.ThrustWithKnownLift(up_required, aero.Up(), y[6], y[8], tilt, tilt_guard_, thrust_min_,
                                             thrust_max_);
     if (p2) {
-      const T u1_fwd = Min(manager_.ThrustForForwardForce(forward, tilt), thrust_max_);
+      // Weighted by the phase variable, which starts at 0: no jump in the thrust at P2's start.
+      const T u1_fwd = Min(T(Clamp(ms.p2, T(0), T(1)) * manager_.ThrustForForwardForce(forward, tilt)), thrust_max_);
       if (IsLess(out.u1_N, u1_fwd)) {
         rotor_extra_up = (u1_fwd - out.u1_N) * cos(y[6]) * cos(y[8]);
         out.u1_N = u1_fwd;

@@ -64,6 +64,7 @@ void TransitionMonitor::Add(const Sample& smp, double dt) {
         std::min(sum_.min_airspeed_after_full_tilt_m_s.value_or(HUGE_VAL), smp.airspeed_m_s);
   }
   sum_.final_tilt_rad = smp.collective_tilt_rad;
+  sum_.final_pitch_rad = smp.x[8];
   for (int i = 0; i < s_.NumChannels(); ++i) {
     if (smp.status & (controller::kChannelReleased << i)) {
       if (i == model::kX && !sum_.x_released_s) sum_.x_released_s = t;
@@ -111,7 +112,7 @@ std::vector<std::string> TransitionLines(const TransitionSummary& t) {
   out.push_back("transition " + std::string(t.completed ? "completed" : "NOT completed") + ": started at t = " +
                 Opt(t.start_s) + " s, transition airspeed at t = " + Opt(t.p2_s) + " s, full tilt at t = " +
                 Opt(t.full_tilt_s) + " s; final airspeed " + FormatMeasured(t.final_airspeed_m_s, 4) +
-                " m/s (band " + FormatNumber(t.cruise_airspeed_min_m_s) + "-" + FormatNumber(t.cruise_airspeed_max_m_s) +
+                " m/s at pitch " + FormatMeasured(t.final_pitch_rad * kRadToDeg, 3) + " deg (band " + FormatNumber(t.cruise_airspeed_min_m_s) + "-" + FormatNumber(t.cruise_airspeed_max_m_s) +
                 "), min after full tilt " +
                 (t.min_airspeed_after_full_tilt_m_s ? FormatMeasured(*t.min_airspeed_after_full_tilt_m_s, 4) : "-") +
                 " m/s");
@@ -164,6 +165,7 @@ nlohmann::ordered_json TransitionJson(const TransitionSummary& t) {
           {"transition_airspeed_reached_s", opt(t.p2_s)},
           {"full_tilt_s", opt(t.full_tilt_s)},
           {"final_tilt_deg", t.final_tilt_rad * kRadToDeg},
+          {"final_pitch_deg", t.final_pitch_rad * kRadToDeg},
           {"final_airspeed_m_s", t.final_airspeed_m_s},
           {"max_airspeed_m_s", t.max_airspeed_m_s},
           {"min_airspeed_after_full_tilt_m_s", opt(t.min_airspeed_after_full_tilt_m_s)},

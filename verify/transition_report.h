@@ -37,6 +37,7 @@ struct TransitionSummary {
   double max_airspeed_m_s{0};
   std::optional<double> min_airspeed_after_full_tilt_m_s;
   double final_tilt_rad{0};
+  double final_pitch_rad{0};          ///< true pitch at the end (compare: model::SolveLevelTrim)
   double cruise_airspeed_min_m_s{0}, cruise_airspeed_max_m_s{0};
   std::optional<double> x_released_s;  ///< the x channel's barrier is checked until then
   std::array<double, kNumTransitionPhases> phase_duration_s{};

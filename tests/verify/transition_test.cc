@@ -10,6 +10,7 @@
 #include "common/errors.h"
 #include "controller/status.h"
 #include "model/control_plant.h"
+#include "model/trim.h"
 #include "reports/run_writer.h"
 #include "tests/common/files.h"
 #include "verify/scenario.h"
@@ -85,6 +86,29 @@ TEST(TransitionTest, TransitionScenarioCompletes) {
   EXPECT_TRUE(j["transition"]["phases"]["fixed_wing"]["max_barrier_ratio"]["pitch"].is_number());
   EXPECT_TRUE(j["transition"]["phases"]["fixed_wing"]["max_barrier_ratio"]["x"].is_null());
   EXPECT_TRUE(j["transition"]["saturation_after_start_s"]["elevon_at_limit"].is_number());
+}
+
+TEST(TransitionTest, TransitionScenarioCompletesInContinuousMode) {
+  const Scenario s = LoadScenario(kTransition);
+  RunOptions opt;
+  opt.mode = Mode::kContinuous;
+  opt.record = false;
+  ExpectCompletedInsideEveryBarrier(s, Simulate(s, opt));
+}
+
+TEST(TransitionTest, CruiseEndsNearTheLevelTrim) {
+  // GIVEN the shipped transition flown to its end
+  const Scenario s = LoadScenario(kTransition);
+  const SimulationResult r = Fly(s);
+  ASSERT_TRUE(r.transition.has_value());
+  // THEN its final pitch is the level trim's at its final airspeed (model/trim.h: alpha =
+  // theta in level flight) within 0.5 deg: the manager's known lift and the fixed-wing
+  // pitch law hold the wing where the plant's own trim puts it
+  model::LevelTrimRequest req;
+  req.airspeed_m_s = r.transition->final_airspeed_m_s;
+  const model::TrimResult trim = model::SolveLevelTrim(s.vehicle, req);
+  ASSERT_TRUE(trim.converged) << trim.message;
+  EXPECT_NEAR(r.transition->final_pitch_rad, trim.state[model::full_state::kTheta], 0.5 * 3.14159265 / 180);
 }
 
 TEST(TransitionTest, TransitionScenarioCompletesWithTheBsGains) {
