@@ -91,7 +91,8 @@ TransitionManager<T>::TransitionManager(const TransitionConfig& c)
       alpha0_(Cast<T>(c.alpha0_rad)),
       wing_area_(Cast<T>(c.wing_area_m2)),
       half_rho_(Cast<T>(0.5 * c.air_density_kg_m3)),
-      snap_(Cast<T>(1e-3)) {}
+      snap_(Cast<T>(1e-3)),
+      known_aero_(c.known_aero) {}
 
 template <typename T>
 T TransitionManager<T>::BlendFactor(const T& va) const noexcept {
@@ -207,6 +208,7 @@ KnownAeroForce<T> TransitionManager<T>::CalcKnownAero(const AirData<T>& air, con
   using std::cos;
   using std::sin;
   KnownAeroForce<T> f;
+  if (!known_aero_) return f;
   const T qs = air.q_pa * wing_area_;
   f.lift_N = qs * LiftCoefficient(air.alpha_rad);
   f.drag_N = qs * DragCoefficient(air.alpha_rad);

@@ -113,6 +113,10 @@ struct TransitionConfig {
   /// derives it). It sizes the tilted rotors' forward force s_f u1 tan(a_c) in the
   /// altitude law (a feed-forward: the observer sees the real rotor force).
   double front_thrust_share{0.607};
+  /// true: the wing's lift and drag are known terms of the altitude law and the observers
+  /// (doc01 s8). false only to show what they do: the observers then estimate the whole
+  /// wing as a disturbance (the fixed-wing pitch law still inverts C_L).
+  bool known_aero{true};
 
   // The wing (aero; TransitionAeroFromVehicle copies the plant's values).
   double cl0{0.28};              ///< lift at alpha = 0. aero
@@ -199,7 +203,8 @@ class TransitionManager {
   /// Air data of a measurement (phi, theta, psi, NED velocity with h' = -down').
   AirData<T> CalcAirData(const T& phi, const T& theta, const T& psi, const T& h_dot,
                          const T& x_dot, const T& y_dot) const noexcept;
-  /// The wing's lift and drag at the air data, in body and NED axes.
+  /// The wing's lift and drag at the air data, in body and NED axes (zero when the config's
+  /// known_aero is false).
   KnownAeroForce<T> CalcKnownAero(const AirData<T>& air, const T& phi, const T& theta,
                                   const T& psi) const noexcept;
 
@@ -231,6 +236,7 @@ class TransitionManager {
   T v_blend_, inv_blend_span_, v_trans_, a_tr_, a_fw_, a_tol_, rate_, k_tilt_, p2_rate_;
   T theta_tr_, alpha_min_, alpha_max_tr_, alpha_max_, k_v_, f_max_, cos_guard_, share_;
   T cl0_, cl_alpha_, cd_p_, induced_, blend_m_, alpha0_, wing_area_, half_rho_, snap_;
+  bool known_aero_;
 };
 
 }  // namespace tricert::controller

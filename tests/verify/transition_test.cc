@@ -130,6 +130,21 @@ TEST(TransitionTest, AStatedBoundTheFlightExceedsFailsIt) {
   EXPECT_TRUE(said);
 }
 
+TEST(TransitionTest, WithoutTheKnownLiftTheAltitudeBarrierFails) {
+  // GIVEN the same flight with the wing's lift and drag NOT known to the altitude law and
+  // the observers (doc 01 s8, mechanism 1)
+  const Scenario s = LoadScenarioFromString(
+      WithLine("max_altitude_loss_m = 2.0", "known_aero = false\nmax_altitude_loss_m = 2.0"), "transition_unknown.toml");
+  const SimulationResult r = Fly(s);
+  // THEN the altitude barrier is crossed after full tilt and the transition does not complete
+  ASSERT_TRUE(r.transition.has_value());
+  ASSERT_TRUE(r.channels[model::kAltitude].first_violation_s.has_value());
+  ASSERT_TRUE(r.transition->full_tilt_s.has_value());
+  EXPECT_GT(*r.channels[model::kAltitude].first_violation_s, *r.transition->full_tilt_s);
+  EXPECT_FALSE(r.transition->completed);
+  EXPECT_EQ(r.verdict, "fail");
+}
+
 TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
   // GIVEN the flight stopped at 5 s, before the transition airspeed
   const Scenario s = LoadScenarioFromString(WithLine("duration_s = 14.0", "duration_s = 5.0"), "transition_5s.toml");
