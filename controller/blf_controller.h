@@ -68,6 +68,9 @@ struct Reference {
   /// cruise airspeed (controller/transition_controller.h); 0 = multicopter. The BLF and
   /// PID controllers ignore it.
   T airspeed_m_s{0};
+  /// The air-data system's wind estimate, NED [m/s]: the transition manager's air data are
+  /// the measured velocity minus it. Zero: no estimate (air data = ground velocity).
+  std::array<T, 3> wind_ned_m_s{};
 };
 
 /// What the transition manager adds to a controller's output (inactive for the BLF and PID
@@ -79,6 +82,7 @@ struct TransitionCommand {
   T forward_thrust_N{0};     ///< front rotors' force along +x_b in fixed-wing mode [N], >= 0
   T airspeed_m_s{0};         ///< the airspeed the manager measured [m/s]
   T blend{0};                ///< outer-loop blend factor in [0, 1] (0 multicopter, 1 fixed-wing)
+  std::array<T, 3> aero_ned_N{};  ///< the wing's known force used (observers' known input) [N]
 };
 
 template <typename T>

@@ -38,7 +38,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   const TransitionState<T>& ms = state.manager;
   const T tilt = manager_.CommandedTilt(requested, ms);
   const bool fixed_wing = manager_.FixedWingGuard(tilt);
-  const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5]);
+  const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5], ref.wind_ned_m_s);
   const KnownAeroForce<T> aero = manager_.CalcKnownAero(air, y[6], y[8], y[10]);
   const T blend = requested ? manager_.BlendFactor(air.airspeed_m_s) : T(0);
   out.status |= manager_.PhaseBits(requested, ms);
@@ -107,7 +107,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
     out.moment_Nm[i] = Clamp(T(j_[i] * out.channel[k].v), T(-moment_limit_[i]), moment_limit_[i], &msat);
     if (msat) out.status |= kMomentSaturated;
   }
-  out.transition = {true, tilt, forward, air.airspeed_m_s, blend};
+  out.transition = {true, tilt, forward, air.airspeed_m_s, blend, aero.ned_N};
   // Observers' known part before the allocation reports: the rotors' force as commanded
   // (the tilted pair's forward force s_f u1 tan(a_c), or the forward thrust), the moments.
   const T fx = fixed_wing ? forward : manager_.TiltedForwardForce(out.u1_N, tilt);
@@ -162,11 +162,11 @@ void TransitionController<T>::SetAppliedInput(const Measurement<T>& y, const std
                                               const std::array<T, 3>& moment_Nm,
                                               ControllerOutput<T>* out) const noexcept {
   blf_.SetAppliedInput(y, force_body_N, moment_Nm, out);
-  const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5]);
-  const KnownAeroForce<T> aero = manager_.CalcKnownAero(air, y[6], y[8], y[10]);
-  out->v_applied[0] += aero.Up() / m_;
-  out->v_applied[1] += aero.ned_N[0] / m_;
-  out->v_applied[2] += aero.ned_N[1] / m_;
+  // The known force CalcOutput used at this sample (same measurement, same wind estimate).
+  const std::array<T, 3>& f = out->transition.aero_ned_N;
+  out->v_applied[0] += -f[2] / m_;
+  out->v_applied[1] += f[0] / m_;
+  out->v_applied[2] += f[1] / m_;
 }
 
 TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class TransitionController)

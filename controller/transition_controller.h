@@ -52,8 +52,9 @@ class TransitionController : private VehicleTerms<T> {
                            TransitionControllerState<T>* state) const noexcept;
   void Advance(const T& dt, const ControllerOutput<T>& out, TransitionControllerState<T>* state) const noexcept;
   /// The observers' known input: the rotors' force and the achieved moments as
-  /// BlfController::SetAppliedInput, PLUS the wing's known lift and drag at the measured air
-  /// data, so that the position observers estimate only the residual.
+  /// BlfController::SetAppliedInput, PLUS the wing's known lift and drag CalcOutput computed
+  /// at the measured air data (out->transition.aero_ned_N), so that the position observers
+  /// estimate only the residual.
   void SetAppliedInput(const Measurement<T>& y, const std::array<T, 3>& force_body_N,
                        const std::array<T, 3>& moment_Nm, ControllerOutput<T>* out) const noexcept;
 

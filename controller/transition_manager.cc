@@ -178,14 +178,15 @@ T TransitionManager<T>::DragCoefficient(const T& alpha) const noexcept {
 
 template <typename T>
 AirData<T> TransitionManager<T>::CalcAirData(const T& phi, const T& theta, const T& psi, const T& h_dot,
-                                             const T& x_dot, const T& y_dot) const noexcept {
+                                             const T& x_dot, const T& y_dot,
+                                             const std::array<T, 3>& wind) const noexcept {
   using std::atan2;
   using std::cos;
   using std::sin;
   using std::sqrt;
   AirData<T> a;
   const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
-  const T vn = x_dot, ve = y_dot, vd = -h_dot;
+  const T vn = x_dot - wind[0], ve = y_dot - wind[1], vd = T(-h_dot) - wind[2];
   // v_body = R^T v_ned, R = Rz(psi) Ry(theta) Rx(phi) (doc 01 s1; model::BodyToNed).
   a.v_body = {ct * cp * vn + ct * sp * ve - st * vd,
               (sf * st * cp - cf * sp) * vn + (sf * st * sp + cf * cp) * ve + sf * ct * vd,
@@ -196,7 +197,7 @@ AirData<T> TransitionManager<T>::CalcAirData(const T& phi, const T& theta, const
   const T tiny = Cast<T>(0.1);
   if (IsLess(tiny, a.airspeed_m_s)) {
     a.alpha_rad = atan2(w, u);
-    a.gamma_rad = atan2(h_dot, T(sqrt(vn * vn + ve * ve)));
+    a.gamma_rad = atan2(T(-vd), T(sqrt(vn * vn + ve * ve)));
   }
   a.q_pa = half_rho_ * a.airspeed_m_s * a.airspeed_m_s;
   return a;

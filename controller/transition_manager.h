@@ -147,14 +147,14 @@ struct TransitionState {
   T p2{0};        ///< P2 phase variable in [0, 1] (latched once > 0)
 };
 
-/// Air data from the measured state (no wind estimate: the ground velocity stands in for
-/// the airspeed; a flight build would take a pitot and vane).
+/// Air data from the measured state and a wind estimate (without one the ground velocity
+/// stands in for the air velocity; a flight build would take a pitot and vane).
 template <typename T>
 struct AirData {
   std::array<T, 3> v_body{};  ///< R^T (x', y', -h') [m/s], FRD
   T airspeed_m_s{0};          ///< |v_body|
   T alpha_rad{0};             ///< atan2(w, u); 0 below 0.1 m/s
-  T gamma_rad{0};             ///< flight-path angle atan2(h', |(x', y')|); 0 below 0.1 m/s
+  T gamma_rad{0};             ///< air-relative flight-path angle; 0 below 0.1 m/s
   T q_pa{0};                  ///< rho Va^2 / 2 [Pa]
 };
 
@@ -200,9 +200,11 @@ class TransitionManager {
   /// C_L(alpha), C_D(alpha) of model/aerodynamics.h (B&M eqs. 4.9-4.11, post-stall blend).
   T LiftCoefficient(const T& alpha_rad) const noexcept;
   T DragCoefficient(const T& alpha_rad) const noexcept;
-  /// Air data of a measurement (phi, theta, psi, NED velocity with h' = -down').
+  /// Air data of a measurement (phi, theta, psi, NED velocity with h' = -down') and a wind
+  /// estimate (NED): the air-relative velocity (x', y', -h') - wind, rotated to the body.
   AirData<T> CalcAirData(const T& phi, const T& theta, const T& psi, const T& h_dot,
-                         const T& x_dot, const T& y_dot) const noexcept;
+                         const T& x_dot, const T& y_dot,
+                         const std::array<T, 3>& wind_ned_m_s = {}) const noexcept;
   /// The wing's lift and drag at the air data, in body and NED axes (zero when the config's
   /// known_aero is false).
   KnownAeroForce<T> CalcKnownAero(const AirData<T>& air, const T& phi, const T& theta,

@@ -67,6 +67,7 @@ controller::Reference<double> ClosedLoop::ReferenceAt(double t) const {
   scenario_.reference.At(t, &r.pos, &r.pos_dot);
   r.yaw = scenario_.reference.yaw_rad;
   r.airspeed_m_s = scenario_.reference.AirspeedAt(t);
+  if (scenario_.transition && scenario_.transition->wind_known) r.wind_ned_m_s = scenario_.wind_ned_m_s;
   return r;
 }
 

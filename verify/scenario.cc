@@ -256,6 +256,7 @@ void ReadTransition(ConfigReader& t, Scenario* s) {
   c.forward_thrust_max_N = t.Number("forward_thrust_max_N", 2.0 * s->vehicle.rotor_max_thrust_N,
                                     Range::LeftOpen(0, 2.0 * s->vehicle.rotor_max_thrust_N));
   c.known_aero = t.Bool("known_aero", c.known_aero);
+  ts.wind_known = t.Bool("wind_known", ts.wind_known);
   ts.max_altitude_loss_m = t.Number("max_altitude_loss_m", ts.max_altitude_loss_m, pos);
   ts.cruise_airspeed_min_m_s = t.Number("cruise_airspeed_min_m_s", ts.cruise_airspeed_min_m_s, pos);
   ts.cruise_airspeed_max_m_s =

@@ -62,6 +62,9 @@ struct ReferenceConfig {
 /// judged against (verify/transition_report.h).
 struct TransitionSettings {
   controller::TransitionConfig config;  ///< wing terms filled from [vehicle]
+  /// true: the air-data system knows the steady [wind] (a converged wind estimator, as
+  /// PX4's); false: the manager's air data are the ground velocity.
+  bool wind_known{true};
   double max_altitude_loss_m{5.0};      ///< stated bound on the drop below the start altitude [m]
   double cruise_airspeed_min_m_s{15.0}; ///< the final airspeed must be in this band [m/s]
   double cruise_airspeed_max_m_s{25.0};

@@ -145,6 +145,23 @@ TEST(TransitionTest, WithoutTheKnownLiftTheAltitudeBarrierFails) {
   EXPECT_EQ(r.verdict, "fail");
 }
 
+TEST(TransitionTest, AHeadwindNeedsTheWindEstimate) {
+  // GIVEN a 3 m/s headwind (flying north into wind from the north)
+  const std::string windy = WithLine("[initial]", "[wind]\nnorth_m_s = -3.0\n\n[initial]");
+  // WHEN the air-data system knows the wind THEN the transition completes at 18 m/s of air
+  const Scenario known = LoadScenarioFromString(windy, "transition_headwind.toml");
+  ExpectCompletedInsideEveryBarrier(known, Fly(known));
+  // WHEN the manager's air data are the ground velocity THEN the ground speed settles below
+  // the 16 m/s transition airspeed (the true airspeed is above it): no full tilt, a fail
+  std::string text = windy;
+  const std::string from = "max_altitude_loss_m = 2.0";
+  text.replace(text.find(from), from.size(), "wind_known = false\n" + from);
+  const SimulationResult r = Fly(LoadScenarioFromString(text, "transition_headwind_unknown.toml"));
+  ASSERT_TRUE(r.transition.has_value());
+  EXPECT_FALSE(r.transition->full_tilt_s.has_value());
+  EXPECT_EQ(r.verdict, "fail");
+}
+
 TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
   // GIVEN the flight stopped at 5 s, before the transition airspeed
   const Scenario s = LoadScenarioFromString(WithLine("duration_s = 14.0", "duration_s = 5.0"), "transition_5s.toml");
