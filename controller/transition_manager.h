@@ -41,14 +41,21 @@
 ///    coordinated turn, in wing-borne flight: no division by u1, doc 01 s8 mechanism 2);
 ///  - pitch: theta_d = (1 - w) theta_tr + w theta_fw, theta_fw = alpha_d + gamma (gamma
 ///    the measured flight-path angle), alpha_d = (C_L,req - cl0) / cl_alpha clamped to
-///    [alpha_min, alpha_cap], C_L,req = (m (v_h + g) - sin(theta) F_fwd) / (cos(phi) q S);
+///    [alpha_min, alpha_cap], C_L,req = (m (v_h + g) - sin(theta) F_fwd - U_extra) /
+///    (cos(phi) q S), U_extra the rotors' vertical force beyond the altitude law's (P2);
 ///    alpha_cap = alpha_max_transition + s (alpha_max - alpha_max_transition) with s the
 ///    tilt's progress from transition_tilt to fixed_wing_tilt: during the acceleration the
 ///    wing may not take the whole weight, or the rotors' forward force (their thrust times
 ///    tan(a_c)) would vanish before the transition airspeed (the "transition hang");
-///  - forward thrust (fixed-wing): F_fwd = (m k_v (V_cmd - Va) + D + m g sin(gamma)) /
-///    cos(alpha), clamped to [0, forward_thrust_max_N]  [a TECS-like speed loop with the
-///    known drag D as feed-forward; B&M ch. 6.4 airspeed hold with throttle].
+///  - forward thrust (P2 and fixed-wing): F_fwd = (m k_v (V_cmd - Va) + D + m g sin(gamma))
+///    / cos(alpha), clamped to [0, forward_thrust_max_N]  [a TECS-like speed loop with the
+///    known drag D as feed-forward; B&M ch. 6.4 airspeed hold with throttle]. In the
+///    fixed-wing guard of the allocation (cos(a_c) < fixed_wing_cos_guard) it is the front
+///    pair's thrust and u1 = 0; in P2 before the guard it acts through the tilt:
+///    u1 = max(u1_altitude, p F_fwd / (s_f tan(a_c))), so the forward force is continuous
+///    across the guard and u1 goes to zero with cos(a_c) (without it the wing took the
+///    weight at ~81 deg of tilt, the rotors' thrust and forward force dropped to zero, and
+///    CVODE stalled on the rotors' sqrt(T) at zero thrust).
 
 #include <array>
 #include <cstdint>
