@@ -43,6 +43,26 @@ std::string FileHash(const std::filesystem::path& p) {
 
 }  // namespace
 
+json EnvelopeJson(const verify::EnvelopeReport& e) {
+  // A non-finite V (a barrier crossed) is written as null, as JSON has no infinity.
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"rho", e.analysis.rho},
+          {"rho_binding", e.analysis.binding},
+          {"xi_observed", finite(e.xi_observed)},
+          {"r_d_observed", finite(e.r_d_observed)},
+          {"m_observed", finite(e.m)},
+          {"v0", finite(e.v0)},
+          {"envelope_held", e.held},
+          {"first_failure_s", Opt(e.first_failure_s)},
+          {"max_v_over_b", finite(e.max_v_over_b)},
+          {"min_tangent_bound_margin", finite(e.min_bound_margin)},
+          {"level", Opt(e.level)},
+          {"level_e1_bound_tangent", Opt(e.level_e1_bound)},
+          {"level_e1_bound_log_paper", Opt(e.level_e1_bound_log)},
+          {"method", "V from the true errors; alpha', alpha'' and d' by central differences of the record; "
+                     "rho from the gains (paper), M = xi^2/2 + r_d^2/4 from the observed sups"}};
+}
+
 std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r) {
   const int n = r.num_channels;
   static const char* kState[12] = {"h_m", "h_rate_m_s", "x_m", "x_rate_m_s", "y_m", "y_rate_m_s",
@@ -63,8 +83,16 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
     const std::string c = ChannelName(i);
     out += ",d_" + c + ",dhat_" + c + ",d_eff_" + c;
   }
+  const bool env = !r.envelopes.empty();
+  if (env) {
+    for (int i = 0; i < n; ++i) {
+      const std::string c = ChannelName(i);
+      out += ",V_" + c + ",B_" + c + ",e1_bound_" + c + ",e1_bound_log_" + c;
+    }
+  }
   out += ",status,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
-  for (const auto& p : r.samples) {
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& p = r.samples[k];
     Num(&out, p.t);
     for (double v : p.x) out += ',', Num(&out, v);
     for (int i = 0; i < n; ++i) out += ',', Num(&out, p.ref[i]);
@@ -80,6 +108,12 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
       out += ',', Num(&out, p.d_injected[i]);
       out += ',', Num(&out, p.d_hat[i]);
       out += ',', Num(&out, p.d_effective[i]);
+    }
+    if (env) {
+      for (int i = 0; i < n; ++i) {
+        const auto& e = r.envelopes[static_cast<std::size_t>(i)];
+        for (double v : {e.v[k], e.b[k], e.e1_bound[k], e.e1_bound_log[k]}) out += ',', Num(&out, v);
+      }
     }
     out += ',' + std::to_string(p.status) + ',' + std::to_string(p.allocation_status);
     for (double v : p.allocation_shortfall) out += ',', Num(&out, v);
@@ -137,6 +171,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
       ch[ChannelName(i)]["rho"] = an.rho;
       ch[ChannelName(i)]["rho_binding"] = an.binding;
     }
+    if (static_cast<std::size_t>(i) < r.envelopes.size()) ch[ChannelName(i)]["lyapunov"] = EnvelopeJson(r.envelopes[i]);
   }
   j["channels"] = ch;
   j["metrics_windows"] = {{"steady_state_after_s", s.steady_state_after_s},

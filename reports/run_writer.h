@@ -24,6 +24,9 @@ nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& scenario,
                      const verify::SimulationResult& r);
 
+/// One channel's Lyapunov envelope summary (the "lyapunov" object of result.json).
+nlohmann::ordered_json EnvelopeJson(const verify::EnvelopeReport& e);
+
 /// Tool version, git revision and dependency versions.
 nlohmann::ordered_json Provenance();
 

@@ -23,7 +23,12 @@ double LogBlfErrorBound(double B, double kb) {
 }
 
 double LyapunovEnvelope(double v0, double rho, double m, double t) {
-  return (v0 - m / rho) * std::exp(-rho * t) + m / rho;
+  if (rho == 0.0) return v0 + m * t;
+  const double x = rho * t;
+  // For small rho t the form V0 e^(-x) + M t (1 - e^(-x))/x avoids the cancellation of the
+  // large M/rho; elsewhere the direct form keeps B monotone and M/rho a fixed point.
+  if (std::abs(x) < 1e-2) return v0 * std::exp(-x) + m * t * (x == 0.0 ? 1.0 : -std::expm1(-x) / x);
+  return (v0 - m / rho) * std::exp(-x) + m / rho;
 }
 
 }  // namespace tricert::verify

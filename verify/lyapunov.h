@@ -16,7 +16,9 @@ double TangentBlfErrorBound(double B, double kb);
 /// It does not follow from the paper's tangent BLF; kept only to show the difference.
 double LogBlfErrorBound(double B, double kb);
 
-/// The envelope B(t) = (V0 - M/rho) e^(-rho t) + M/rho (rho > 0).
+/// The envelope B(t) = (V0 - M/rho) e^(-rho t) + M/rho, solution of B' = -rho B + M; for
+/// rho = 0 its limit V0 + M t. A negative rho (gains outside the paper's conditions, with
+/// c_a >= 0 the paper's chain still gives V' <= -rho V + M) gives a growing envelope.
 double LyapunovEnvelope(double v0, double rho, double m, double t);
 
 }  // namespace tricert::verify

@@ -7,6 +7,7 @@
 #include "common/config_reader.h"
 #include "common/errors.h"
 #include "controller/allocation.h"
+#include "verify/envelope.h"
 
 namespace tricert::verify {
 
@@ -112,6 +113,8 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
     s.ref[i] = out.input[i].r;
     s.e1_true[i] = s.x[2 * i] - out.input[i].r;
     s.e1_meas[i] = out.channel[i].e1;
+    s.ref_dot[i] = out.input[i].r_dot;
+    s.xc_dot[i] = out.channel[i].xc_dot;
     s.d_hat[i] = out.channel[i].dhat;
     s.d_effective[i] = rate[2 * i + 1] - a[i] * s.x[2 * i + 1] - out.v_applied[i];
   }
@@ -126,6 +129,30 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   s.collective_tilt_rad = u.collective_tilt_rad;
   s.airspeed_m_s = plant.Airspeed(x);
   return s;
+}
+
+/// The envelope monitor on every channel of a BLF run (needs the recorded samples).
+std::vector<EnvelopeReport> MonitorEnvelopes(const Scenario& sc, const std::string& gains,
+                                             const std::vector<Sample>& samples) {
+  std::vector<EnvelopeReport> out;
+  if (sc.IsPid(gains) || samples.size() < 3) return out;
+  const GainSet& g = sc.Gains(gains);
+  for (int i = 0; i < sc.NumChannels(); ++i) {
+    ChannelSeries cs;
+    cs.gains = g.channel[i];
+    cs.kb = sc.kb[i];
+    for (const Sample& smp : samples) {
+      cs.t.push_back(smp.t);
+      cs.e1.push_back(smp.e1_true[i]);
+      cs.x2.push_back(smp.x[2 * i + 1]);
+      cs.r_dot.push_back(smp.ref_dot[i]);
+      cs.d.push_back(smp.d_effective[i]);
+      cs.d_hat.push_back(smp.d_hat[i]);
+      cs.xc_dot.push_back(smp.xc_dot[i]);
+    }
+    out.push_back(MonitorEnvelope(cs));
+  }
+  return out;
 }
 
 void SetVerdict(const Scenario& s, SimulationResult* r) {
@@ -289,6 +316,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   if (integ) r.stats = integ->stats();
   r.t_end = t_reached;
   mon.Finish();
+  r.envelopes = MonitorEnvelopes(scenario, r.gains, r.samples);
   SetVerdict(scenario, &r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;

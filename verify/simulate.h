@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "verify/closed_loop.h"
+#include "verify/envelope.h"
 #include "verify/integrators.h"
 #include "verify/scenario.h"
 
@@ -27,6 +28,8 @@ struct Sample {
   std::array<double, 3> attitude_cmd{}; ///< phi_d, theta_d, psi_d before the command filter
   std::array<double, 6> e1_true{};      ///< true x1 - r
   std::array<double, 6> e1_meas{};      ///< measured x1 - r (what the controller used)
+  std::array<double, 6> ref_dot{};      ///< the references' derivatives r'
+  std::array<double, 6> xc_dot{};       ///< each channel's filter output xc' (BLF; 0 for PID)
   double u1_N{0}, ux{0}, uy{0};
   std::array<double, 3> moment_Nm{};
   std::array<double, 6> d_injected{};   ///< injected disturbance d
@@ -77,6 +80,9 @@ struct SimulationResult {
   double allocation_short_s{0};
   std::uint32_t allocation_status_or{0};
   std::array<double, 4> max_abs_allocation_shortfall{};
+  /// The Lyapunov envelope monitor per channel (verify/envelope.h): BLF gain sets with
+  /// recorded samples only (empty for PID or record = false).
+  std::vector<EnvelopeReport> envelopes;
   std::string verdict;               ///< "pass" | "fail" | "inconclusive"
   std::vector<std::string> reasons;  ///< why, in words
   double wall_time_s{0};
