@@ -133,7 +133,28 @@ json Provenance() {
                             {"nlohmann_json", kJsonVersion}}}};
 }
 
-json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
+json BudgetJson(const verify::IntegrationBudget& b, int n) {
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  auto rerun = [&](const verify::RerunComparison& c) {
+    json e1 = json::object();
+    for (int i = 0; i < n; ++i) e1[ChannelName(i)] = finite(c.max_e1_diff[i]);
+    return json{{"integrator", c.integrator}, {"mode", verify::ModeName(c.mode)}, {"rtol", c.rtol}, {"atol", c.atol},
+                {"ok", c.ok}, {"message", c.message}, {"verdict", c.verdict}, {"t_compared_s", c.t_compared},
+                {"max_state_diff", finite(c.max_state_diff)}, {"max_e1_diff", e1}};
+  };
+  json ch = json::object();
+  for (int i = 0; i < n; ++i) {
+    ch[ChannelName(i)] = {{"margin", finite(b.margin[i])}, {"e1_error", finite(b.e1_error[i])},
+                          {"required_margin", finite(b.factor * b.e1_error[i])}};
+  }
+  json j = {{"tighten", b.tighten}, {"factor", b.factor}, {"checked", b.checked}, {"decisive", b.decisive},
+            {"summary", b.summary}, {"state_error", finite(b.state_error)}, {"channels", ch},
+            {"tightened", rerun(b.tightened)}, {"second_method", rerun(b.second_method)}};
+  if (b.other_mode) j["other_mode"] = rerun(*b.other_mode);
+  return j;
+}
+
+json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
   json j;
   j["schema"] = kResultSchema;
   j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", FileHash(s.file)},
@@ -204,15 +225,16 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
                       {"error_test_failures", r.stats.error_test_failures},
                       {"solver_failures", r.stats.solver_failures},
                       {"restarts", r.stats.restarts}};
+  if (budget != nullptr) j["integration_budget"] = BudgetJson(*budget, r.num_channels);
   j["wall_time_s"] = r.wall_time_s;
   j["provenance"] = Provenance();
   return j;
 }
 
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& s,
-                     const verify::SimulationResult& r) {
+                     const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
   WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r));
-  WriteFileAtomically(dir / "result.json", ResultJson(s, r).dump(2) + "\n");
+  WriteFileAtomically(dir / "result.json", ResultJson(s, r, budget).dump(2) + "\n");
 }
 
 }  // namespace tricert::reports

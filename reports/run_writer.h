@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "verify/scenario.h"
+#include "verify/budget.h"
 #include "verify/simulate.h"
 
 namespace tricert::reports {
@@ -18,11 +19,15 @@ inline constexpr const char* kResultSchema = "tricert.simulate/1";
 
 /// The CSV text: a header line, then one row per sample (SI units; names carry units).
 std::string TrajectoryCsv(const verify::Scenario& scenario, const verify::SimulationResult& r);
-/// The result document.
-nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify::SimulationResult& r);
+/// The result document; `budget` (if given) becomes its "integration_budget".
+nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify::SimulationResult& r,
+                                  const verify::IntegrationBudget* budget = nullptr);
 /// Writes both into `dir` (created if needed).
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& scenario,
-                     const verify::SimulationResult& r);
+                     const verify::SimulationResult& r, const verify::IntegrationBudget* budget = nullptr);
+
+/// The "integration_budget" object.
+nlohmann::ordered_json BudgetJson(const verify::IntegrationBudget& b, int num_channels);
 
 /// One channel's Lyapunov envelope summary (the "lyapunov" object of result.json).
 nlohmann::ordered_json EnvelopeJson(const verify::EnvelopeReport& e);

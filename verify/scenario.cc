@@ -251,6 +251,8 @@ Scenario Load(ConfigReader& root) {
     in.atol = t->Number("atol", in.atol, Range::Positive());
     in.sample_period_s = t->Number("sample_period_s", in.sample_period_s, Range::Open(0, 1));
     in.max_steps = t->Integer("max_steps", in.max_steps, 1, 100000000);
+    in.budget_tighten = t->Number("budget_tighten", in.budget_tighten, Range::Open(1, 1e12));
+    in.budget_factor = t->Number("budget_factor", in.budget_factor, Range::Closed(1, 1e12));
     t->Finish();
   }
   if (auto t = root.OptTable("vehicle")) ReadVehicle(*t, &s.vehicle);

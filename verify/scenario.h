@@ -31,6 +31,11 @@ struct IntegrationConfig {
   double atol{1e-10};                            ///< > 0
   double sample_period_s{0.01};  ///< control period = recording period [s], > 0
   std::int64_t max_steps{100000};///< per sample interval (per run without restarts)
+  /// The integration error budget (verify/budget.h): the reruns use rtol and atol divided
+  /// by budget_tighten (> 1), and a barrier verdict stands only when its margin exceeds
+  /// budget_factor (>= 1) times the largest e1 difference the reruns show.
+  double budget_tighten{100.0};
+  double budget_factor{10.0};
 };
 
 /// x_d = R sin(w t), y_d = R (1 - cos(w t)), h_d = altitude, w = 2 pi / period (doc 01 s7);

@@ -22,6 +22,7 @@
 #include "model/trim.h"
 #include "reports/run_writer.h"
 #include "reports/version.h"
+#include "verify/budget.h"
 #include "verify/compare.h"
 #include "verify/interval_proof.h"
 #include "verify/metrics.h"
@@ -69,8 +70,9 @@ int Simulate(const std::string& file, const std::string& gains, const std::strin
   opt.gains = gains;
   opt.mode = ParseMode(mode);
   opt.seed = seed;
-  const auto r = verify::Simulate(s, opt);
-  reports::WriteRunOutputs(out, s, r);
+  const auto f = verify::SimulateChecked(s, opt);
+  const auto& r = f.result;
+  reports::WriteRunOutputs(out, s, r, &f.budget);
   PrintSummary(s, r);
   std::printf("  wrote %s/trajectory.csv and %s/result.json\n", out.c_str(), out.c_str());
   return ExitFor(r.verdict);
@@ -245,9 +247,10 @@ int Run(const std::vector<std::string>& files, const std::string& out, bool stri
         verify::RunOptions opt;
         opt.gains = name;
         opt.mode = mode;
-        const auto r = verify::Simulate(s, opt);
+        const auto f = verify::SimulateChecked(s, opt);
+        const auto& r = f.result;
         const auto dir = std::filesystem::path(out) / s.name / (name + "-" + verify::ModeName(mode));
-        reports::WriteRunOutputs(dir, s, r);
+        reports::WriteRunOutputs(dir, s, r, &f.budget);
         PrintSummary(s, r);
         summary.push_back({{"scenario", s.name}, {"gains", name}, {"mode", verify::ModeName(mode)},
                            {"verdict", r.verdict}, {"result", (dir / "result.json").string()}});
