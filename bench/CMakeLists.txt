@@ -8,3 +8,9 @@ add_executable(tricert_bench_closed_loop bench_closed_loop.cc)
 target_link_libraries(tricert_bench_closed_loop PRIVATE tricert_verify benchmark::benchmark Boost::headers)
 target_compile_definitions(tricert_bench_closed_loop PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_closed_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The interval proof of the decay inequality (issue 4 item 7): proof time and boxes per second
+# for the IAOBS roll channel, against a plain-double point evaluation in the same run.
+add_executable(tricert_bench_proof bench_proof.cc)
+target_link_libraries(tricert_bench_proof PRIVATE tricert_verify benchmark::benchmark)
+set_target_properties(tricert_bench_proof PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -195,29 +195,44 @@ ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits) {
   return r;
 }
 
-RhoSearch LargestClosingRho(DecayProblem p, double rho_lo, double rho_hi, int iterations,
-                            const ProofLimits& limits) {
-  RhoSearch out;
-  out.rho = rho_lo;
-  p.rho = rho_lo;
-  out.at_rho = ProveDecay(p, limits);
-  out.any_proved = out.at_rho.Proved();
+namespace {
+
+/// Bisects p.*field between `safe` (tried first) and `bold` for the boldest value proved.
+ProofSearch Bisect(DecayProblem p, double DecayProblem::*field, double safe, double bold, int iterations,
+                   const ProofLimits& limits) {
+  ProofSearch out;
+  out.value = safe;
+  p.*field = safe;
+  out.at_value = ProveDecay(p, limits);
+  out.any_proved = out.at_value.Proved();
   if (!out.any_proved) return out;
-  double lo = rho_lo;
-  double hi = rho_hi;
+  double good = safe;
+  double bad = bold;
   for (int i = 0; i < iterations; ++i) {
-    p.rho = 0.5 * (lo + hi);
+    p.*field = 0.5 * (good + bad);
     ProofResult r = ProveDecay(p, limits);
     ++out.iterations;
     if (r.Proved()) {
-      lo = p.rho;
-      out.rho = p.rho;
-      out.at_rho = std::move(r);
+      good = p.*field;
+      out.value = good;
+      out.at_value = std::move(r);
     } else {
-      hi = p.rho;
+      bad = p.*field;
     }
   }
   return out;
+}
+
+}  // namespace
+
+ProofSearch LargestClosingRho(DecayProblem p, double rho_lo, double rho_hi, int iterations,
+                              const ProofLimits& limits) {
+  return Bisect(p, &DecayProblem::rho, rho_lo, rho_hi, iterations, limits);
+}
+
+ProofSearch SmallestClosingM(DecayProblem p, double m_lo, double m_hi, int iterations,
+                             const ProofLimits& limits) {
+  return Bisect(p, &DecayProblem::m, m_hi, m_lo, iterations, limits);
 }
 
 }  // namespace tricert::verify

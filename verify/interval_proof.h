@@ -94,14 +94,22 @@ struct ProofResult {
 /// Stops at the first counterexample (the unexplored boxes count as inconclusive).
 ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits = {});
 
-/// Bisection for the largest rho in [rho_lo, rho_hi] the proof closes for at p.m.
-struct RhoSearch {
-  double rho{0.0};  ///< largest rho proved (rho_lo if none)
+/// A bisection of one parameter of the problem for the boundary the proof still closes at:
+/// `value` is the best proved one (the safe end if none was proved).
+struct ProofSearch {
+  double value{0.0};
   bool any_proved{false};
   int iterations{0};
-  ProofResult at_rho;  ///< the proof at `rho`
+  ProofResult at_value;  ///< the proof at `value`
 };
-RhoSearch LargestClosingRho(DecayProblem p, double rho_lo, double rho_hi, int iterations,
-                            const ProofLimits& limits = {});
+
+/// The largest rho in [rho_lo, rho_hi] the proof closes for at p.m (rho_lo tried first).
+ProofSearch LargestClosingRho(DecayProblem p, double rho_lo, double rho_hi, int iterations,
+                              const ProofLimits& limits = {});
+
+/// The smallest M in [m_lo, m_hi] the proof closes for at p.rho (m_hi tried first). The
+/// paper's M = xi^2/2 + r_d^2/4 comes from Young's inequalities; the exact V' needs less.
+ProofSearch SmallestClosingM(DecayProblem p, double m_lo, double m_hi, int iterations,
+                             const ProofLimits& limits = {});
 
 }  // namespace tricert::verify

@@ -399,7 +399,7 @@ TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
   const fs::path dir = FreshDir();
   // GIVEN Case 1's IAOBS roll channel WHEN proved with the paper's rho and M THEN exit 0 and
   // proof.json says proved, with every box proved and the largest closing rho above the paper's
-  const CliRun ok = Tricert({"prove", kCase1, "--channel", "roll", "--out", (dir / "ok").string()}, dir);
+  const CliRun ok = Tricert({"prove", kCase1, "--channel", "roll", "--search-iterations", "4", "--out", (dir / "ok").string()}, dir);
   ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
   const auto j = nlohmann::json::parse(ReadText(dir / "ok" / "proof.json"));
   EXPECT_EQ(j["verdict"], "proved");
@@ -409,13 +409,33 @@ TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
   EXPECT_GT(j["largest_closing_rho"].get<double>(), j["problem"]["paper_rho"].get<double>());
   EXPECT_TRUE(j["counterexample"].is_null());
   // WHEN rho is set to 3 c_a THEN a counterexample is reported and the exit code is 1
-  const CliRun bad = Tricert({"prove", kCase1, "--channel", "roll", "--rho", "22.3", "--out", (dir / "bad").string()}, dir);
+  const CliRun bad = Tricert({"prove", kCase1, "--channel", "roll", "--rho", "22.3", "--search-iterations", "2", "--out", (dir / "bad").string()}, dir);
   EXPECT_EQ(bad.exit_code, 1) << Describe(bad);
   const auto jb = nlohmann::json::parse(ReadText(dir / "bad" / "proof.json"));
   EXPECT_EQ(jb["verdict"], "refuted");
   EXPECT_GT(jb["counterexample"]["rigorous_lower"].get<double>(), 0.0);
   // AND an unknown channel is bad input
   EXPECT_EQ(Tricert({"prove", kCase1, "--channel", "rol", "--out", (dir / "x").string()}, dir).exit_code, 2);
+  // AND Case 1's start is outside every certifiable set: its flight breaks the assumed
+  // alpha'' bound, and the proof.json says so
+  EXPECT_FALSE(j["certificate"]["flight"]["assumptions_held"].get<bool>());
+  EXPECT_FALSE(j["certificate"]["at_rho_m"]["certified"].get<bool>());
+}
+
+TEST(CliTest, ProveCertifiesTheHoverFlightsRollBound) {
+  // GIVEN the smooth hover of hover_certify.toml WHEN its roll channel is proved THEN the
+  // largest-rho certificate holds: {V <= c} inside the box, |e1| <= bound < kb for all t, and
+  // the flight kept |d'| <= xi, |alpha''| <= r_d
+  const fs::path dir = FreshDir();
+  const std::string hover = std::string(TRICERT_SOURCE_DIR) + "/scenarios/hover_certify.toml";
+  const CliRun ok = Tricert({"prove", hover, "--channel", "roll", "--search-iterations", "5", "--out", dir.string()}, dir);
+  ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
+  const auto j = nlohmann::json::parse(ReadText(dir / "proof.json"));
+  const auto& c = j["certificate"];
+  EXPECT_TRUE(c["flight"]["assumptions_held"].get<bool>());
+  EXPECT_TRUE(c["at_largest_rho"]["certified"].get<bool>()) << c.dump(2);
+  EXPECT_LT(c["at_largest_rho"]["e1_bound"].get<double>(), 0.35);
+  EXPECT_FALSE(c["at_rho_m"]["certified"].get<bool>());  // the paper's rho is too small for it
 }
 
 }  // namespace

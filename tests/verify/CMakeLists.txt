@@ -4,6 +4,7 @@ tricert_add_test(verify_scenario_test SOURCES scenario_test.cc LIBS tricert_veri
 tricert_add_test(verify_lyapunov_test SOURCES lyapunov_test.cc LIBS tricert_verify)
 tricert_add_test(verify_envelope_test SOURCES envelope_test.cc LIBS tricert_verify)
 tricert_add_test(verify_budget_test SOURCES budget_test.cc LIBS tricert_verify)
+tricert_add_test(verify_certificate_test SOURCES certificate_test.cc LIBS tricert_verify)
 tricert_add_test(verify_integrators_test SOURCES integrators_test.cc LIBS tricert_verify)
 tricert_add_test(verify_metrics_test SOURCES metrics_test.cc LIBS tricert_verify)
 tricert_add_test(verify_compare_test SOURCES compare_test.cc LIBS tricert_verify)

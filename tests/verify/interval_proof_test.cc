@@ -138,22 +138,76 @@ TEST(IntervalProofTest, IndefiniteObserverCouplingRefuted) {
 TEST(IntervalProofTest, LargestClosingRho) {
   ProofLimits limits;
   limits.max_boxes = 20000;
-  const RhoSearch bs = LargestClosingRho(StatedProblem(BsRoll(), 0.0), 0.0, 20.0, 14, limits);
-  std::cout << "BS roll (paper rho 0): largest closing rho " << bs.rho << " at M 0.1875\n";
-  Print("  proof at it", bs.at_rho);
+  const ProofSearch bs = LargestClosingRho(StatedProblem(BsRoll(), 0.0), 0.0, 20.0, 14, limits);
+  std::cout << "BS roll (paper rho 0): largest closing rho " << bs.value << " at M 0.1875\n";
+  Print("  proof at it", bs.at_value);
   EXPECT_TRUE(bs.any_proved);
-  EXPECT_GT(bs.rho, 0.0);
-  EXPECT_TRUE(bs.at_rho.Proved());
+  EXPECT_GT(bs.value, 0.0);
+  EXPECT_TRUE(bs.at_value.Proved());
   // A 25^4 grid of plain values has F > 0 for rho > 0.963 (BS) and 1.749 (IAOBS): above
   // those the proof must not close, and it finds the counterexample.
-  EXPECT_LT(bs.rho, 0.963);
+  EXPECT_LT(bs.value, 0.963);
   EXPECT_TRUE(ProveDecay(StatedProblem(BsRoll(), 1.0)).counterexample.has_value());
-  const RhoSearch ia = LargestClosingRho(StatedProblem(IaobsRoll(), 0.0), 0.0, 20.0, 14, limits);
-  std::cout << "IAOBS roll (paper rho 0.3285): largest closing rho " << ia.rho << " at M 0.1875\n";
-  Print("  proof at it", ia.at_rho);
-  EXPECT_GT(ia.rho, 0.3285);  // the paper's rho is conservative (doc 02 s2)
-  EXPECT_LT(ia.rho, 1.749);
+  const ProofSearch ia = LargestClosingRho(StatedProblem(IaobsRoll(), 0.0), 0.0, 20.0, 14, limits);
+  std::cout << "IAOBS roll (paper rho 0.3285): largest closing rho " << ia.value << " at M 0.1875\n";
+  Print("  proof at it", ia.at_value);
+  EXPECT_GT(ia.value, 0.3285);  // the paper's rho is conservative (doc 02 s2)
+  EXPECT_LT(ia.value, 1.749);
   EXPECT_TRUE(ProveDecay(StatedProblem(IaobsRoll(), 1.8)).counterexample.has_value());
+}
+
+}  // namespace
+}  // namespace tricert::verify
+
+namespace tricert::verify {
+namespace {
+
+/// True if the symmetric 3x3 S is positive definite (Cholesky by hand, an independent
+/// computation from the proof's).
+bool PositiveDefinite(const double s[3][3]) {
+  const double l00 = s[0][0];
+  if (!(l00 > 0)) return false;
+  const double a = std::sqrt(l00);
+  const double l10 = s[1][0] / a, l20 = s[2][0] / a;
+  const double d1 = s[1][1] - l10 * l10;
+  if (!(d1 > 0)) return false;
+  const double b = std::sqrt(d1);
+  const double l21 = (s[2][1] - l20 * l10) / b;
+  return s[2][2] - l20 * l20 - l21 * l21 > 0;
+}
+
+TEST(IntervalProofTest, LargestRhoMatchesTheQuadraticFormAnalytically) {
+  // GIVEN no exogenous inputs (xi = r_d = 0): F = V' + rho V - M splits into the e1 terms,
+  // <= 0 for rho <= 2 c_a, and the quadratic form x^T (A + rho/2 I) x in x = (e2, dtilde, ef)
+  // with A = [[-c_b, 1/2, 1/2], [1/2, -l, 0], [1/2, 0, -1/tau]] (doc 01 s5's V'). So the
+  // inequality holds on the box for rho up to rho* = -2 lambda_max(A) (c_a large), and for
+  // rho = rho* + delta it fails on the box's boundary once delta > 2 M max_i v_i^2 (v the
+  // unit eigenvector, box half-width 1): the largest closing rho is known in closed form.
+  const controller::ChannelGains g = IaobsRoll();
+  auto definite = [&](double rho) {  // -(A + rho/2 I) > 0
+    const double s[3][3] = {{g.c_b - rho / 2, -0.5, -0.5}, {-0.5, g.l - rho / 2, 0.0}, {-0.5, 0.0, 1 / g.tau_s - rho / 2}};
+    return PositiveDefinite(s);
+  };
+  double lo = 0.0, hi = 2 * g.c_a;
+  for (int i = 0; i < 60; ++i) (definite(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+  const double rho_star = lo;
+  ASSERT_LT(rho_star, 2 * g.c_a);
+  DecayProblem p = StatedProblem(g, 0.0);
+  p.xi = p.r_d = 0.0;
+  p.m = 0.01;
+  ProofLimits lim;
+  lim.max_boxes = 100000;
+  const ProofSearch s = LargestClosingRho(p, 0.0, 2 * g.c_a, 12, lim);
+  std::cout << "rho* = " << rho_star << " (paper rho " << controller::AnalyzeGains(g).rho
+            << "); largest closing rho at M 0.01: " << s.value << "\n";
+  // THEN the search lands in [rho* - 2 %, rho* + 2 M] (max v_i^2 <= 1): it can never
+  // prove above (the inequality is false there), and gets within the box budget below
+  EXPECT_TRUE(s.any_proved);
+  EXPECT_LE(s.value, rho_star + 2 * p.m);
+  EXPECT_GE(s.value, 0.98 * rho_star);
+  // and just above the upper end a counterexample exists
+  p.rho = rho_star + 2 * p.m + 0.05;
+  EXPECT_TRUE(ProveDecay(p, lim).counterexample.has_value());
 }
 
 }  // namespace

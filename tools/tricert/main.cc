@@ -23,6 +23,7 @@
 #include "reports/run_writer.h"
 #include "reports/version.h"
 #include "verify/budget.h"
+#include "verify/certificate.h"
 #include "verify/compare.h"
 #include "verify/interval_proof.h"
 #include "verify/metrics.h"
@@ -156,6 +157,7 @@ struct ProveOptions {
   std::optional<double> rho, m;
   int max_depth{60};
   std::size_t max_boxes{200000};
+  int search_iterations{12};
 };
 
 const char* StatusName(verify::BoxStatus b) {
@@ -186,7 +188,32 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
   lim.max_depth = o.max_depth;
   lim.max_boxes = o.max_boxes;
   const auto r = verify::ProveDecay(p, lim);
-  const auto search = verify::LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, 20, lim);
+  const auto search = verify::LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, o.search_iterations, lim);
+  const auto m_search = verify::SmallestClosingM(p, 0.0, p.m, o.search_iterations, lim);
+  // The certificate needs V(0) of the scenario's initial state and, to be applicable, the
+  // flight's d' and alpha'' within the assumed bounds: fly it once (continuous mode, the
+  // theorem's setting) and take both from the envelope monitor.
+  verify::RunOptions fo;
+  fo.gains = g.name;
+  fo.mode = verify::Mode::kContinuous;
+  const auto flight = verify::Simulate(s, fo);
+  const auto& env = flight.envelopes.at(static_cast<std::size_t>(ch));
+  const auto cert = verify::CertifyInvariantSet(p, r, env.v0);
+  verify::DecayProblem pm = p;
+  pm.m = m_search.value;
+  const auto cert_m = verify::CertifyInvariantSet(pm, m_search.at_value, env.v0);
+  verify::DecayProblem pr = p;
+  pr.rho = search.value;
+  const auto cert_rho = search.any_proved ? verify::CertifyInvariantSet(pr, search.at_value, env.v0)
+                                          : verify::InvariantCertificate{};
+  const auto assumptions = verify::CheckAssumptions(p, env);
+  auto cert_json = [](const verify::InvariantCertificate& c) {
+    return nlohmann::ordered_json{{"certified", c.certified}, {"proved", c.proved}, {"contained", c.contained},
+                                  {"v0", c.v0}, {"level", c.level}, {"e1_extent", c.e1_extent},
+                                  {"other_extent", c.other_extent},
+                                  {"e1_bound", c.certified ? nlohmann::ordered_json(c.e1_bound) : nlohmann::ordered_json(nullptr)},
+                                  {"e1_bound_log_paper", c.e1_bound_log_paper}, {"why", c.why}};
+  };
   const std::string verdict = r.Proved() ? "proved" : r.counterexample ? "refuted" : "inconclusive";
   nlohmann::ordered_json boxes = nlohmann::ordered_json::array();
   for (const auto& b : r.boxes) {
@@ -213,7 +240,15 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
                                                                    {"value", r.counterexample->value},
                                                                    {"rigorous_lower", r.counterexample->interval_lower}}
                                           : nlohmann::ordered_json(nullptr)},
-      {"largest_closing_rho", search.any_proved ? nlohmann::ordered_json(search.rho) : nlohmann::ordered_json(nullptr)},
+      {"largest_closing_rho", search.any_proved ? nlohmann::ordered_json(search.value) : nlohmann::ordered_json(nullptr)},
+      {"smallest_closing_m", m_search.any_proved ? nlohmann::ordered_json(m_search.value) : nlohmann::ordered_json(nullptr)},
+      {"certificate", {{"at_rho_m", cert_json(cert)}, {"at_smallest_m", cert_json(cert_m)},
+                       {"at_largest_rho", search.any_proved ? cert_json(cert_rho) : nlohmann::ordered_json(nullptr)},
+                       {"assumptions", "the control-oriented closed loop of doc 01 s5, continuous-time law, no input saturation, "
+                                       "|d'(t)| <= xi and |alpha''(t)| <= r_d for all t, V(0) of the scenario's initial state"},
+                       {"flight", {{"gains", g.name}, {"mode", "continuous"}, {"v0", std::isfinite(env.v0) ? nlohmann::ordered_json(env.v0) : nlohmann::ordered_json(nullptr)},
+                                   {"xi_observed", assumptions.xi_observed}, {"r_d_observed", assumptions.r_d_observed},
+                                   {"assumptions_held", assumptions.held}}}}},
       {"boxes", boxes},
       {"provenance", reports::Provenance()}};
   WriteFileAtomically(std::filesystem::path(out) / "proof.json", j.dump(2) + "\n");
@@ -229,10 +264,17 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
                 c.point[1], c.point[2], c.point[3], c.value, c.interval_lower);
   }
   if (search.any_proved) {
-    std::printf("  largest rho the proof closes for at this M: %g\n", search.rho);
+    std::printf("  largest rho the proof closes for at this M: %g\n", search.value);
   } else {
     std::printf("  no rho in [0, %g] closes at this M\n", 2.0 * p.gains.c_a);
   }
+  if (m_search.any_proved) std::printf("  smallest M the proof closes for at this rho: %g (paper M %g)\n", m_search.value, p.m);
+  std::printf("  invariant set at rho, M:        %s\n", cert.why.c_str());
+  std::printf("  invariant set at smallest M:    %s\n", cert_m.why.c_str());
+  if (search.any_proved) std::printf("  invariant set at largest rho:   %s\n", cert_rho.why.c_str());
+  std::printf("  the flight (continuous): V(0) %g, sup|d'| %g (assumed %g), sup|alpha''| %g (assumed %g): %s\n", env.v0,
+              assumptions.xi_observed, p.xi, assumptions.r_d_observed, p.r_d,
+              assumptions.held ? "assumptions held" : "assumptions NOT held along this flight: the certificate does not cover it");
   std::printf("  verdict: %s\n  wrote %s/proof.json\n", verdict.c_str(), out.c_str());
   return r.Proved() ? kExitPass : r.counterexample ? kExitFail : kExitInconclusive;
 }
@@ -325,6 +367,8 @@ int main(int argc, char** argv) {
   auto* m_opt = prv->add_option("--m", m_value, "M (default: the paper's xi^2/2 + r_d^2/4)");
   prv->add_option("--max-depth", prove_opt.max_depth, "Branch-and-bound depth limit (default 60)");
   prv->add_option("--max-boxes", prove_opt.max_boxes, "Enclosure limit (default 200000)");
+  prv->add_option("--search-iterations", prove_opt.search_iterations,
+                  "Bisection steps of the largest-rho and smallest-M searches (default 12)")->check(CLI::Range(0, 60));
   prv->add_option("--out", out, "Output folder for proof.json")->required();
 
   std::vector<std::string> files;
