@@ -4,11 +4,17 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+#include <Eigen/Core>
+#include <mpfr.h>
+#include <sys/utsname.h>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "controller/gains.h"
 #include "model/control_plant.h"
+#include "reports/verdict.h"
 #include "reports/version.h"
 #include "verify/integrators.h"
 
@@ -28,8 +34,10 @@ void Num(std::string* out, double v) {
 
 json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-/// A stable hash of the scenario file's bytes (FNV-1a 64), for provenance.
-std::string FileHash(const std::filesystem::path& p) {
+}  // namespace
+
+std::string ScenarioHash(const verify::Scenario& scenario) {
+  const std::filesystem::path& p = scenario.file;
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
   ss << in.rdbuf();
@@ -40,8 +48,6 @@ std::string FileHash(const std::filesystem::path& p) {
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return std::string("fnv1a64:") + buf;
 }
-
-}  // namespace
 
 json EnvelopeJson(const verify::EnvelopeReport& e) {
   // A non-finite V (a barrier crossed) is written as null, as JSON has no infinity.
@@ -124,13 +130,21 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
   return out;
 }
 
+json Machine() {
+  struct utsname u {};
+  json m = {{"hardware_threads", std::thread::hardware_concurrency()}};
+  if (uname(&u) == 0) m["os"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  return m;
+}
+
 json Provenance() {
   return {{"tool", "tricert"},
           {"version", kVersion},
           {"git_revision", kGitRevision},
           {"compiler", kCompiler},
           {"dependencies", {{"sundials", verify::SundialsVersion()}, {"boost", kBoostVersion}, {"tomlplusplus", kTomlVersion},
-                            {"nlohmann_json", kJsonVersion}}}};
+                            {"nlohmann_json", kJsonVersion}, {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION)}, {"mpfr", mpfr_get_version()}}},
+          {"machine", Machine()}};
 }
 
 json BudgetJson(const verify::IntegrationBudget& b, int n) {
@@ -157,7 +171,7 @@ json BudgetJson(const verify::IntegrationBudget& b, int n) {
 json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
   json j;
   j["schema"] = kResultSchema;
-  j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", FileHash(s.file)},
+  j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", ScenarioHash(s)},
                    {"description", s.description},
                    {"plant", s.full_vehicle ? "full" : s.plant == model::PlantKind::kCascade ? "cascade" : "position_only"},
                    {"duration_s", s.duration_s}};
@@ -235,6 +249,7 @@ void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& s
                      const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
   WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r));
   WriteFileAtomically(dir / "result.json", ResultJson(s, r, budget).dump(2) + "\n");
+  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, r, budget).dump(2) + "\n");
 }
 
 }  // namespace tricert::reports

@@ -22,7 +22,7 @@ std::string TrajectoryCsv(const verify::Scenario& scenario, const verify::Simula
 /// The result document; `budget` (if given) becomes its "integration_budget".
 nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify::SimulationResult& r,
                                   const verify::IntegrationBudget* budget = nullptr);
-/// Writes both into `dir` (created if needed).
+/// Writes both, and DIR/verdict.json (reports/verdict.h), into `dir` (created if needed).
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& scenario,
                      const verify::SimulationResult& r, const verify::IntegrationBudget* budget = nullptr);
 
@@ -32,7 +32,11 @@ nlohmann::ordered_json BudgetJson(const verify::IntegrationBudget& b, int num_ch
 /// One channel's Lyapunov envelope summary (the "lyapunov" object of result.json).
 nlohmann::ordered_json EnvelopeJson(const verify::EnvelopeReport& e);
 
-/// Tool version, git revision and dependency versions.
+/// A stable hash of the scenario file's bytes (FNV-1a 64, "fnv1a64:<16 hex digits>"): it
+/// identifies the configuration in provenance; it is not a cryptographic digest.
+std::string ScenarioHash(const verify::Scenario& s);
+
+/// Tool version, git revision, dependency versions and the machine.
 nlohmann::ordered_json Provenance();
 
 }  // namespace tricert::reports

@@ -21,6 +21,7 @@
 #include "model/control_plant.h"
 #include "model/trim.h"
 #include "reports/run_writer.h"
+#include "reports/verdict.h"
 #include "reports/version.h"
 #include "verify/budget.h"
 #include "verify/certificate.h"
@@ -75,7 +76,9 @@ int Simulate(const std::string& file, const std::string& gains, const std::strin
   const auto& r = f.result;
   reports::WriteRunOutputs(out, s, r, &f.budget);
   PrintSummary(s, r);
-  std::printf("  wrote %s/trajectory.csv and %s/result.json\n", out.c_str(), out.c_str());
+  const auto vj = reports::VerdictJson(s, r, &f.budget);
+  std::printf("  requirements: %s (%s/verdict.json)\n", vj["verdict"].get<std::string>().c_str(), out.c_str());
+  std::printf("  wrote %s/trajectory.csv, %s/result.json and %s/verdict.json\n", out.c_str(), out.c_str(), out.c_str());
   return ExitFor(r.verdict);
 }
 
@@ -294,8 +297,10 @@ int Run(const std::vector<std::string>& files, const std::string& out, bool stri
         const auto dir = std::filesystem::path(out) / s.name / (name + "-" + verify::ModeName(mode));
         reports::WriteRunOutputs(dir, s, r, &f.budget);
         PrintSummary(s, r);
+        const auto vj = reports::VerdictJson(s, r, &f.budget);
         summary.push_back({{"scenario", s.name}, {"gains", name}, {"mode", verify::ModeName(mode)},
-                           {"verdict", r.verdict}, {"result", (dir / "result.json").string()}});
+                           {"verdict", r.verdict}, {"requirements", vj["verdict"]},
+                           {"result", (dir / "result.json").string()}, {"verdict_file", (dir / "verdict.json").string()}});
         all_pass = all_pass && r.verdict == "pass";
       }
     }
@@ -303,11 +308,11 @@ int Run(const std::vector<std::string>& files, const std::string& out, bool stri
   WriteFileAtomically(std::filesystem::path(out) / "summary.json",
                       nlohmann::ordered_json{{"schema", "tricert.run/1"}, {"runs", summary},
                                      {"provenance", reports::Provenance()}}.dump(2) + "\n");
-  std::printf("\n%-24s %-8s %-11s %s\n", "scenario", "gains", "mode", "verdict");
+  std::printf("\n%-24s %-8s %-11s %-13s %s\n", "scenario", "gains", "mode", "barriers", "requirements");
   for (const auto& e : summary) {
-    std::printf("%-24s %-8s %-11s %s\n", e["scenario"].get<std::string>().c_str(),
+    std::printf("%-24s %-8s %-11s %-13s %s\n", e["scenario"].get<std::string>().c_str(),
                 e["gains"].get<std::string>().c_str(), e["mode"].get<std::string>().c_str(),
-                e["verdict"].get<std::string>().c_str());
+                e["verdict"].get<std::string>().c_str(), e["requirements"].get<std::string>().c_str());
   }
   std::printf("wrote %s/summary.json\n", out.c_str());
   return (strict && !all_pass) ? kExitFail : kExitPass;

@@ -1,0 +1,1 @@
+tricert_add_test(reports_verdict_test SOURCES verdict_test.cc LIBS tricert_reports)
