@@ -27,6 +27,8 @@ find_package(Boost 1.74 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
+# CGAL::CGAL (adds -frounding-math): linked by tricert_attainability alone (verify/).
+find_package(CGAL 5.5 REQUIRED)
 
 include_directories(${CMAKE_SOURCE_DIR})
 

@@ -6,3 +6,9 @@ target_link_libraries(tricert_verify PUBLIC tricert_controller tricert_model tri
                       PRIVATE SUNDIALS::cvode SUNDIALS::arkode PkgConfig::MPFR)
 # Directed rounding must not be optimised away in the interval code (doc 02 s2).
 set_source_files_properties(interval.cc interval_proof.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
+
+# The attainable moment set (doc 02 s4) is the only CGAL code: its own small library, so that
+# CGAL's -frounding-math and compile cost (~20 s, ~1 GB per hull TU, doc 07) stay in one file.
+add_library(tricert_attainability attainability.cc)
+target_link_libraries(tricert_attainability PUBLIC tricert_controller tricert_model tricert_common
+                      PRIVATE CGAL::CGAL)
