@@ -1,0 +1,610 @@
+// Tests of verify/attainability.h: the attainable moment set (doc 02 s4) and the trajectory
+// check. Conventions are controller/allocation.h's; the known-answer case (fixed tilt, thrust
+// free: a parallelepiped) is checked against an independent forward model written with
+// cross products, as in tests/controller/allocation_test.cc.
+
+#include "verify/attainability.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/errors.h"
+#include "common/rng.h"
+#include "controller/allocation.h"
+#include "model/trim.h"
+#include "model/vehicle_params.h"
+#include "tests/common/compare.h"
+
+namespace tricert::verify {
+namespace {
+
+using ::testing::HasSubstr;
+using ::tricert::testing::CompareNear;
+using ::tricert::testing::Tolerance;
+using controller::AllocationConfig;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Vec = std::array<double, 3>;
+
+Vec Sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double Dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec Cross(const Vec& a, const Vec& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double Norm(const Vec& a) { return std::sqrt(Dot(a, a)); }
+
+/// The flight configuration: model::VehicleParams through the allocator's FromVehicle.
+AllocationConfig Flight() { return controller::FromVehicle(model::VehicleParams{}); }
+
+/// Moment (Mx, My, Mz) of unit thrust on rotor i at front tilts a0, a1: r_i x d_i -
+/// s_i (km/kf) d_i, written independently of the allocator (its header's conventions).
+Vec Column(const AllocationConfig& c, int i, double a0, double a1) {
+  const double l1 = c.front_rotor_spacing_m, l2 = c.front_rotor_offset_m;
+  const double l3 = c.rear_rotor_offset_m, g3 = c.rear_cant_rad;
+  const double ratio = c.torque_coeff_Nm_s2 / c.thrust_coeff_N_s2;
+  const std::array<Vec, 3> r{Vec{l2, -l1 / 2, 0}, Vec{l2, l1 / 2, 0}, Vec{-l3, 0, 0}};
+  const std::array<Vec, 3> d{Vec{std::sin(a0), 0, -std::cos(a0)},
+                             Vec{std::sin(a1), 0, -std::cos(a1)},
+                             Vec{0, std::sin(g3), -std::cos(g3)}};
+  const std::array<double, 3> spin{+1, -1, +1};
+  const Vec m = Cross(r[i], d[i]);
+  return {m[0] - spin[i] * ratio * d[i][0], m[1] - spin[i] * ratio * d[i][1],
+          m[2] - spin[i] * ratio * d[i][2]};
+}
+
+/// The exact parallelepiped {A T : T in [0, Tmax]^3}, A = [m_0 m_1 m_2]: for each i the
+/// unit normal n_i of the faces T_i = 0 and T_i = Tmax (n_i . m_i > 0), with the faces
+/// -n_i . m <= 0 and n_i . m <= Tmax n_i . m_i.
+struct Parallelepiped {
+  std::array<Vec, 3> col{};
+  std::array<Facet, 6> facets{};
+  double volume{0};
+  double tmax{0};
+  Vec Map(const std::array<double, 3>& t) const {
+    Vec m{};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) m[j] += col[i][j] * t[i];
+    }
+    return m;
+  }
+  /// The exact signed margin: min over the six faces of (offset - n . m).
+  double Margin(const Vec& m) const {
+    double v = kInf;
+    for (const Facet& f : facets) v = std::min(v, f.offset - Dot(f.normal, m));
+    return v;
+  }
+};
+
+Parallelepiped ExactParallelepiped(const AllocationConfig& c, double a0, double a1) {
+  Parallelepiped p;
+  p.tmax = c.rotor_max_thrust_N;
+  for (int i = 0; i < 3; ++i) p.col[i] = Column(c, i, a0, a1);
+  for (int i = 0; i < 3; ++i) {
+    Vec n = Cross(p.col[(i + 1) % 3], p.col[(i + 2) % 3]);
+    const double len = Norm(n);
+    n = {n[0] / len, n[1] / len, n[2] / len};
+    if (Dot(n, p.col[i]) < 0) n = {-n[0], -n[1], -n[2]};
+    p.facets[2 * i] = {n, p.tmax * Dot(n, p.col[i])};
+    p.facets[2 * i + 1] = {{-n[0], -n[1], -n[2]}, 0.0};
+  }
+  p.volume = std::abs(Dot(p.col[0], Cross(p.col[1], p.col[2]))) * p.tmax * p.tmax * p.tmax;
+  return p;
+}
+
+AttainabilityOptions FixedDelta(double delta, bool thrust_constrained) {
+  AttainabilityOptions o;
+  o.fixed_delta_rad = delta;
+  o.thrust_constrained = thrust_constrained;
+  return o;
+}
+
+// ---- The known answer: fixed tilt, thrust free ----
+
+struct TiltCase {
+  double ac_deg, delta_deg;
+};
+
+class ParallelepipedTest : public ::testing::TestWithParam<TiltCase> {};
+
+INSTANTIATE_TEST_SUITE_P(Tilts, ParallelepipedTest,
+                         ::testing::Values(TiltCase{0, 0}, TiltCase{0, 12.62}, TiltCase{30, 10},
+                                           TiltCase{75, -20}, TiltCase{100, 15}));
+
+/// Tolerances of the parallelepiped comparisons, from double epsilon: each vertex is a sum of
+/// up to three products (a few roundings of magnitude |vertex|); a face normal is the cross
+/// product of two vertex differences, whose relative error is that of the differences times
+/// 1 / sin(angle between them) (the condition of the cross product), and the merged facet's
+/// normal is a sum of two such. 64 epsilon covers the rounding steps with margin.
+struct Tolerances {
+  double normal, offset, volume;
+};
+Tolerances ParallelepipedTolerances(const Parallelepiped& p) {
+  double inv_sin = 1.0, extent = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const Vec a = p.col[(i + 1) % 3], b = p.col[(i + 2) % 3];
+    inv_sin = std::max(inv_sin, Norm(a) * Norm(b) / Norm(Cross(a, b)));
+    extent += Norm(p.col[i]) * p.tmax;
+  }
+  // The volume is a sum of 12 triple products about the centroid, each rounded to a few
+  // epsilon of the product of its vectors' lengths (<= the columns' x Tmax): an absolute
+  // error, large against |det A| when the columns are nearly coplanar (a_c = 0).
+  const double prod = Norm(p.col[0]) * Norm(p.col[1]) * Norm(p.col[2]) * std::pow(p.tmax, 3);
+  const double normal = Tolerance<double>::Rel(64) * inv_sin;
+  return {normal, normal * extent + Tolerance<double>::Rel(64) * extent, Tolerance<double>::Rel(64) * prod};
+}
+
+TEST_P(ParallelepipedTest, FacetsAndVolumeAreTheExactOnes) {
+  // GIVEN fixed front tilts a_c +- delta, the thrust free, no airspeed (no elevons)
+  const AllocationConfig c = Flight();
+  const double ac = GetParam().ac_deg * kDeg, delta = GetParam().delta_deg * kDeg;
+  const Parallelepiped exact = ExactParallelepiped(c, ac + delta, ac - delta);
+  const Tolerances tol = ParallelepipedTolerances(exact);
+  // WHEN the set is built
+  const AttainableMomentSet set(c, {ac, 0.0, 0.0}, FixedDelta(delta, false));
+  // THEN it is the parallelepiped image of the thrust cube: 6 facets (12 triangles merged),
+  // each an exact face (unit outward normal and offset), and volume |det A| Tmax^3
+  ASSERT_EQ(set.Dimension(), 3);
+  ASSERT_EQ(set.FacetCount(), 6u);
+  EXPECT_EQ(set.Vertices().size(), 8u);
+  std::array<int, 6> matched{};
+  for (const Facet& f : set.Facets()) {
+    EXPECT_TRUE(CompareNear(Norm(f.normal), 1.0, 0.0, Tolerance<double>::Rel(4)));
+    int best = 0;
+    for (int k = 1; k < 6; ++k) {
+      if (Dot(f.normal, exact.facets[k].normal) > Dot(f.normal, exact.facets[best].normal)) best = k;
+    }
+    ++matched[best];
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_TRUE(CompareNear(f.normal[j], exact.facets[best].normal[j], 0.0, tol.normal))
+          << "facet " << best << " normal[" << j << "]";
+    }
+    EXPECT_TRUE(CompareNear(f.offset, exact.facets[best].offset, 0.0, tol.offset)) << "facet " << best;
+  }
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(matched[k], 1) << "exact face " << k;
+  EXPECT_TRUE(CompareNear(set.Volume(), exact.volume, 0.0, tol.volume));
+}
+
+TEST_P(ParallelepipedTest, RandomPointsAreClassifiedAndMarginsAreExact) {
+  // GIVEN the parallelepiped case and random thrusts inside and outside the cube
+  const AllocationConfig c = Flight();
+  const double ac = GetParam().ac_deg * kDeg, delta = GetParam().delta_deg * kDeg;
+  const Parallelepiped exact = ExactParallelepiped(c, ac + delta, ac - delta);
+  const Tolerances tol = ParallelepipedTolerances(exact);
+  const AttainableMomentSet set(c, {ac, 0.0, 0.0}, FixedDelta(delta, false));
+  const CounterRng rng(2026, 41);
+  const double tmax = exact.tmax;
+  for (std::uint64_t k = 0; k < 500; ++k) {
+    // WHEN T is inside the cube by at least 1 % of Tmax
+    std::array<double, 3> t_in{};
+    for (int i = 0; i < 3; ++i) t_in[i] = tmax * (0.01 + 0.98 * rng.Uniform(k, i));
+    const Vec m_in = exact.Map(t_in);
+    // THEN A T is inside, and its margin is the exact distance to the boundary
+    EXPECT_TRUE(set.Contains(m_in)) << "k = " << k;
+    EXPECT_TRUE(CompareNear(set.SignedDistance(m_in), exact.Margin(m_in), 0.0, tol.offset)) << "k = " << k;
+    // WHEN one thrust is outside [0, Tmax] by 2 % to 50 % of Tmax (A is invertible, so A T
+    // is outside the parallelepiped)
+    std::array<double, 3> t_out = t_in;
+    const int i = static_cast<int>(rng.Bits(k, 3) % 3);
+    const double excess = tmax * (0.02 + 0.48 * rng.Uniform(k + 100000, 0));
+    t_out[i] = rng.Uniform(k + 100000, 1) < 0.5 ? -excess : tmax + excess;
+    const Vec m_out = exact.Map(t_out);
+    // THEN it is outside, its margin is minus the largest exact plane violation, and that is
+    // a lower bound on its distance: at most the distance to a point of the set
+    EXPECT_FALSE(set.Contains(m_out)) << "k = " << k;
+    const double margin = set.SignedDistance(m_out);
+    EXPECT_TRUE(CompareNear(margin, exact.Margin(m_out), 0.0, tol.offset)) << "k = " << k;
+    std::array<double, 3> t_clamped = t_out;
+    for (double& v : t_clamped) v = std::clamp(v, 0.0, tmax);
+    EXPECT_LE(-margin, Norm(Sub(m_out, exact.Map(t_clamped))) + tol.offset) << "k = " << k;
+  }
+}
+
+// ---- The flight case: thrust constrained, delta sampled ----
+
+/// (u1, M) of a hover trim command through the allocator's forward map, and its delta.
+struct HoverDemand {
+  double u1;
+  Vec moment;
+  double delta;
+};
+HoverDemand HoverTrimDemand() {
+  const model::VehicleParams p;
+  const model::TrimResult trim = model::SolveHoverTrim(p);
+  EXPECT_TRUE(trim.converged) << trim.message;
+  const controller::ControlAllocator<double> alloc(controller::FromVehicle(p));
+  controller::AllocationOutput<double> out;
+  out.rotor_speed_rad_s = trim.command.rotor_speed_rad_s;
+  out.tilt_rad = trim.command.tilt_rad;
+  out.elevon_rad = trim.command.elevon_rad;
+  const auto w = alloc.CalcProducedWrench(out, 0.0);
+  return {w[0], {w[1], w[2], w[3]}, 0.5 * (out.tilt_rad[0] - out.tilt_rad[1])};
+}
+
+TEST(AttainableMomentSetTest, HoverTrimNeedsTheDifferentialTilt) {
+  // GIVEN the hover trim at collective tilt 0 (rear cant 20 deg in y-z): its rotor wrench is
+  // the thrust u1 = m g cos(phi) with zero moment, at delta = +12.6 deg
+  const HoverDemand hover = HoverTrimDemand();
+  std::printf("hover trim: u1 = %.6f N, moment (%.3e, %.3e, %.3e) N m, delta = %.4f deg\n", hover.u1,
+              hover.moment[0], hover.moment[1], hover.moment[2], hover.delta / kDeg);
+  EXPECT_TRUE(CompareNear(hover.u1, 9.0 * 9.8 * std::cos(8.15 * kDeg), 0.0, 0.05));
+  EXPECT_LT(Norm(hover.moment), 1e-9);
+  // WHEN the set is built at the trim's a_c and thrust, delta sampled over its window
+  const AllocationConfig c = Flight();
+  const AttainableMomentSet set(c, {0.0, hover.u1, 0.0});
+  std::printf("hover set: %zu points, %zu facets, volume %.1f (N m)^3, margin of the trim %.4f N m\n",
+              set.PointCount(), set.FacetCount(), set.Volume(), set.SignedDistance(hover.moment));
+  // THEN the trim's moment is attainable with room to spare (measured 8.3 N m; the nearest
+  // facet faces +yaw and -pitch, normal (-0.04, -0.46, 0.89): the cant's yaw takes 12.6 of
+  // the 30 deg of delta, so +10 N m of yaw is out of reach where -10 N m is not)
+  EXPECT_EQ(set.Dimension(), 3);
+  EXPECT_GT(set.SignedDistance(hover.moment), 1.0);
+  EXPECT_FALSE(set.Contains({0.0, 0.0, 10.0}));
+  EXPECT_TRUE(set.Contains({0.0, 0.0, -10.0}));
+  // AND 60 N m of pitch, twice what the rotors give about hover (L2 u1 = 30.6 N m nose up),
+  // is outside by more than 25 N m
+  EXPECT_FALSE(set.Contains({0.0, 60.0, 0.0}));
+  EXPECT_LT(set.SignedDistance({0.0, 60.0, 0.0}), -25.0);
+  EXPECT_LT(set.SignedDistance({0.0, -60.0, 0.0}), -25.0);
+
+  // AND without differential tilt (delta fixed at 0) the zero moment is NOT attainable: the
+  // slice is flat and the rear cant's yaw cannot be cancelled (margin below -1 N m)
+  const AttainableMomentSet no_delta(c, {0.0, hover.u1, 0.0}, FixedDelta(0.0, true));
+  EXPECT_EQ(no_delta.Dimension(), 2);
+  EXPECT_LT(no_delta.SignedDistance(hover.moment), -1.0);
+  // AND at the trim's own delta the (flat) slice holds the trim moment, to rounding
+  const AttainableMomentSet at_trim(c, {0.0, hover.u1, 0.0}, FixedDelta(hover.delta, true));
+  EXPECT_EQ(at_trim.Dimension(), 2);
+  EXPECT_TRUE(at_trim.Contains(hover.moment, at_trim.flat_tolerance_Nm()))
+      << at_trim.SignedDistance(hover.moment);
+}
+
+TEST(AttainableMomentSetTest, AllocatedMomentsLieInside) {
+  // GIVEN random in-limit actuator settings over the whole tilt range (a_c in [-30, 120] deg,
+  // delta in its window, thrusts in [0, Tmax], elevons in their limits, Va in [0, 30] m/s),
+  // each at its lower limit, its upper limit or uniform inside (a third each, so that many
+  // lie on the set's boundary); their wrench as the demand; the allocator
+  const AllocationConfig c = Flight();
+  const controller::ControlAllocator<double> alloc(c);
+  const CounterRng rng(2026, 42);
+  constexpr std::uint32_t kShort = controller::kThrustReduced | controller::kThrustRaised |
+                                   controller::kYawReduced | controller::kRollPitchReduced;
+  // The sampling error of 17 deltas (step 3.75 deg over the 60 deg window): between two
+  // samples the attained moments may leave their hull by the sagitta of their path in delta,
+  // (step^2 / 8) |d^2 M / d delta^2|. For fixed thrusts d^2 M / d delta^2 is minus the front
+  // pair's moment, at most 2 Tmax (sqrt((L1/2)^2 + L2^2) + km/kf) = 94.7 N m, so 0.051 N m;
+  // with the thrust constrained the slice also moves, smoothly between the breakpoints that
+  // are sampled too (see the .cc). Measured worst: -0.025 N m over the 1,673 of 8,000 such
+  // settings that the allocator met (144 of them on the boundary).
+  const double h = 0.5 * c.front_rotor_spacing_m, l2 = c.front_rotor_offset_m;
+  const double step = 2.0 * c.tilt_diff_max_rad / 16.0;
+  const double sagitta = step * step / 8.0 * 2.0 * c.rotor_max_thrust_N *
+                         (std::sqrt(h * h + l2 * l2) + c.torque_coeff_Nm_s2 / c.thrust_coeff_N_s2);
+  int checked = 0, on_boundary = 0;
+  double worst_exact = kInf, worst_sampled = kInf;
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    const double ac = (-30.0 + 150.0 * rng.Uniform(k, 0)) * kDeg;
+    const double d_lo = std::max({-c.tilt_diff_max_rad, c.tilt_min_rad - ac, ac - c.tilt_max_rad});
+    const double d_hi = std::min({c.tilt_diff_max_rad, c.tilt_max_rad - ac, ac - c.tilt_min_rad});
+    const auto pick = [&](std::uint64_t j, double lo, double hi) {
+      const double u = rng.Uniform(k + 2000, j);
+      if (u < 1.0 / 3.0) return lo;
+      if (u < 2.0 / 3.0) return hi;
+      return lo + (hi - lo) * rng.Uniform(k + 3000, j);
+    };
+    controller::AllocationOutput<double> setting;
+    const double delta = pick(0, d_lo, d_hi);
+    for (int i = 0; i < 3; ++i) {
+      setting.rotor_speed_rad_s[i] =
+          std::sqrt(pick(1 + i, 0.0, c.rotor_max_thrust_N) / c.thrust_coeff_N_s2);
+    }
+    setting.tilt_rad = {ac + delta, ac - delta};
+    setting.elevon_rad = {pick(2, -c.elevon_max_rad, c.elevon_max_rad),
+                          pick(3, -c.elevon_max_rad, c.elevon_max_rad)};
+    const double va = 30.0 * rng.Uniform(k + 1000, 3);
+    const auto demand = alloc.CalcProducedWrench(setting, va);
+    // WHEN the allocator meets the demand (no shortfall bit, rotors not switched off)
+    const auto out = alloc.Allocate({demand[0], {demand[1], demand[2], demand[3]}, ac, va});
+    if (out.status & (kShort | controller::kFixedWingGuard)) continue;
+    ++checked;
+    const Vec achieved{out.achieved[1], out.achieved[2], out.achieved[3]};
+    const OperatingPoint op{ac, out.achieved[0], va};
+    // THEN its achieved moment lies in the exact set at its own delta and thrust (the slice
+    // plus the elevons' parallelogram), to rounding
+    const double out_delta = std::clamp(0.5 * (out.tilt_rad[0] - out.tilt_rad[1]), d_lo, d_hi);
+    const AttainableMomentSet exact(c, op, FixedDelta(out_delta, true));
+    const double m_exact = exact.SignedDistance(achieved);
+    worst_exact = std::min(worst_exact, m_exact);
+    if (m_exact < 1e-6) ++on_boundary;
+    EXPECT_GE(m_exact, -exact.flat_tolerance_Nm()) << "k = " << k;
+    // AND in the set sampled at 17 deltas (and the breakpoints) within the sampling error
+    const AttainableMomentSet sampled(c, op);
+    const double m_sampled = sampled.SignedDistance(achieved);
+    worst_sampled = std::min(worst_sampled, m_sampled);
+    EXPECT_GE(m_sampled, -sagitta) << "k = " << k << ": a_c " << ac / kDeg << " deg, delta "
+                                   << out_delta / kDeg << " deg, u1 " << out.achieved[0] << " N";
+  }
+  std::printf("%d allocations checked (%d on the boundary); worst margin: exact slice %.3e N m, "
+              "17 samples %.3e N m (allowed %.3e)\n",
+              checked, on_boundary, worst_exact, worst_sampled, -sagitta);
+  EXPECT_GE(checked, 200);
+  EXPECT_GE(on_boundary, 20);
+}
+
+TEST(AttainableMomentSetTest, FixedDeltaSliceIsFlat) {
+  // GIVEN the thrust constrained at 80 N with delta fixed (30 deg collective, 10 deg delta)
+  const AllocationConfig c = Flight();
+  const double ac = 30 * kDeg, delta = 10 * kDeg;
+  const AttainableMomentSet set(c, {ac, 80.0, 0.0}, FixedDelta(delta, true));
+  // THEN the set is a flat polygon: volume 0, its edges and the two sides of its plane as
+  // facets, no crash
+  EXPECT_EQ(set.Dimension(), 2);
+  EXPECT_EQ(set.Volume(), 0.0);
+  const std::size_t polygon = set.Vertices().size();
+  EXPECT_GE(polygon, 3u);
+  EXPECT_LE(polygon, 6u);  // a plane cuts a cube in at most a hexagon
+  EXPECT_EQ(set.FacetCount(), polygon + 2);
+  // AND a moment of a thrust setting on the slice (T_2 from the thrust constraint) is in it,
+  // to rounding, while 1 N m off its plane is outside by 1 N m
+  const Parallelepiped pp = ExactParallelepiped(c, ac + delta, ac - delta);
+  const double t0 = 30.0, t1 = 20.0;
+  const double t2 = (80.0 - t0 * std::cos(ac + delta) - t1 * std::cos(ac - delta)) / std::cos(c.rear_cant_rad);
+  ASSERT_GT(t2, 0.0);
+  ASSERT_LT(t2, c.rotor_max_thrust_N);
+  const Vec m = pp.Map({t0, t1, t2});
+  EXPECT_TRUE(set.Contains(m, set.flat_tolerance_Nm())) << set.SignedDistance(m);
+  // (the plane c . A^-1 m = u1, c the thrust per unit rotor thrust; the rows of A^-1 are
+  // col_1 x col_2, col_2 x col_0, col_0 x col_1 over det A)
+  const std::array<double, 3> thrust_per_N{std::cos(ac + delta), std::cos(ac - delta),
+                                           std::cos(c.rear_cant_rad)};
+  Vec n{};
+  for (int i = 0; i < 3; ++i) {
+    const Vec row = Cross(pp.col[(i + 1) % 3], pp.col[(i + 2) % 3]);
+    for (int j = 0; j < 3; ++j) n[j] += thrust_per_N[i] * row[j];
+  }
+  const double len = Norm(n);
+  for (const double side : {1.0, -1.0}) {
+    const Vec off{m[0] + side * n[0] / len, m[1] + side * n[1] / len, m[2] + side * n[2] / len};
+    EXPECT_TRUE(CompareNear(set.SignedDistance(off), -1.0, 0.0, 1e-9)) << side;
+  }
+}
+
+TEST(AttainableMomentSetTest, ZeroWidthDeltaWindowIsFlat) {
+  // GIVEN no differential tilt allowed, or a_c at the tilt limit (window [0, 0])
+  AllocationConfig c = Flight();
+  c.tilt_diff_max_rad = 0.0;
+  const AttainableMomentSet no_diff(c, {0.0, 88.0, 0.0});
+  const AttainableMomentSet at_limit(Flight(), {Flight().tilt_max_rad, -10.0, 0.0});
+  // THEN one exact slice: flat, without a crash
+  EXPECT_EQ(no_diff.deltas().size(), 1u);
+  EXPECT_EQ(no_diff.Dimension(), 2);
+  EXPECT_EQ(no_diff.Volume(), 0.0);
+  EXPECT_EQ(at_limit.delta_window().first, 0.0);
+  EXPECT_EQ(at_limit.delta_window().second, 0.0);
+  EXPECT_EQ(at_limit.Dimension(), 2);
+}
+
+TEST(AttainableMomentSetTest, UnattainableThrustGivesTheEmptySet) {
+  // GIVEN a thrust above what three rotors at Tmax give (225 N), or below 0 at a_c = 0
+  const AllocationConfig c = Flight();
+  for (const double u1 : {1000.0, 3 * c.rotor_max_thrust_N + 1.0, -1.0}) {
+    const AttainableMomentSet set(c, {0.0, u1, 20.0});
+    // THEN the set is empty: no facet, every margin -infinity, nothing contained
+    EXPECT_TRUE(set.IsEmpty()) << u1;
+    EXPECT_EQ(set.Dimension(), -1);
+    EXPECT_EQ(set.FacetCount(), 0u);
+    EXPECT_EQ(set.Volume(), 0.0);
+    EXPECT_EQ(set.SignedDistance({0, 0, 0}), -kInf);
+    EXPECT_FALSE(set.Contains({0, 0, 0}, 1e9));
+  }
+}
+
+TEST(AttainableMomentSetTest, ZeroThrustIsOnePointOrTheElevonsAlone) {
+  // GIVEN zero thrust at a_c = 0 (every rotor's thrust points up: all rotors off)
+  const AllocationConfig c = Flight();
+  const AttainableMomentSet still(c, {0.0, 0.0, 0.0});
+  // THEN without airspeed the set is the single point 0
+  EXPECT_EQ(still.Dimension(), 0);
+  EXPECT_TRUE(still.Contains({0, 0, 0}, still.flat_tolerance_Nm()));
+  EXPECT_LT(still.SignedDistance({0.1, 0, 0}), -0.1 + still.flat_tolerance_Nm());
+  // AND at 20 m/s it is the elevons' parallelogram (roll and yaw from the aileron, pitch
+  // from the elevator): flat, containing the full-aileron moment
+  const AttainableMomentSet flying(c, {0.0, 0.0, 20.0});
+  EXPECT_EQ(flying.Dimension(), 2);
+  EXPECT_EQ(flying.Vertices().size(), 4u);
+  const double q = 0.5 * c.air_density_kg_m3 * 400.0;
+  const Vec aileron{q * c.wing_area_m2 * c.wing_span_m * c.c_ell_delta_a * c.elevon_max_rad, 0.0,
+                    q * c.wing_area_m2 * c.wing_span_m * c.c_n_delta_a * c.elevon_max_rad};
+  EXPECT_TRUE(flying.Contains(aileron, flying.flat_tolerance_Nm())) << flying.SignedDistance(aileron);
+}
+
+TEST(AttainableMomentSetTest, FacetsContainEveryVertex) {
+  // GIVEN sets at hover, at a_c = 60 deg and 15 m/s, and in the tilt-over-90 deg range
+  const AllocationConfig c = Flight();
+  for (const OperatingPoint op : {OperatingPoint{0.0, 88.0, 0.0}, OperatingPoint{60 * kDeg, 60.0, 15.0},
+                                  OperatingPoint{110 * kDeg, 40.0, 25.0}}) {
+    const AttainableMomentSet set(c, op);
+    ASSERT_EQ(set.Dimension(), 3);
+    // THEN every hull vertex satisfies every facet (the H-representation holds the hull),
+    // the facets are unit and no more than the 2 V - 4 triangles of the vertices
+    const auto vertices = set.Vertices();
+    for (const Vec& v : vertices) EXPECT_GE(set.SignedDistance(v), 0.0);
+    // AND no facet is missing: each vertex moved 1 mN m further from the centroid, along the
+    // ray from it (which leaves the convex hull at the vertex), is outside
+    Vec centroid{};
+    for (const Vec& v : vertices) {
+      for (int j = 0; j < 3; ++j) centroid[j] += v[j] / static_cast<double>(vertices.size());
+    }
+    for (const Vec& v : vertices) {
+      const Vec d = Sub(v, centroid);
+      const double len = Norm(d);
+      const Vec out{v[0] + 1e-3 * d[0] / len, v[1] + 1e-3 * d[1] / len, v[2] + 1e-3 * d[2] / len};
+      EXPECT_LT(set.SignedDistance(out), 0.0);
+    }
+    for (const Facet& f : set.Facets()) {
+      EXPECT_TRUE(CompareNear(Norm(f.normal), 1.0, 0.0, Tolerance<double>::Rel(4)));
+    }
+    EXPECT_LE(set.FacetCount(), 2 * vertices.size() - 4);
+    EXPECT_GT(set.Volume(), 0.0);
+  }
+}
+
+TEST(AttainableMomentSetTest, MoreSamplesOnlyGrowTheSet) {
+  // GIVEN the hover set at 9 and 17 deltas (the 9 are among the 17) and at 65 deltas
+  const AllocationConfig c = Flight();
+  AttainabilityOptions o9, o17, o65;
+  o9.delta_samples = 9;
+  o65.delta_samples = 65;
+  const OperatingPoint op{45 * kDeg, 70.0, 12.0};
+  const AttainableMomentSet s9(c, op, o9), s17(c, op, o17), s65(c, op, o65);
+  // THEN the inner approximation grows, and every vertex of the coarser one is inside
+  EXPECT_LE(s9.Volume(), s17.Volume());
+  EXPECT_LE(s17.Volume(), s65.Volume());
+  for (const Vec& v : s9.Vertices()) EXPECT_GE(s17.SignedDistance(v), -s17.flat_tolerance_Nm());
+  std::printf("volume at 9 / 17 / 65 deltas: %.2f / %.2f / %.2f (N m)^3\n", s9.Volume(), s17.Volume(),
+              s65.Volume());
+}
+
+TEST(AttainableMomentSetTest, BadInputsNameTheFieldValueAndRange) {
+  const AllocationConfig c = Flight();
+  const auto message = [&](const OperatingPoint& op, const AttainabilityOptions& o) -> std::string {
+    try {
+      const AttainableMomentSet set(c, op, o);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no exception";
+  };
+  EXPECT_THAT(message({2.5, 88.0, 0.0}, {}),
+              HasSubstr("collective_tilt_rad = 2.5: expected a number in [tilt_min_rad, tilt_max_rad] = ["));
+  EXPECT_THAT(message({0.0, std::nan(""), 0.0}, {}), HasSubstr("thrust_N = nan: expected a finite number"));
+  EXPECT_THAT(message({0.0, 88.0, -1.0}, {}), HasSubstr("airspeed_m_s = -1: expected a number in [0, 340]"));
+  AttainabilityOptions one;
+  one.delta_samples = 1;
+  EXPECT_THAT(message({0.0, 88.0, 0.0}, one), HasSubstr("delta_samples = 1: expected an integer in [2, 10000]"));
+  EXPECT_THAT(message({0.0, 88.0, 0.0}, FixedDelta(1.0, true)),
+              HasSubstr("fixed_delta_rad = 1: expected a number in the window ["));
+  AllocationConfig bad = c;
+  bad.rotor_max_thrust_N = -5.0;
+  try {
+    const AttainableMomentSet set(bad, {0.0, 88.0, 0.0});
+    ADD_FAILURE() << "no exception";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("rotor_max_thrust_N = -5: expected a number in (0, 1e12)"));
+  }
+}
+
+// ---- Along a trajectory ----
+
+std::vector<AttainabilityQuery> HoverQueries(double u1, int n) {
+  std::vector<AttainabilityQuery> q;
+  for (int k = 0; k < n; ++k) q.push_back({0.01 * k, 0.0, u1, 0.0, {0.0, 0.0, 0.0}});
+  return q;
+}
+
+TEST(TrajectoryAttainabilityTest, ReportsMarginsTimeOutsideAndWorst) {
+  // GIVEN 10 hover samples 10 ms apart at one thrust, pitch demands of 0, 10, 20, 40, 60,
+  // 50, 20 ... N m
+  const AllocationConfig c = Flight();
+  auto q = HoverQueries(88.0, 10);
+  const std::array<double, 10> pitch{0, 10, 20, 40, 60, 50, 20, 0, 0, 0};
+  for (int k = 0; k < 10; ++k) q[k].moment_Nm = {0.0, pitch[k], 0.0};
+  // WHEN checked
+  const TrajectoryAttainability r = CheckTrajectoryAttainability(c, q);
+  // THEN one set serves them all, each margin is that set's, and the three samples beyond the
+  // ~31 N m of pitch count 30 ms outside from t = 0.03, the worst at 60 N m (t = 0.04)
+  const AttainableMomentSet set(c, {0.0, 88.0, 0.0});
+  EXPECT_EQ(r.sets_built, 1u);
+  ASSERT_EQ(r.samples.size(), 10u);
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(r.samples[k].margin_Nm, set.SignedDistance(q[k].moment_Nm)) << k;
+    EXPECT_EQ(r.samples[k].set_built, k == 0);
+    EXPECT_FALSE(r.samples[k].set_empty);
+  }
+  EXPECT_EQ(r.samples_outside, 3u);
+  EXPECT_TRUE(CompareNear(r.time_outside_s, 0.03, 0.0, 1e-15));
+  ASSERT_TRUE(r.first_outside_s.has_value());
+  EXPECT_EQ(*r.first_outside_s, 0.03);
+  EXPECT_EQ(r.worst_margin_t_s, 0.04);
+  EXPECT_EQ(r.worst_margin_Nm, set.SignedDistance({0.0, 60.0, 0.0}));
+  EXPECT_EQ(r.time_empty_s, 0.0);
+}
+
+TEST(TrajectoryAttainabilityTest, RebuildsOnlyBeyondTheTolerances) {
+  // GIVEN a thrust that drifts by 1e-5 N per sample, then steps by 1 N, then the tilt moves
+  const AllocationConfig c = Flight();
+  auto q = HoverQueries(88.0, 8);
+  for (int k = 0; k < 8; ++k) q[k].thrust_N = 88.0 + 1e-5 * k;
+  q[5].thrust_N = q[6].thrust_N = 89.0;
+  q[7].thrust_N = 89.0;
+  q[7].collective_tilt_rad = 0.1;
+  // WHEN checked with the default tolerances (1e-4 N, 1e-6 rad)
+  const TrajectoryAttainability r = CheckTrajectoryAttainability(c, q);
+  // THEN sets are built at samples 0 (first), 5 (thrust step) and 7 (tilt), and the drift of
+  // 4e-5 N within the tolerance reuses the first
+  std::vector<bool> built;
+  for (const auto& s : r.samples) built.push_back(s.set_built);
+  EXPECT_EQ(built, (std::vector<bool>{true, false, false, false, false, true, false, true}));
+  EXPECT_EQ(r.sets_built, 3u);
+  // AND with zero tolerances every change rebuilds
+  TrajectoryCheckOptions exact;
+  exact.thrust_tolerance_N = exact.tilt_tolerance_rad = exact.airspeed_tolerance_m_s = 0.0;
+  EXPECT_EQ(CheckTrajectoryAttainability(c, q, exact).sets_built, 7u);
+}
+
+TEST(TrajectoryAttainabilityTest, UnattainableThrustCountsAsOutside) {
+  // GIVEN a sample whose thrust no rotor setting gives (300 N > 3 Tmax)
+  const AllocationConfig c = Flight();
+  auto q = HoverQueries(88.0, 4);
+  q[2].thrust_N = 300.0;
+  const TrajectoryAttainability r = CheckTrajectoryAttainability(c, q);
+  // THEN its margin is -infinity, it is the worst and the first outside, and its 10 ms are
+  // counted outside and empty
+  EXPECT_TRUE(r.samples[2].set_empty);
+  EXPECT_EQ(r.samples[2].margin_Nm, -kInf);
+  EXPECT_EQ(r.worst_margin_Nm, -kInf);
+  EXPECT_EQ(r.worst_margin_t_s, 0.02);
+  EXPECT_EQ(*r.first_outside_s, 0.02);
+  EXPECT_TRUE(CompareNear(r.time_outside_s, 0.01, 0.0, 1e-15));
+  EXPECT_TRUE(CompareNear(r.time_empty_s, 0.01, 0.0, 1e-15));
+  // AND the last sample stands for the step before it
+  q[2].thrust_N = 88.0;
+  q[3].thrust_N = 300.0;
+  EXPECT_TRUE(CompareNear(CheckTrajectoryAttainability(c, q).time_outside_s, 0.01, 0.0, 1e-15));
+}
+
+TEST(TrajectoryAttainabilityTest, BadInputsAreRefusedWithTheSample) {
+  const AllocationConfig c = Flight();
+  const auto message = [&](const std::vector<AttainabilityQuery>& q,
+                           const TrajectoryCheckOptions& o = {}) -> std::string {
+    try {
+      CheckTrajectoryAttainability(c, q, o);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no exception";
+  };
+  EXPECT_THAT(message({}), HasSubstr("expected at least one sample, got 0"));
+  auto q = HoverQueries(88.0, 3);
+  q[2].t_s = q[1].t_s;
+  EXPECT_THAT(message(q), HasSubstr("strictly increasing times, got t[2] = 0.01 after 0.01"));
+  q = HoverQueries(88.0, 3);
+  q[1].collective_tilt_rad = 3.0;
+  EXPECT_THAT(message(q), HasSubstr("sample 1 (t = 0.01 s): AttainableMomentSet: collective_tilt_rad = 3"));
+  TrajectoryCheckOptions o;
+  o.thrust_tolerance_N = -1.0;
+  EXPECT_THAT(message(HoverQueries(88.0, 2), o), HasSubstr("thrust_tolerance_N = -1: expected a number >= 0"));
+}
+
+}  // namespace
+}  // namespace tricert::verify
