@@ -8,3 +8,8 @@ add_executable(tricert_bench_closed_loop bench_closed_loop.cc)
 target_link_libraries(tricert_bench_closed_loop PRIVATE tricert_verify benchmark::benchmark Boost::headers)
 target_compile_definitions(tricert_bench_closed_loop PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_closed_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The attainable moment set (doc 02 s4): hull build time and margin queries per second.
+add_executable(tricert_bench_attainability bench_attainability.cc)
+target_link_libraries(tricert_bench_attainability PRIVATE tricert_attainability benchmark::benchmark)
+set_target_properties(tricert_bench_attainability PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

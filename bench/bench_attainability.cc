@@ -1,0 +1,90 @@
+/// @file
+/// The attainable moment set (verify/attainability.h, doc 02 s4): the time to build one set
+/// (slices, Minkowski sum, CGAL hull, facets) and the rate of margin queries against it, at
+/// the default vehicle's operating points:
+///
+///   Build/hover/N    a_c = 0, u1 = m g = 88.2 N, Va = 0 (rotors only), N delta samples
+///   Build/tilt60/N   a_c = 60 deg, u1 = m g, Va = 15 m/s (elevons added), N delta samples
+///   Query/hover      SignedDistance of 4096 moments (uniform in a box 1.5 times the set's),
+///   Query/tilt60     items_processed = moments, so items_per_second is queries per second
+///
+/// Counters: points (generating points), vertices, facets of the set built.
+///
+///   build/tricert_bench_attainability --benchmark_repetitions=5
+///       --benchmark_report_aggregates_only=true   (one line)
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <numbers>
+#include <vector>
+
+#include "common/rng.h"
+#include "controller/allocation.h"
+#include "model/vehicle_params.h"
+#include "verify/attainability.h"
+
+namespace {
+
+namespace v = tricert::verify;
+
+const tricert::model::VehicleParams kVehicle{};
+const tricert::controller::AllocationConfig kConfig = tricert::controller::FromVehicle(kVehicle);
+const double kWeightN = kVehicle.mass_kg * kVehicle.gravity_m_s2;
+const v::OperatingPoint kHover{0.0, kWeightN, 0.0};
+const v::OperatingPoint kTilt60{60.0 * std::numbers::pi / 180.0, kWeightN, 15.0};
+
+void Counters(benchmark::State& state, const v::AttainableMomentSet& set) {
+  state.counters["points"] = static_cast<double>(set.PointCount());
+  state.counters["vertices"] = static_cast<double>(set.Vertices().size());
+  state.counters["facets"] = static_cast<double>(set.FacetCount());
+}
+
+void BM_Build(benchmark::State& state, const v::OperatingPoint* op) {
+  v::AttainabilityOptions options;
+  options.delta_samples = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    v::AttainableMomentSet set(kConfig, *op, options);
+    benchmark::DoNotOptimize(set.FacetCount());
+  }
+  Counters(state, v::AttainableMomentSet(kConfig, *op, options));
+}
+
+void BM_Query(benchmark::State& state, const v::OperatingPoint* op) {
+  const v::AttainableMomentSet set(kConfig, *op);
+  std::array<double, 3> lo{}, hi{};
+  const auto vertices = set.Vertices();
+  lo = hi = vertices.front();
+  for (const auto& p : vertices) {
+    for (int j = 0; j < 3; ++j) {
+      lo[j] = std::min(lo[j], p[j]);
+      hi[j] = std::max(hi[j], p[j]);
+    }
+  }
+  const tricert::CounterRng rng(2026, 51);
+  std::vector<std::array<double, 3>> moments(4096);
+  for (std::size_t k = 0; k < moments.size(); ++k) {
+    for (int j = 0; j < 3; ++j) {
+      const double mid = 0.5 * (lo[j] + hi[j]), half = 0.75 * (hi[j] - lo[j]);
+      moments[k][j] = mid + half * (2.0 * rng.Uniform(k, static_cast<std::uint64_t>(j)) - 1.0);
+    }
+  }
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (const auto& m : moments) sum += set.SignedDistance(m);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(moments.size()));
+  Counters(state, set);
+}
+
+BENCHMARK_CAPTURE(BM_Build, hover, &kHover)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Build, tilt60, &kTilt60)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Query, hover, &kHover)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Query, tilt60, &kTilt60)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
