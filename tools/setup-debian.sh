@@ -10,6 +10,7 @@ PACKAGES=(
   libsundials-dev                                   # CVODE, ARKODE (integration)
   libboost-dev                                      # Boost.Odeint (benchmark peer), Interval
   libmpfr-dev                                       # correctly rounded interval bounds (doc 02 s2)
+  libcgal-dev                                       # convex hulls of the attainable moment set (doc 02 s4)
   libcli11-dev                                      # command line
   nlohmann-json3-dev                                # result.json
   libtomlplusplus-dev                               # scenario files
