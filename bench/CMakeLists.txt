@@ -14,3 +14,8 @@ set_target_properties(tricert_bench_closed_loop PROPERTIES RUNTIME_OUTPUT_DIRECT
 add_executable(tricert_bench_proof bench_proof.cc)
 target_link_libraries(tricert_bench_proof PRIVATE tricert_verify benchmark::benchmark)
 set_target_properties(tricert_bench_proof PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The attainable moment set (doc 02 s4): hull build time and margin queries per second.
+add_executable(tricert_bench_attainability bench_attainability.cc)
+target_link_libraries(tricert_bench_attainability PRIVATE tricert_attainability benchmark::benchmark)
+set_target_properties(tricert_bench_attainability PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
