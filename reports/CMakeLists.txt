@@ -9,4 +9,4 @@ add_library(tricert_reports run_writer.cc verdict.cc)
 add_dependencies(tricert_reports tricert_git_revision)
 target_include_directories(tricert_reports PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tricert_reports PUBLIC tricert_verify nlohmann_json::nlohmann_json
-                      PRIVATE Boost::headers Eigen3::Eigen PkgConfig::MPFR)
+                      PRIVATE Boost::headers Eigen3::Eigen PkgConfig::TricertMpfr)

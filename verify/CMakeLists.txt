@@ -1,9 +1,10 @@
 # MPFR: correctly rounded transcendental bounds of the interval proof (doc 02 s2).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET GLOBAL mpfr)
+# (prefix TricertMpfr, not MPFR: CGAL's FindMPFR reads MPFR_LIBRARIES as a single path)
+pkg_check_modules(TricertMpfr REQUIRED IMPORTED_TARGET GLOBAL mpfr)
 add_library(tricert_verify lyapunov.cc envelope.cc budget.cc certificate.cc scenario.cc host_plant.cc closed_loop.cc integrators.cc simulate.cc metrics.cc compare.cc interval.cc interval_proof.cc)
 target_link_libraries(tricert_verify PUBLIC tricert_controller tricert_model tricert_common nlohmann_json::nlohmann_json
-                      PRIVATE SUNDIALS::cvode SUNDIALS::arkode PkgConfig::MPFR)
+                      PRIVATE SUNDIALS::cvode SUNDIALS::arkode PkgConfig::TricertMpfr)
 # Directed rounding must not be optimised away in the interval code (doc 02 s2).
 set_source_files_properties(interval.cc interval_proof.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
 

@@ -9,7 +9,7 @@ tricert_add_test(verify_integrators_test SOURCES integrators_test.cc LIBS tricer
 tricert_add_test(verify_metrics_test SOURCES metrics_test.cc LIBS tricert_verify)
 tricert_add_test(verify_compare_test SOURCES compare_test.cc LIBS tricert_verify)
 tricert_add_test(verify_host_plant_test SOURCES host_plant_test.cc LIBS tricert_verify)
-tricert_add_test(verify_interval_test SOURCES interval_test.cc LIBS tricert_verify PkgConfig::MPFR)
+tricert_add_test(verify_interval_test SOURCES interval_test.cc LIBS tricert_verify PkgConfig::TricertMpfr)
 tricert_add_test(verify_interval_proof_test SOURCES interval_proof_test.cc LIBS tricert_verify)
 set_source_files_properties(interval_test.cc interval_proof_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
 tricert_add_test(verify_attainability_test SOURCES attainability_test.cc LIBS tricert_attainability GTest::gmock)
