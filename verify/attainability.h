@@ -173,7 +173,8 @@ struct TrajectoryCheckOptions {
 };
 
 /// Per sample: its margin (SignedDistance of the commanded moment; -infinity when the set
-/// was empty, i.e. the thrust itself was not attainable) and whether a set was built for it.
+/// was empty, i.e. the thrust itself was not attainable, or the moment not finite) and
+/// whether a set was built for it.
 struct AttainabilitySample {
   double t_s{0.0};
   double margin_Nm{0.0};

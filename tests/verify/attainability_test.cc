@@ -112,14 +112,20 @@ AttainabilityOptions FixedDelta(double delta, bool thrust_constrained) {
 // ---- The known answer: fixed tilt, thrust free ----
 
 struct TiltCase {
+  const char* name;
   double ac_deg, delta_deg;
 };
 
 class ParallelepipedTest : public ::testing::TestWithParam<TiltCase> {};
 
 INSTANTIATE_TEST_SUITE_P(Tilts, ParallelepipedTest,
-                         ::testing::Values(TiltCase{0, 0}, TiltCase{0, 12.62}, TiltCase{30, 10},
-                                           TiltCase{75, -20}, TiltCase{100, 15}));
+                         ::testing::Values(TiltCase{"Ac0Delta0", 0, 0}, TiltCase{"Ac0Delta12", 0, 12.62},
+                                           TiltCase{"Ac30Delta10", 30, 10},
+                                           TiltCase{"Ac75DeltaMinus20", 75, -20},
+                                           TiltCase{"Ac100Delta15", 100, 15}),
+                         [](const ::testing::TestParamInfo<TiltCase>& info) {
+                           return std::string(info.param.name);
+                         });
 
 /// Tolerances of the parallelepiped comparisons, from double epsilon: each vertex is a sum of
 /// up to three products (a few roundings of magnitude |vertex|); a face normal is the cross
