@@ -8,5 +8,5 @@ add_custom_target(tricert_git_revision
 add_library(tricert_reports run_writer.cc verdict.cc)
 add_dependencies(tricert_reports tricert_git_revision)
 target_include_directories(tricert_reports PUBLIC ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(tricert_reports PUBLIC tricert_verify nlohmann_json::nlohmann_json
+target_link_libraries(tricert_reports PUBLIC tricert_verify tricert_attainability nlohmann_json::nlohmann_json
                       PRIVATE Boost::headers Eigen3::Eigen PkgConfig::TricertMpfr)

@@ -69,7 +69,7 @@ json EnvelopeJson(const verify::EnvelopeReport& e) {
                      "rho from the gains (paper), M = xi^2/2 + r_d^2/4 from the observed sups"}};
 }
 
-std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r) {
+std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& ev) {
   const int n = r.num_channels;
   static const char* kState[12] = {"h_m", "h_rate_m_s", "x_m", "x_rate_m_s", "y_m", "y_rate_m_s",
                                    "roll_rad", "roll_rate_rad_s", "pitch_rad", "pitch_rate_rad_s",
@@ -96,6 +96,8 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
       out += ",V_" + c + ",B_" + c + ",e1_bound_" + c + ",e1_bound_log_" + c;
     }
   }
+  const verify::TrajectoryAttainability* att = ev.attainability;
+  if (att != nullptr) out += ",attainable_margin_Nm";
   out += ",status,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     const auto& p = r.samples[k];
@@ -120,6 +122,18 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
         const auto& e = r.envelopes[static_cast<std::size_t>(i)];
         for (double v : {e.v[k], e.b[k], e.e1_bound[k], e.e1_bound_log[k]}) out += ',', Num(&out, v);
       }
+    }
+    if (att != nullptr) {
+      // The check drops a repeated final time, so match by time, not by index.
+      double m = std::nan("");
+      for (std::size_t j = std::min(k, att->samples.size() - 1) + 1; j-- > 0;) {
+        if (att->samples[j].t_s == p.t) {
+          m = att->samples[j].margin_Nm;
+          break;
+        }
+        if (att->samples[j].t_s < p.t) break;
+      }
+      out += ',', Num(&out, m);
     }
     out += ',' + std::to_string(p.status) + ',' + std::to_string(p.allocation_status);
     for (double v : p.allocation_shortfall) out += ',', Num(&out, v);
@@ -147,6 +161,23 @@ json Provenance() {
           {"machine", Machine()}};
 }
 
+json AttainabilityJson(const verify::TrajectoryAttainability& a) {
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"time_outside_s", a.time_outside_s},
+          {"samples_outside", a.samples_outside},
+          {"samples", a.samples.size()},
+          {"worst_margin_Nm", finite(a.worst_margin_Nm)},
+          {"worst_margin_t_s", a.worst_margin_t_s},
+          {"first_outside_s", Opt(a.first_outside_s)},
+          {"time_thrust_unattainable_s", a.time_empty_s},
+          {"sets_built", a.sets_built},
+          {"method", "each commanded moment against the CGAL hull of the attainable moment set at the sample's commanded "
+                     "collective tilt, thrust and airspeed (verify/attainability.h): exact at a fixed tilt; over the "
+                     "differential-tilt window the hull of samples, an approximation within ~0.025 N m; a margin < 0 "
+                     "outside (lower bound on the distance); worst_margin null = a thrust the rotors cannot produce"},
+          {"evidence_file", "trajectory.csv column attainable_margin_Nm"}};
+}
+
 json BudgetJson(const verify::IntegrationBudget& b, int n) {
   auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   auto rerun = [&](const verify::RerunComparison& c) {
@@ -168,7 +199,7 @@ json BudgetJson(const verify::IntegrationBudget& b, int n) {
   return j;
 }
 
-json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
+json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& ev) {
   json j;
   j["schema"] = kResultSchema;
   j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", ScenarioHash(s)},
@@ -239,17 +270,18 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, co
                       {"error_test_failures", r.stats.error_test_failures},
                       {"solver_failures", r.stats.solver_failures},
                       {"restarts", r.stats.restarts}};
-  if (budget != nullptr) j["integration_budget"] = BudgetJson(*budget, r.num_channels);
+  if (ev.budget != nullptr) j["integration_budget"] = BudgetJson(*ev.budget, r.num_channels);
+  if (ev.attainability != nullptr) j["attainability"] = AttainabilityJson(*ev.attainability);
   j["wall_time_s"] = r.wall_time_s;
   j["provenance"] = Provenance();
   return j;
 }
 
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& s,
-                     const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
-  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r));
-  WriteFileAtomically(dir / "result.json", ResultJson(s, r, budget).dump(2) + "\n");
-  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, r, budget).dump(2) + "\n");
+                     const verify::SimulationResult& r, const FlightEvidence& ev) {
+  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r, ev));
+  WriteFileAtomically(dir / "result.json", ResultJson(s, r, ev).dump(2) + "\n");
+  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, r, ev).dump(2) + "\n");
 }
 
 }  // namespace tricert::reports

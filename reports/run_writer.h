@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "verify/scenario.h"
+#include "verify/attainability.h"
 #include "verify/budget.h"
 #include "verify/simulate.h"
 
@@ -17,14 +18,25 @@ namespace tricert::reports {
 
 inline constexpr const char* kResultSchema = "tricert.simulate/1";
 
+/// The checks run beside a flight (either may be absent).
+struct FlightEvidence {
+  const verify::IntegrationBudget* budget{nullptr};
+  /// The commanded moments against the attainable set, one sample per recorded sample.
+  const verify::TrajectoryAttainability* attainability{nullptr};
+};
+
 /// The CSV text: a header line, then one row per sample (SI units; names carry units).
-std::string TrajectoryCsv(const verify::Scenario& scenario, const verify::SimulationResult& r);
-/// The result document; `budget` (if given) becomes its "integration_budget".
+std::string TrajectoryCsv(const verify::Scenario& scenario, const verify::SimulationResult& r,
+                          const FlightEvidence& evidence = {});
+/// The result document; the evidence becomes its "integration_budget" and "attainability".
 nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify::SimulationResult& r,
-                                  const verify::IntegrationBudget* budget = nullptr);
+                                  const FlightEvidence& evidence = {});
 /// Writes both, and DIR/verdict.json (reports/verdict.h), into `dir` (created if needed).
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& scenario,
-                     const verify::SimulationResult& r, const verify::IntegrationBudget* budget = nullptr);
+                     const verify::SimulationResult& r, const FlightEvidence& evidence = {});
+
+/// The "attainability" object.
+nlohmann::ordered_json AttainabilityJson(const verify::TrajectoryAttainability& a);
 
 /// The "integration_budget" object.
 nlohmann::ordered_json BudgetJson(const verify::IntegrationBudget& b, int num_channels);

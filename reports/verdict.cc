@@ -34,7 +34,8 @@ std::string CombineVerdicts(const json& requirements) {
   return inconclusive ? "inconclusive" : "pass";
 }
 
-json VerdictJson(const verify::Scenario& s, const verify::SimulationResult& r, const verify::IntegrationBudget* budget) {
+json VerdictJson(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& evidence) {
+  const verify::IntegrationBudget* budget = evidence.budget;
   json req = json::array();
   const int n = r.num_channels;
   const bool budget_ok = budget != nullptr && budget->decisive;
@@ -117,6 +118,16 @@ json VerdictJson(const verify::Scenario& s, const verify::SimulationResult& r, c
                                              : "no commanded thrust or moment reaches its limit",
                               "doc 02 s1 (Actuators); the theory assumes unlimited inputs", (sat || shortfall) ? "fail" : "pass",
                               std::move(ev)));
+  }
+  if (const verify::TrajectoryAttainability* a = evidence.attainability) {
+    req.push_back(Requirement("ATTAIN",
+                              "every commanded moment lies inside the attainable moment set of the vehicle's actuators at its "
+                              "time's commanded tilt, thrust and airspeed",
+                              "doc 02 s4 (Durham 1993); from a moment outside it the barrier theory no longer applies",
+                              a->samples_outside == 0 ? "pass" : "fail", AttainabilityJson(*a)));
+  } else {
+    req.push_back(Requirement("ATTAIN", "the attainable moment set check", "doc 02 s4", "inconclusive",
+                              {{"summary", "not checked by this command"}}));
   }
   json j;
   j["schema"] = kVerdictSchema;

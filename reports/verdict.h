@@ -17,6 +17,8 @@
 ///   ALLOC       every commanded input was produced: no thrust/moment saturation and, on
 ///               the full vehicle, no allocation shortfall (doc 02 s1 "Actuators": the theory
 ///               assumes unlimited inputs)
+///   ATTAIN      every commanded moment lay inside the vehicle's attainable moment set at
+///               its time's tilt, thrust and airspeed (doc 02 s4; CGAL hull)
 /// The document's verdict: fail if any requirement failed, else inconclusive if any was,
 /// else pass.
 
@@ -25,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/run_writer.h"
 #include "verify/budget.h"
 #include "verify/scenario.h"
 #include "verify/simulate.h"
@@ -33,10 +36,10 @@ namespace tricert::reports {
 
 inline constexpr const char* kVerdictSchema = "tricert.verdict/1";
 
-/// `budget` may be null (a command that does not run the budget): INT-BUDGET is then
+/// A check absent from `evidence` (a command that does not run it) makes its requirement
 /// inconclusive, "not checked".
 nlohmann::ordered_json VerdictJson(const verify::Scenario& scenario, const verify::SimulationResult& r,
-                                   const verify::IntegrationBudget* budget);
+                                   const FlightEvidence& evidence);
 
 /// The worst of a list of verdicts: fail > inconclusive > pass.
 std::string CombineVerdicts(const nlohmann::ordered_json& requirements);

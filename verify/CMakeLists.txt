@@ -10,6 +10,6 @@ set_source_files_properties(interval.cc interval_proof.cc PROPERTIES COMPILE_OPT
 
 # The attainable moment set (doc 02 s4) is the only CGAL code: its own small library, so that
 # CGAL's -frounding-math and compile cost (~20 s, ~1 GB per hull TU, doc 07) stay in one file.
-add_library(tricert_attainability attainability.cc)
-target_link_libraries(tricert_attainability PUBLIC tricert_controller tricert_model tricert_common
+add_library(tricert_attainability attainability.cc flight_attainability.cc)
+target_link_libraries(tricert_attainability PUBLIC tricert_verify tricert_controller tricert_model tricert_common
                       PRIVATE CGAL::CGAL)

@@ -13,3 +13,4 @@ tricert_add_test(verify_interval_test SOURCES interval_test.cc LIBS tricert_veri
 tricert_add_test(verify_interval_proof_test SOURCES interval_proof_test.cc LIBS tricert_verify)
 set_source_files_properties(interval_test.cc interval_proof_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
 tricert_add_test(verify_attainability_test SOURCES attainability_test.cc LIBS tricert_attainability GTest::gmock)
+tricert_add_test(verify_flight_attainability_test SOURCES flight_attainability_test.cc LIBS tricert_attainability)

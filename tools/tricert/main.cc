@@ -26,6 +26,7 @@
 #include "verify/budget.h"
 #include "verify/certificate.h"
 #include "verify/compare.h"
+#include "verify/flight_attainability.h"
 #include "verify/interval_proof.h"
 #include "verify/metrics.h"
 #include "verify/scenario.h"
@@ -65,6 +66,17 @@ void PrintSummary(const verify::Scenario& s, const verify::SimulationResult& r) 
   std::printf("  verdict: %s\n", r.verdict.c_str());
 }
 
+void PrintAttainability(const verify::TrajectoryAttainability& a) {
+  if (a.samples_outside == 0) {
+    std::printf("  attainable moments: every commanded moment inside the actuators' set (worst margin %.3g N m at t = %.2f s)\n",
+                a.worst_margin_Nm, a.worst_margin_t_s);
+  } else {
+    std::printf("  attainable moments: OUTSIDE the actuators' set for %.2f s from t = %.2f s (worst margin %.3g N m at t = %.2f s%s)\n",
+                a.time_outside_s, a.first_outside_s.value_or(0.0), a.worst_margin_Nm, a.worst_margin_t_s,
+                a.time_empty_s > 0 ? "; the thrust itself unattainable part of that time" : "");
+  }
+}
+
 int Simulate(const std::string& file, const std::string& gains, const std::string& mode,
              std::optional<std::uint64_t> seed, const std::string& out) {
   const auto s = verify::LoadScenario(file);
@@ -74,9 +86,12 @@ int Simulate(const std::string& file, const std::string& gains, const std::strin
   opt.seed = seed;
   const auto f = verify::SimulateChecked(s, opt);
   const auto& r = f.result;
-  reports::WriteRunOutputs(out, s, r, &f.budget);
+  const auto att = verify::CheckFlightAttainability(s, r);
+  const reports::FlightEvidence ev{&f.budget, &att};
+  reports::WriteRunOutputs(out, s, r, ev);
   PrintSummary(s, r);
-  const auto vj = reports::VerdictJson(s, r, &f.budget);
+  PrintAttainability(att);
+  const auto vj = reports::VerdictJson(s, r, ev);
   std::printf("  requirements: %s (%s/verdict.json)\n", vj["verdict"].get<std::string>().c_str(), out.c_str());
   std::printf("  wrote %s/trajectory.csv, %s/result.json and %s/verdict.json\n", out.c_str(), out.c_str(), out.c_str());
   return ExitFor(r.verdict);
@@ -294,10 +309,13 @@ int Run(const std::vector<std::string>& files, const std::string& out, bool stri
         opt.mode = mode;
         const auto f = verify::SimulateChecked(s, opt);
         const auto& r = f.result;
+        const auto att = verify::CheckFlightAttainability(s, r);
+        const reports::FlightEvidence ev{&f.budget, &att};
         const auto dir = std::filesystem::path(out) / s.name / (name + "-" + verify::ModeName(mode));
-        reports::WriteRunOutputs(dir, s, r, &f.budget);
+        reports::WriteRunOutputs(dir, s, r, ev);
         PrintSummary(s, r);
-        const auto vj = reports::VerdictJson(s, r, &f.budget);
+        PrintAttainability(att);
+        const auto vj = reports::VerdictJson(s, r, ev);
         summary.push_back({{"scenario", s.name}, {"gains", name}, {"mode", verify::ModeName(mode)},
                            {"verdict", r.verdict}, {"requirements", vj["verdict"]},
                            {"result", (dir / "result.json").string()}, {"verdict_file", (dir / "verdict.json").string()}});

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// The attainability check of one flight (doc 02 s4, issue 4): every recorded sample's
+/// commanded moment against the attainable moment set (verify/attainability.h) of the
+/// scenario's vehicle at that sample's commanded collective tilt, commanded thrust u1 and
+/// airspeed. On the full vehicle that is what the allocation was asked for; on the
+/// control-oriented model (whose moments are unlimited, as in the paper) it says whether
+/// the vehicle's real rotors and servos could have produced what the loop demanded.
+/// Kept apart from simulate so that only this library links CGAL.
+
+#include "verify/attainability.h"
+#include "verify/scenario.h"
+#include "verify/simulate.h"
+
+namespace tricert::verify {
+
+/// The options a flight is checked with: the default set (17 delta samples plus the
+/// breakpoints, thrust constrained), rebuilt when the tilt moves by 1e-6 rad, the thrust
+/// by 1e-3 N or the airspeed by 1e-3 m/s (a 1e-3 N thrust step moves the set by about
+/// 1e-3 x 0.6 m = 6e-4 N m, far below its 0.025 N m sampling error).
+TrajectoryCheckOptions FlightCheckOptions();
+
+/// Checks the flight's recorded samples (r.samples must not be empty). A commanded thrust
+/// outside what the rotors can produce (the empty set) counts as outside.
+TrajectoryAttainability CheckFlightAttainability(const Scenario& scenario, const SimulationResult& r,
+                                                 const TrajectoryCheckOptions& options = FlightCheckOptions());
+
+}  // namespace tricert::verify
