@@ -4,11 +4,17 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <thread>
+
+#include <Eigen/Core>
+#include <mpfr.h>
+#include <sys/utsname.h>
 
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "controller/gains.h"
 #include "model/control_plant.h"
+#include "reports/verdict.h"
 #include "reports/version.h"
 #include "verify/integrators.h"
 
@@ -28,8 +34,10 @@ void Num(std::string* out, double v) {
 
 json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-/// A stable hash of the scenario file's bytes (FNV-1a 64), for provenance.
-std::string FileHash(const std::filesystem::path& p) {
+}  // namespace
+
+std::string ScenarioHash(const verify::Scenario& scenario) {
+  const std::filesystem::path& p = scenario.file;
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
   ss << in.rdbuf();
@@ -41,9 +49,27 @@ std::string FileHash(const std::filesystem::path& p) {
   return std::string("fnv1a64:") + buf;
 }
 
-}  // namespace
+json EnvelopeJson(const verify::EnvelopeReport& e) {
+  // A non-finite V (a barrier crossed) is written as null, as JSON has no infinity.
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"rho", e.analysis.rho},
+          {"rho_binding", e.analysis.binding},
+          {"xi_observed", finite(e.xi_observed)},
+          {"r_d_observed", finite(e.r_d_observed)},
+          {"m_observed", finite(e.m)},
+          {"v0", finite(e.v0)},
+          {"envelope_held", e.held},
+          {"first_failure_s", Opt(e.first_failure_s)},
+          {"max_v_over_b", finite(e.max_v_over_b)},
+          {"min_tangent_bound_margin", finite(e.min_bound_margin)},
+          {"level", Opt(e.level)},
+          {"level_e1_bound_tangent", Opt(e.level_e1_bound)},
+          {"level_e1_bound_log_paper", Opt(e.level_e1_bound_log)},
+          {"method", "V from the true errors; alpha', alpha'' and d' by central differences of the record; "
+                     "rho from the gains (paper), M = xi^2/2 + r_d^2/4 from the observed sups"}};
+}
 
-std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r) {
+std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& ev) {
   const int n = r.num_channels;
   static const char* kState[12] = {"h_m", "h_rate_m_s", "x_m", "x_rate_m_s", "y_m", "y_rate_m_s",
                                    "roll_rad", "roll_rate_rad_s", "pitch_rad", "pitch_rate_rad_s",
@@ -63,8 +89,18 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
     const std::string c = ChannelName(i);
     out += ",d_" + c + ",dhat_" + c + ",d_eff_" + c;
   }
+  const bool env = !r.envelopes.empty();
+  if (env) {
+    for (int i = 0; i < n; ++i) {
+      const std::string c = ChannelName(i);
+      out += ",V_" + c + ",B_" + c + ",e1_bound_" + c + ",e1_bound_log_" + c;
+    }
+  }
+  const verify::TrajectoryAttainability* att = ev.attainability;
+  if (att != nullptr) out += ",attainable_margin_Nm";
   out += ",status,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
-  for (const auto& p : r.samples) {
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& p = r.samples[k];
     Num(&out, p.t);
     for (double v : p.x) out += ',', Num(&out, v);
     for (int i = 0; i < n; ++i) out += ',', Num(&out, p.ref[i]);
@@ -81,6 +117,24 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
       out += ',', Num(&out, p.d_hat[i]);
       out += ',', Num(&out, p.d_effective[i]);
     }
+    if (env) {
+      for (int i = 0; i < n; ++i) {
+        const auto& e = r.envelopes[static_cast<std::size_t>(i)];
+        for (double v : {e.v[k], e.b[k], e.e1_bound[k], e.e1_bound_log[k]}) out += ',', Num(&out, v);
+      }
+    }
+    if (att != nullptr) {
+      // The check drops a repeated final time, so match by time, not by index.
+      double m = std::nan("");
+      for (std::size_t j = std::min(k, att->samples.size() - 1) + 1; j-- > 0;) {
+        if (att->samples[j].t_s == p.t) {
+          m = att->samples[j].margin_Nm;
+          break;
+        }
+        if (att->samples[j].t_s < p.t) break;
+      }
+      out += ',', Num(&out, m);
+    }
     out += ',' + std::to_string(p.status) + ',' + std::to_string(p.allocation_status);
     for (double v : p.allocation_shortfall) out += ',', Num(&out, v);
     out += ',', Num(&out, p.collective_tilt_rad);
@@ -90,19 +144,65 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
   return out;
 }
 
+json Machine() {
+  struct utsname u {};
+  json m = {{"hardware_threads", std::thread::hardware_concurrency()}};
+  if (uname(&u) == 0) m["os"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  return m;
+}
+
 json Provenance() {
   return {{"tool", "tricert"},
           {"version", kVersion},
           {"git_revision", kGitRevision},
           {"compiler", kCompiler},
           {"dependencies", {{"sundials", verify::SundialsVersion()}, {"boost", kBoostVersion}, {"tomlplusplus", kTomlVersion},
-                            {"nlohmann_json", kJsonVersion}}}};
+                            {"nlohmann_json", kJsonVersion}, {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION)}, {"mpfr", mpfr_get_version()}}},
+          {"machine", Machine()}};
 }
 
-json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
+json AttainabilityJson(const verify::TrajectoryAttainability& a) {
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"time_outside_s", a.time_outside_s},
+          {"samples_outside", a.samples_outside},
+          {"samples", a.samples.size()},
+          {"worst_margin_Nm", finite(a.worst_margin_Nm)},
+          {"worst_margin_t_s", a.worst_margin_t_s},
+          {"first_outside_s", Opt(a.first_outside_s)},
+          {"time_thrust_unattainable_s", a.time_empty_s},
+          {"sets_built", a.sets_built},
+          {"method", "each commanded moment against the CGAL hull of the attainable moment set at the sample's commanded "
+                     "collective tilt, thrust and airspeed (verify/attainability.h): exact at a fixed tilt; over the "
+                     "differential-tilt window the hull of samples, an approximation within ~0.025 N m; a margin < 0 "
+                     "outside (lower bound on the distance); worst_margin null = a thrust the rotors cannot produce"},
+          {"evidence_file", "trajectory.csv column attainable_margin_Nm"}};
+}
+
+json BudgetJson(const verify::IntegrationBudget& b, int n) {
+  auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  auto rerun = [&](const verify::RerunComparison& c) {
+    json e1 = json::object();
+    for (int i = 0; i < n; ++i) e1[ChannelName(i)] = finite(c.max_e1_diff[i]);
+    return json{{"integrator", c.integrator}, {"mode", verify::ModeName(c.mode)}, {"rtol", c.rtol}, {"atol", c.atol},
+                {"ok", c.ok}, {"message", c.message}, {"verdict", c.verdict}, {"t_compared_s", c.t_compared},
+                {"max_state_diff", finite(c.max_state_diff)}, {"max_e1_diff", e1}};
+  };
+  json ch = json::object();
+  for (int i = 0; i < n; ++i) {
+    ch[ChannelName(i)] = {{"margin", finite(b.margin[i])}, {"e1_error", finite(b.e1_error[i])},
+                          {"required_margin", finite(b.factor * b.e1_error[i])}};
+  }
+  json j = {{"tighten", b.tighten}, {"factor", b.factor}, {"checked", b.checked}, {"decisive", b.decisive},
+            {"summary", b.summary}, {"state_error", finite(b.state_error)}, {"channels", ch},
+            {"tightened", rerun(b.tightened)}, {"second_method", rerun(b.second_method)}};
+  if (b.other_mode) j["other_mode"] = rerun(*b.other_mode);
+  return j;
+}
+
+json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& ev) {
   json j;
   j["schema"] = kResultSchema;
-  j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", FileHash(s.file)},
+  j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", ScenarioHash(s)},
                    {"description", s.description},
                    {"plant", s.full_vehicle ? "full" : s.plant == model::PlantKind::kCascade ? "cascade" : "position_only"},
                    {"duration_s", s.duration_s}};
@@ -137,6 +237,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
       ch[ChannelName(i)]["rho"] = an.rho;
       ch[ChannelName(i)]["rho_binding"] = an.binding;
     }
+    if (static_cast<std::size_t>(i) < r.envelopes.size()) ch[ChannelName(i)]["lyapunov"] = EnvelopeJson(r.envelopes[i]);
   }
   j["channels"] = ch;
   j["metrics_windows"] = {{"steady_state_after_s", s.steady_state_after_s},
@@ -170,15 +271,18 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r) {
                       {"error_test_failures", r.stats.error_test_failures},
                       {"solver_failures", r.stats.solver_failures},
                       {"restarts", r.stats.restarts}};
+  if (ev.budget != nullptr) j["integration_budget"] = BudgetJson(*ev.budget, r.num_channels);
+  if (ev.attainability != nullptr) j["attainability"] = AttainabilityJson(*ev.attainability);
   j["wall_time_s"] = r.wall_time_s;
   j["provenance"] = Provenance();
   return j;
 }
 
 void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& s,
-                     const verify::SimulationResult& r) {
-  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r));
-  WriteFileAtomically(dir / "result.json", ResultJson(s, r).dump(2) + "\n");
+                     const verify::SimulationResult& r, const FlightEvidence& ev) {
+  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r, ev));
+  WriteFileAtomically(dir / "result.json", ResultJson(s, r, ev).dump(2) + "\n");
+  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, r, ev).dump(2) + "\n");
 }
 
 }  // namespace tricert::reports

@@ -21,8 +21,12 @@
 #include "model/control_plant.h"
 #include "model/trim.h"
 #include "reports/run_writer.h"
+#include "reports/verdict.h"
 #include "reports/version.h"
+#include "verify/budget.h"
+#include "verify/certificate.h"
 #include "verify/compare.h"
+#include "verify/flight_attainability.h"
 #include "verify/interval_proof.h"
 #include "verify/metrics.h"
 #include "verify/scenario.h"
@@ -63,6 +67,17 @@ void PrintSummary(const verify::Scenario& s, const verify::SimulationResult& r) 
   std::printf("  verdict: %s\n", r.verdict.c_str());
 }
 
+void PrintAttainability(const verify::TrajectoryAttainability& a) {
+  if (a.samples_outside == 0) {
+    std::printf("  attainable moments: every commanded moment inside the actuators' set (worst margin %.3g N m at t = %.2f s)\n",
+                a.worst_margin_Nm, a.worst_margin_t_s);
+  } else {
+    std::printf("  attainable moments: OUTSIDE the actuators' set for %.2f s from t = %.2f s (worst margin %.3g N m at t = %.2f s%s)\n",
+                a.time_outside_s, a.first_outside_s.value_or(0.0), a.worst_margin_Nm, a.worst_margin_t_s,
+                a.time_empty_s > 0 ? "; the thrust itself unattainable part of that time" : "");
+  }
+}
+
 int Simulate(const std::string& file, const std::string& gains, const std::string& mode,
              std::optional<std::uint64_t> seed, const std::string& out) {
   const auto s = verify::LoadScenario(file);
@@ -70,10 +85,16 @@ int Simulate(const std::string& file, const std::string& gains, const std::strin
   opt.gains = gains;
   opt.mode = ParseMode(mode);
   opt.seed = seed;
-  const auto r = verify::Simulate(s, opt);
-  reports::WriteRunOutputs(out, s, r);
+  const auto f = verify::SimulateChecked(s, opt);
+  const auto& r = f.result;
+  const auto att = verify::CheckFlightAttainability(s, r);
+  const reports::FlightEvidence ev{&f.budget, &att};
+  reports::WriteRunOutputs(out, s, r, ev);
   PrintSummary(s, r);
-  std::printf("  wrote %s/trajectory.csv and %s/result.json\n", out.c_str(), out.c_str());
+  PrintAttainability(att);
+  const auto vj = reports::VerdictJson(s, r, ev);
+  std::printf("  requirements: %s (%s/verdict.json)\n", vj["verdict"].get<std::string>().c_str(), out.c_str());
+  std::printf("  wrote %s/trajectory.csv, %s/result.json and %s/verdict.json\n", out.c_str(), out.c_str(), out.c_str());
   return ExitFor(r.verdict);
 }
 
@@ -155,6 +176,7 @@ struct ProveOptions {
   std::optional<double> rho, m;
   int max_depth{60};
   std::size_t max_boxes{200000};
+  int search_iterations{12};
 };
 
 const char* StatusName(verify::BoxStatus b) {
@@ -185,7 +207,32 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
   lim.max_depth = o.max_depth;
   lim.max_boxes = o.max_boxes;
   const auto r = verify::ProveDecay(p, lim);
-  const auto search = verify::LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, 20, lim);
+  const auto search = verify::LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, o.search_iterations, lim);
+  const auto m_search = verify::SmallestClosingM(p, 0.0, p.m, o.search_iterations, lim);
+  // The certificate needs V(0) of the scenario's initial state and, to be applicable, the
+  // flight's d' and alpha'' within the assumed bounds: fly it once (continuous mode, the
+  // theorem's setting) and take both from the envelope monitor.
+  verify::RunOptions fo;
+  fo.gains = g.name;
+  fo.mode = verify::Mode::kContinuous;
+  const auto flight = verify::Simulate(s, fo);
+  const auto& env = flight.envelopes.at(static_cast<std::size_t>(ch));
+  const auto cert = verify::CertifyInvariantSet(p, r, env.v0);
+  verify::DecayProblem pm = p;
+  pm.m = m_search.value;
+  const auto cert_m = verify::CertifyInvariantSet(pm, m_search.at_value, env.v0);
+  verify::DecayProblem pr = p;
+  pr.rho = search.value;
+  const auto cert_rho = search.any_proved ? verify::CertifyInvariantSet(pr, search.at_value, env.v0)
+                                          : verify::InvariantCertificate{};
+  const auto assumptions = verify::CheckAssumptions(p, env);
+  auto cert_json = [](const verify::InvariantCertificate& c) {
+    return nlohmann::ordered_json{{"certified", c.certified}, {"proved", c.proved}, {"contained", c.contained},
+                                  {"v0", c.v0}, {"level", c.level}, {"e1_extent", c.e1_extent},
+                                  {"other_extent", c.other_extent},
+                                  {"e1_bound", c.certified ? nlohmann::ordered_json(c.e1_bound) : nlohmann::ordered_json(nullptr)},
+                                  {"e1_bound_log_paper", c.e1_bound_log_paper}, {"why", c.why}};
+  };
   const std::string verdict = r.Proved() ? "proved" : r.counterexample ? "refuted" : "inconclusive";
   nlohmann::ordered_json boxes = nlohmann::ordered_json::array();
   for (const auto& b : r.boxes) {
@@ -212,7 +259,15 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
                                                                    {"value", r.counterexample->value},
                                                                    {"rigorous_lower", r.counterexample->interval_lower}}
                                           : nlohmann::ordered_json(nullptr)},
-      {"largest_closing_rho", search.any_proved ? nlohmann::ordered_json(search.rho) : nlohmann::ordered_json(nullptr)},
+      {"largest_closing_rho", search.any_proved ? nlohmann::ordered_json(search.value) : nlohmann::ordered_json(nullptr)},
+      {"smallest_closing_m", m_search.any_proved ? nlohmann::ordered_json(m_search.value) : nlohmann::ordered_json(nullptr)},
+      {"certificate", {{"at_rho_m", cert_json(cert)}, {"at_smallest_m", cert_json(cert_m)},
+                       {"at_largest_rho", search.any_proved ? cert_json(cert_rho) : nlohmann::ordered_json(nullptr)},
+                       {"assumptions", "the control-oriented closed loop of doc 01 s5, continuous-time law, no input saturation, "
+                                       "|d'(t)| <= xi and |alpha''(t)| <= r_d for all t, V(0) of the scenario's initial state"},
+                       {"flight", {{"gains", g.name}, {"mode", "continuous"}, {"v0", std::isfinite(env.v0) ? nlohmann::ordered_json(env.v0) : nlohmann::ordered_json(nullptr)},
+                                   {"xi_observed", assumptions.xi_observed}, {"r_d_observed", assumptions.r_d_observed},
+                                   {"assumptions_held", assumptions.held}}}}},
       {"boxes", boxes},
       {"provenance", reports::Provenance()}};
   WriteFileAtomically(std::filesystem::path(out) / "proof.json", j.dump(2) + "\n");
@@ -228,10 +283,17 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
                 c.point[1], c.point[2], c.point[3], c.value, c.interval_lower);
   }
   if (search.any_proved) {
-    std::printf("  largest rho the proof closes for at this M: %g\n", search.rho);
+    std::printf("  largest rho the proof closes for at this M: %g\n", search.value);
   } else {
     std::printf("  no rho in [0, %g] closes at this M\n", 2.0 * p.gains.c_a);
   }
+  if (m_search.any_proved) std::printf("  smallest M the proof closes for at this rho: %g (paper M %g)\n", m_search.value, p.m);
+  std::printf("  invariant set at rho, M:        %s\n", cert.why.c_str());
+  std::printf("  invariant set at smallest M:    %s\n", cert_m.why.c_str());
+  if (search.any_proved) std::printf("  invariant set at largest rho:   %s\n", cert_rho.why.c_str());
+  std::printf("  the flight (continuous): V(0) %g, sup|d'| %g (assumed %g), sup|alpha''| %g (assumed %g): %s\n", env.v0,
+              assumptions.xi_observed, p.xi, assumptions.r_d_observed, p.r_d,
+              assumptions.held ? "assumptions held" : "assumptions NOT held along this flight: the certificate does not cover it");
   std::printf("  verdict: %s\n  wrote %s/proof.json\n", verdict.c_str(), out.c_str());
   return r.Proved() ? kExitPass : r.counterexample ? kExitFail : kExitInconclusive;
 }
@@ -246,12 +308,18 @@ int Run(const std::vector<std::string>& files, const std::string& out, bool stri
         verify::RunOptions opt;
         opt.gains = name;
         opt.mode = mode;
-        const auto r = verify::Simulate(s, opt);
+        const auto f = verify::SimulateChecked(s, opt);
+        const auto& r = f.result;
+        const auto att = verify::CheckFlightAttainability(s, r);
+        const reports::FlightEvidence ev{&f.budget, &att};
         const auto dir = std::filesystem::path(out) / s.name / (name + "-" + verify::ModeName(mode));
-        reports::WriteRunOutputs(dir, s, r);
+        reports::WriteRunOutputs(dir, s, r, ev);
         PrintSummary(s, r);
+        PrintAttainability(att);
+        const auto vj = reports::VerdictJson(s, r, ev);
         summary.push_back({{"scenario", s.name}, {"gains", name}, {"mode", verify::ModeName(mode)},
-                           {"verdict", r.verdict}, {"result", (dir / "result.json").string()}});
+                           {"verdict", r.verdict}, {"requirements", vj["verdict"]},
+                           {"result", (dir / "result.json").string()}, {"verdict_file", (dir / "verdict.json").string()}});
         all_pass = all_pass && r.verdict == "pass";
       }
     }
@@ -259,11 +327,11 @@ int Run(const std::vector<std::string>& files, const std::string& out, bool stri
   WriteFileAtomically(std::filesystem::path(out) / "summary.json",
                       nlohmann::ordered_json{{"schema", "tricert.run/1"}, {"runs", summary},
                                      {"provenance", reports::Provenance()}}.dump(2) + "\n");
-  std::printf("\n%-24s %-8s %-11s %s\n", "scenario", "gains", "mode", "verdict");
+  std::printf("\n%-24s %-8s %-11s %-13s %s\n", "scenario", "gains", "mode", "barriers", "requirements");
   for (const auto& e : summary) {
-    std::printf("%-24s %-8s %-11s %s\n", e["scenario"].get<std::string>().c_str(),
+    std::printf("%-24s %-8s %-11s %-13s %s\n", e["scenario"].get<std::string>().c_str(),
                 e["gains"].get<std::string>().c_str(), e["mode"].get<std::string>().c_str(),
-                e["verdict"].get<std::string>().c_str());
+                e["verdict"].get<std::string>().c_str(), e["requirements"].get<std::string>().c_str());
   }
   std::printf("wrote %s/summary.json\n", out.c_str());
   return (strict && !all_pass) ? kExitFail : kExitPass;
@@ -323,6 +391,8 @@ int main(int argc, char** argv) {
   auto* m_opt = prv->add_option("--m", m_value, "M (default: the paper's xi^2/2 + r_d^2/4)");
   prv->add_option("--max-depth", prove_opt.max_depth, "Branch-and-bound depth limit (default 60)");
   prv->add_option("--max-boxes", prove_opt.max_boxes, "Enclosure limit (default 200000)");
+  prv->add_option("--search-iterations", prove_opt.search_iterations,
+                  "Bisection steps of the largest-rho and smallest-M searches (default 12)")->check(CLI::Range(0, 60));
   prv->add_option("--out", out, "Output folder for proof.json")->required();
 
   std::vector<std::string> files;
