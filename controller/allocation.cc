@@ -660,6 +660,12 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
       }
       const T sum = Clamp(fwd, Abs(diff), T(T(2) * t_max_ - Abs(diff)));
       x.thrust_N = {T(T(0.5) * (sum + diff)), T(T(0.5) * (sum - diff)), T(0)};
+      // Below 90 deg the pair's -z_b component sum cos(a_c), ahead of the CG, pitches the nose
+      // up by L2 sum cos(a_c): the elevator takes it back (within the diamond).
+      if (IsLess(auth_min_, Abs(ke))) {
+        const T room = Max(T(e_max_ - Abs(da)), T(0));
+        de = Clamp(T((beta * dem[2] - l2_ * sum * ca) / ke), T(-room), room);
+      }
     }
   }
 

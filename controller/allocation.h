@@ -204,8 +204,9 @@ struct AllocationInput {
   /// Front rotors' force along +x_b [N], >= 0 (the transition manager's cruise propulsion
   /// command). Used only in the fixed-wing guard (cos(a_c) < front_cos_guard) and only when
   /// > 0: the two front rotors then give T_0 + T_1 = forward_thrust_N and the yaw the
-  /// elevons leave, h (T_0 - T_1) sin(a_c) (yaw before forward thrust when a rotor limit
-  /// binds); the rear rotor stays off. 0 keeps the guard's rotors at zero speed.
+  /// elevons leave, (h sin(a_c) + k cos(a_c)) (T_0 - T_1) (yaw before forward thrust when a
+  /// rotor limit binds), the ailerons and the elevator taking back the pair's roll and pitch
+  /// side effects; the rear rotor stays off. 0 keeps the guard's rotors at zero speed.
   T forward_thrust_N{0};
 };
 

@@ -63,7 +63,9 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   const T forward = (fixed_wing || p2) ? manager_.ForwardThrust(ref.airspeed_m_s, air, aero, m_, g_) : T(0);
   T rotor_extra_up(0);
   if (fixed_wing) {
-    out.u1_N = T(0);
+    // What the front pair's forward thrust gives along -z_b short of 90 deg (the
+    // allocation's fixed-wing guard starts at 89.43 deg): asked for, so not a shortfall.
+    out.u1_N = forward * cos(tilt);
   } else {
     out.u1_N = manager_.ThrustWithKnownLift(up_required, aero.Up(), y[6], y[8], tilt, tilt_guard_, thrust_min_,
                                             thrust_max_);

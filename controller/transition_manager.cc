@@ -102,7 +102,10 @@ T TransitionManager<T>::BlendFactor(const T& va) const noexcept {
 template <typename T>
 T TransitionManager<T>::TiltTarget(bool requested, const T& p2) const noexcept {
   if (!requested) return T(0);
-  return a_tr_ + Clamp(p2, T(0), T(1)) * (a_fw_ - a_tr_);
+  // p within 1e-3 of 1 counts as 1: the smooth stop of CalcDerivative approaches 1 only
+  // exponentially, and fixed-wing must be exactly the fixed-wing tilt.
+  const T p = IsLess(p2, T(1) - Cast<T>(1e-3)) ? Clamp(p2, T(0), T(1)) : T(1);
+  return a_tr_ + p * (a_fw_ - a_tr_);
 }
 
 template <typename T>
@@ -121,9 +124,18 @@ TransitionState<T> TransitionManager<T>::CalcDerivative(const TransitionState<T>
                                                         const T& va) const noexcept {
   TransitionState<T> d;
   d.tilt_rad = Clamp(T(k_tilt_ * (TiltTarget(requested, s.p2) - s.tilt_rad)), T(-rate_), rate_);
-  // P2 latches: once started it runs to p = 1 whatever the airspeed does.
-  const bool run = requested && (!IsLess(va, v_trans_) || IsLess(T(0), s.p2)) && IsLess(s.p2, T(1));
-  d.p2 = run ? p2_rate_ : T(0);
+  // P2 latches: once started it runs to p = 1 whatever the airspeed does. Written Lipschitz
+  // in the state (CVODE cannot step across a switch at tight tolerances): the rate ramps in
+  // over 0.5 m/s above the transition airspeed, or with p itself over its first 5 %, and
+  // out over its last 2 %:  p' = rate max(ramp(Va), ramp(p)) min(1, (1 - p) / 0.02).
+  if (!requested) {
+    d.p2 = T(0);
+    return d;
+  }
+  const T by_airspeed = Clamp(T((va - v_trans_) * T(2)), T(0), T(1));
+  const T by_phase = Clamp(T(s.p2 * T(20)), T(0), T(1));
+  const T stop = Clamp(T((T(1) - s.p2) * T(50)), T(0), T(1));
+  d.p2 = p2_rate_ * Max(by_airspeed, by_phase) * stop;
   return d;
 }
 

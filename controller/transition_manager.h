@@ -25,7 +25,8 @@
 ///    two speeds as the allocation's elevon blend, controller/allocation.h];
 ///  - tilt target a* = 0 (hover), a_tr + p (a_fw - a_tr) (transition), and the command
 ///    a' = clamp(k_a (a* - a), -rate, +rate)  [rate-limited below the servo's 10.5 rad/s,
-///    doc 01 s8]; p' = 1 / p2_duration_s once Va >= V_trans or p > 0, until p = 1;
+///    doc 01 s8]; p' = 1 / p2_duration_s once Va >= V_trans or p > 0, until p = 1 (ramped
+///    in over 0.5 m/s or p's first 5 % and out over its last 2 %, Lipschitz for CVODE);
 ///  - known aerodynamic force of the wing (model/aerodynamics.h, the plant's own C_L and
 ///    C_D with the B&M eq. 4.9-4.11 post-stall blend, at the measured alpha and Va, no
 ///    elevon, rate or side-force terms): body (X, Z) = q S (C_L sin a - C_D cos a,
