@@ -57,6 +57,7 @@ json EnvelopeJson(const verify::EnvelopeReport& e) {
           {"xi_observed", finite(e.xi_observed)},
           {"r_d_observed", finite(e.r_d_observed)},
           {"m_observed", finite(e.m)},
+          {"input_mismatch_max", finite(e.input_mismatch_max)},
           {"v0", finite(e.v0)},
           {"envelope_held", e.held},
           {"first_failure_s", Opt(e.first_failure_s)},

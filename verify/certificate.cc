@@ -50,7 +50,8 @@ AssumptionCheck CheckAssumptions(const DecayProblem& p, const EnvelopeReport& fl
   a.xi_observed = flight.xi_observed;
   a.r_d_observed = flight.r_d_observed;
   a.v0_flight = flight.v0;
-  a.held = flight.xi_observed <= p.xi && flight.r_d_observed <= p.r_d;
+  a.input_mismatch_observed = flight.input_mismatch_max;
+  a.held = flight.xi_observed <= p.xi && flight.r_d_observed <= p.r_d && flight.input_mismatch_max <= 1e-9;
   return a;
 }
 

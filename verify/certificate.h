@@ -41,8 +41,10 @@ InvariantCertificate CertifyInvariantSet(const DecayProblem& p, const ProofResul
 struct AssumptionCheck {
   double xi_assumed{0}, xi_observed{0};
   double r_d_assumed{0}, r_d_observed{0};
+  /// sup |v_applied - v| along the flight: the theory assumes 0 (the law's input applied).
+  double input_mismatch_observed{0};
   double v0_flight{0};  ///< V(0) of the flight
-  bool held{false};     ///< observed <= assumed for both
+  bool held{false};     ///< xi and r_d within their assumed values, mismatch <= 1e-9
 };
 AssumptionCheck CheckAssumptions(const DecayProblem& p, const EnvelopeReport& flight);
 

@@ -50,6 +50,10 @@ double InteriorSupAbs(const std::vector<double>& y) {
 
 EnvelopeReport MonitorEnvelope(const ChannelSeries& s) {
   const std::size_t n = s.t.size();
+  if (!s.input_mismatch.empty() && s.input_mismatch.size() != n) {
+    throw std::invalid_argument("MonitorEnvelope: input_mismatch has " + std::to_string(s.input_mismatch.size()) +
+                                " values, expected 0 or " + std::to_string(n));
+  }
   for (const auto* v : {&s.e1, &s.x2, &s.r_dot, &s.d, &s.d_hat, &s.xc_dot}) {
     if (v->size() != n) {
       throw std::invalid_argument("MonitorEnvelope: series of " + std::to_string(v->size()) +
@@ -68,6 +72,8 @@ EnvelopeReport MonitorEnvelope(const ChannelSeries& s) {
   r.r_d_observed = InteriorSupAbs(SecondDerivative(s.t, alpha));
   r.xi_observed = InteriorSupAbs(Differentiate(s.t, s.d));
   r.m = PaperM(r.xi_observed, r.r_d_observed);
+  for (double w : s.input_mismatch) r.input_mismatch_max = std::max(r.input_mismatch_max, std::isfinite(w) ? std::abs(w) : HUGE_VAL);
+  const double v_floor = 0.5 * (1e-6 * s.kb) * (1e-6 * s.kb);
   const double rho = r.analysis.rho;
 
   r.e2.resize(n);
@@ -97,7 +103,7 @@ EnvelopeReport MonitorEnvelope(const ChannelSeries& s) {
     r.e1_bound_log[k] = LogBlfErrorBound(std::max(b, 0.0), s.kb);
     const double ratio = b > 0.0 ? r.v[k] / b : (r.v[k] > 0.0 ? HUGE_VAL : 0.0);
     if (k > 0) r.max_v_over_b = std::max(r.max_v_over_b, ratio);  // V(0) = B(0) says nothing
-    const bool ok = std::isfinite(r.v[k]) && r.v[k] <= b * (1.0 + 1e-9) + 1e-300;
+    const bool ok = std::isfinite(r.v[k]) && r.v[k] <= b * (1.0 + 1e-9) + v_floor;
     if (!ok && !r.first_failure_s) {
       r.held = false;
       r.first_failure_s = s.t[k];

@@ -35,6 +35,11 @@ struct ChannelSeries {
   std::vector<double> d;       ///< lumped disturbance x2' - a x2 - v_applied
   std::vector<double> d_hat;   ///< observer estimate
   std::vector<double> xc_dot;  ///< the filter output xc' = (alpha - xc)/tau
+  /// v_applied - v per instant (empty: 0). The channel's theory (doc 01 s5) assumes the law's
+  /// v is applied; where it is not (a limit, the allocation, or in the cascade the attitude
+  /// not yet at its reference, which changes the position channels' input), e2' gains
+  /// v_applied - v and dtilde' gains l (v_applied - v): terms no choice of xi or r_d covers.
+  std::vector<double> input_mismatch;
 };
 
 struct EnvelopeReport {
@@ -42,8 +47,11 @@ struct EnvelopeReport {
   double xi_observed{0};   ///< sup |d'| over the record
   double r_d_observed{0};  ///< sup |alpha''|
   double m{0};             ///< xi^2/2 + r_d^2/4 with the observed bounds
+  double input_mismatch_max{0};  ///< sup |v_applied - v| over the record (0: the theory's setting)
   double v0{0};            ///< V at the first instant
-  /// V(t) <= B(t) at every instant (relative slack 1e-9 for round-off).
+  /// V(t) <= B(t) at every instant, with a relative slack 1e-9 and an absolute one of
+  /// (1e-6 kb)^2 / 2, the V of a 1e-6 kb error: below it V is round-off and integration
+  /// error of a resting state, not a failure of decay.
   bool held{true};
   std::optional<double> first_failure_s;
   double max_v_over_b{0};  ///< max V/B after the first instant (> 1 where it failed)

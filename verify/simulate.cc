@@ -121,6 +121,7 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
     s.e1_meas[i] = out.channel[i].e1;
     s.ref_dot[i] = out.input[i].r_dot;
     s.xc_dot[i] = out.channel[i].xc_dot;
+    s.input_mismatch[i] = out.v_applied[i] - out.channel[i].v;
     s.d_hat[i] = out.channel[i].dhat;
     s.d_effective[i] = rate[2 * i + 1] - a[i] * s.x[2 * i + 1] - out.v_applied[i];
   }
@@ -155,6 +156,7 @@ std::vector<EnvelopeReport> MonitorEnvelopes(const Scenario& sc, const std::stri
       cs.d.push_back(smp.d_effective[i]);
       cs.d_hat.push_back(smp.d_hat[i]);
       cs.xc_dot.push_back(smp.xc_dot[i]);
+      cs.input_mismatch.push_back(smp.input_mismatch[i]);
     }
     out.push_back(MonitorEnvelope(cs));
   }

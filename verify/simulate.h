@@ -31,6 +31,9 @@ struct Sample {
   std::array<double, 6> e1_meas{};      ///< measured x1 - r (what the controller used)
   std::array<double, 6> ref_dot{};      ///< the references' derivatives r'
   std::array<double, 6> xc_dot{};       ///< each channel's filter output xc' (BLF; 0 for PID)
+  /// v_applied - v: the channel's input term as applied (after limits, allocation, and in
+  /// the position channels the measured thrust direction) minus the law's own v (BLF).
+  std::array<double, 6> input_mismatch{};
   double u1_N{0}, ux{0}, uy{0};
   std::array<double, 3> moment_Nm{};
   std::array<double, 6> d_injected{};   ///< injected disturbance d

@@ -76,6 +76,9 @@ TEST(CertificateTest, AssumptionsAreComparedWithTheFlight) {
   flight.r_d_observed = 0.2;
   flight.v0 = 1e-6;
   EXPECT_TRUE(CheckAssumptions(p, flight).held);
+  flight.input_mismatch_max = 1e-3;  // the law's input not applied as commanded
+  EXPECT_FALSE(CheckAssumptions(p, flight).held);
+  flight.input_mismatch_max = 0.0;
   flight.r_d_observed = 0.51;
   const AssumptionCheck a = CheckAssumptions(p, flight);
   EXPECT_FALSE(a.held);

@@ -142,6 +142,21 @@ TEST(EnvelopeTest, ACrossedBarrierOrANonFiniteStateIsAFailure) {
   }
 }
 
+TEST(EnvelopeTest, TheInputMismatchIsReportedAndARestingStateIsNotAFailure) {
+  // GIVEN a state at rest whose V is at round-off level (1e-20) and grows to 1e-16
+  ChannelSeries s = Zero(11, 0.1);
+  for (std::size_t i = 0; i < s.t.size(); ++i) s.e1[i] = 1e-10 * (1.0 + static_cast<double>(i));
+  s.input_mismatch.assign(11, 0.0);
+  s.input_mismatch[4] = -0.25;
+  const EnvelopeReport r = MonitorEnvelope(s);
+  // THEN it holds (below the V of a 1e-6 kb error) and the largest |v_applied - v| is kept
+  EXPECT_TRUE(r.held);
+  EXPECT_EQ(r.input_mismatch_max, 0.25);
+  // and a mismatch series of the wrong length is refused
+  s.input_mismatch.pop_back();
+  EXPECT_THROW(MonitorEnvelope(s), std::invalid_argument);
+}
+
 TEST(EnvelopeTest, BadSeriesAreRefused) {
   ChannelSeries s = Zero(10, 0.01);
   s.d.pop_back();

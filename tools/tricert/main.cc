@@ -263,10 +263,12 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
       {"smallest_closing_m", m_search.any_proved ? nlohmann::ordered_json(m_search.value) : nlohmann::ordered_json(nullptr)},
       {"certificate", {{"at_rho_m", cert_json(cert)}, {"at_smallest_m", cert_json(cert_m)},
                        {"at_largest_rho", search.any_proved ? cert_json(cert_rho) : nlohmann::ordered_json(nullptr)},
-                       {"assumptions", "the control-oriented closed loop of doc 01 s5, continuous-time law, no input saturation, "
+                       {"assumptions", "the control-oriented closed loop of doc 01 s5, continuous-time law, the law's input applied as "
+                                       "commanded (no saturation; in the cascade, the attitude at its reference), "
                                        "|d'(t)| <= xi and |alpha''(t)| <= r_d for all t, V(0) of the scenario's initial state"},
                        {"flight", {{"gains", g.name}, {"mode", "continuous"}, {"v0", std::isfinite(env.v0) ? nlohmann::ordered_json(env.v0) : nlohmann::ordered_json(nullptr)},
                                    {"xi_observed", assumptions.xi_observed}, {"r_d_observed", assumptions.r_d_observed},
+                                   {"input_mismatch_observed", assumptions.input_mismatch_observed},
                                    {"assumptions_held", assumptions.held}}}}},
       {"boxes", boxes},
       {"provenance", reports::Provenance()}};
@@ -291,8 +293,9 @@ int Prove(const std::string& file, const std::string& gains, const std::string& 
   std::printf("  invariant set at rho, M:        %s\n", cert.why.c_str());
   std::printf("  invariant set at smallest M:    %s\n", cert_m.why.c_str());
   if (search.any_proved) std::printf("  invariant set at largest rho:   %s\n", cert_rho.why.c_str());
-  std::printf("  the flight (continuous): V(0) %g, sup|d'| %g (assumed %g), sup|alpha''| %g (assumed %g): %s\n", env.v0,
-              assumptions.xi_observed, p.xi, assumptions.r_d_observed, p.r_d,
+  std::printf("  the flight (continuous): V(0) %g, sup|d'| %g (assumed %g), sup|alpha''| %g (assumed %g), "
+              "sup|v_applied - v| %g (assumed 0): %s\n", env.v0,
+              assumptions.xi_observed, p.xi, assumptions.r_d_observed, p.r_d, assumptions.input_mismatch_observed,
               assumptions.held ? "assumptions held" : "assumptions NOT held along this flight: the certificate does not cover it");
   std::printf("  verdict: %s\n  wrote %s/proof.json\n", verdict.c_str(), out.c_str());
   return r.Proved() ? kExitPass : r.counterexample ? kExitFail : kExitInconclusive;
