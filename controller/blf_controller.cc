@@ -149,15 +149,7 @@ ControllerOutput<T> BlfController<T>::Step(const T& dt, const Measurement<T>& y,
 template <typename T>
 void BlfController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
                                ControllerState<T>* state) const noexcept {
-  const ControllerState<T> d = CalcStateDerivative(out, *state);
-  for (int i = 0; i < 6; ++i) {
-    state->channel[i].xc += dt * d.channel[i].xc;
-    state->channel[i].p += dt * d.channel[i].p;
-  }
-  for (int i = 0; i < 3; ++i) {
-    state->attitude_filter[i].q += dt * d.attitude_filter[i].q;
-    state->attitude_filter[i].q_dot += dt * d.attitude_filter[i].q_dot;
-  }
+  AdvanceEuler(CalcStateDerivative(out, *state), dt, state);
 }
 
 template <typename T>

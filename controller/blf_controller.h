@@ -53,6 +53,20 @@ struct ControllerState {
   std::array<CommandFilterState<T>, 3> attitude_filter{};  ///< phi_d, theta_d, psi_d
 };
 
+/// The sampled form's advance of the states: one forward Euler step s += dt d, as the
+/// firmware does (every controller built on these states uses this one).
+template <typename T>
+void AdvanceEuler(const ControllerState<T>& d, const T& dt, ControllerState<T>* s) noexcept {
+  for (int i = 0; i < 6; ++i) {
+    s->channel[i].xc += dt * d.channel[i].xc;
+    s->channel[i].p += dt * d.channel[i].p;
+  }
+  for (int i = 0; i < 3; ++i) {
+    s->attitude_filter[i].q += dt * d.attitude_filter[i].q;
+    s->attitude_filter[i].q_dot += dt * d.attitude_filter[i].q_dot;
+  }
+}
+
 /// The measured plant state in model::PlantState order (h, h', x, x', y, y', phi, phi',
 /// theta, theta', psi, psi').
 template <typename T>

@@ -147,15 +147,7 @@ ControllerOutput<T> TransitionController<T>::Step(const T& dt, const Measurement
 template <typename T>
 void TransitionController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
                                       TransitionControllerState<T>* state) const noexcept {
-  const TransitionControllerState<T> d = CalcStateDerivative(out, *state);
-  for (int i = 0; i < 6; ++i) {
-    state->blf.channel[i].xc += dt * d.blf.channel[i].xc;
-    state->blf.channel[i].p += dt * d.blf.channel[i].p;
-  }
-  for (int i = 0; i < 3; ++i) {
-    state->blf.attitude_filter[i].q += dt * d.blf.attitude_filter[i].q;
-    state->blf.attitude_filter[i].q_dot += dt * d.blf.attitude_filter[i].q_dot;
-  }
+  AdvanceEuler(CalcStateDerivative(out, *state).blf, dt, &state->blf);
   manager_.Advance(dt, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s, &state->manager);
 }
 
