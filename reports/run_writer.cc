@@ -121,7 +121,11 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
     if (env) {
       for (int i = 0; i < n; ++i) {
         const auto& e = r.envelopes[static_cast<std::size_t>(i)];
-        for (double v : {e.v[k], e.b[k], e.e1_bound[k], e.e1_bound_log[k]}) out += ',', Num(&out, v);
+        if (k < e.v.size()) {
+          for (double v : {e.v[k], e.b[k], e.e1_bound[k], e.e1_bound_log[k]}) out += ',', Num(&out, v);
+        } else {
+          out += ",nan,nan,nan,nan";  // the channel was released (no envelope from here)
+        }
       }
     }
     if (att != nullptr) {

@@ -149,6 +149,9 @@ std::vector<EnvelopeReport> MonitorEnvelopes(const Scenario& sc, const std::stri
     cs.gains = g.channel[i];
     cs.kb = sc.kb[i];
     for (const Sample& smp : samples) {
+      // A channel released by the transition manager (x, to the airspeed loop) is no
+      // longer in charge of its error: its envelope covers the flight until then.
+      if (smp.status & (controller::kChannelReleased << i)) break;
       cs.t.push_back(smp.t);
       cs.e1.push_back(smp.e1_true[i]);
       cs.x2.push_back(smp.x[2 * i + 1]);
@@ -158,7 +161,7 @@ std::vector<EnvelopeReport> MonitorEnvelopes(const Scenario& sc, const std::stri
       cs.xc_dot.push_back(smp.xc_dot[i]);
       cs.input_mismatch.push_back(smp.input_mismatch[i]);
     }
-    out.push_back(MonitorEnvelope(cs));
+    out.push_back(cs.t.size() >= 3 ? MonitorEnvelope(cs) : EnvelopeReport{});
   }
   return out;
 }

@@ -85,7 +85,8 @@ struct SimulationResult {
   std::uint32_t allocation_status_or{0};
   std::array<double, 4> max_abs_allocation_shortfall{};
   /// The Lyapunov envelope monitor per channel (verify/envelope.h): BLF gain sets with
-  /// recorded samples only (empty for PID or record = false).
+  /// recorded samples only (empty for PID or record = false). A channel released by the
+  /// transition manager has its envelope up to its release (shorter series).
   std::vector<EnvelopeReport> envelopes;
   std::string verdict;               ///< "pass" | "fail" | "inconclusive"
   std::vector<std::string> reasons;  ///< why, in words
