@@ -38,13 +38,13 @@
 #include <vector>
 
 #include "common/errors.h"
-#include "verify/integrators.h"
-#include "verify/scenario.h"
-#include "verify/simulate.h"
+#include "sim/integrators.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
 
 namespace {
 
-namespace v = tricert::verify;
+namespace v = tricert::sim;
 namespace odeint = boost::numeric::odeint;
 
 // ---------------------------------------------------------------------------------------------

@@ -85,9 +85,11 @@
 /// taking the yaw the elevons cannot give.
 
 #include <array>
+
 #include <cstdint>
 #include <numbers>
 
+#include "controller/status.h"
 #include "model/vehicle_params.h"
 
 namespace tricert::model {
@@ -179,21 +181,7 @@ AllocationConfigIssue CheckAllocationConfig(const AllocationConfig& config) noex
 /// aerodynamic coefficients); the blend airspeeds and numerics keep the defaults above.
 AllocationConfig FromVehicle(const model::VehicleParams& params);
 
-/// Status bits of one allocation (its own word; the controller's are in status.h).
-enum AllocationStatusBit : std::uint32_t {
-  kAllocationOk = 0,
-  kRotorAtMax = 1u << 0,             ///< a rotor is at w_max
-  kRotorAtZero = 1u << 1,            ///< a rotor is at zero speed
-  kTiltDiffAtLimit = 1u << 2,        ///< delta is at its limit (tilt_diff_max or the tilt range)
-  kElevonAtLimit = 1u << 3,          ///< an elevon is at +-elevon_max
-  kThrustReduced = 1u << 4,          ///< achieved thrust below the demand (shortfall > tol)
-  kThrustRaised = 1u << 5,           ///< achieved thrust above the demand (shortfall < -tol)
-  kYawReduced = 1u << 6,             ///< |Mz shortfall| > tol
-  kRollPitchReduced = 1u << 7,       ///< |Mx| or |My shortfall| > tol
-  kFixedWingGuard = 1u << 8,         ///< cos(a_c) < front_cos_guard: rotors at zero
-  kCollectiveTiltClamped = 1u << 9,  ///< a_c was outside [tilt_min, tilt_max]
-  kInputInvalid = 1u << 10,          ///< a non-finite input was replaced by 0
-};
+// Status bits of one allocation: controller::AllocationStatusBit in controller/status.h.
 
 template <typename T>
 struct AllocationInput {

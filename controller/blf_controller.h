@@ -109,7 +109,11 @@ struct ControllerOutput {
   std::array<ChannelInput<T>, 6> input{};
   std::array<ChannelOutput<T>, 6> channel{};
   std::array<T, 6> v_applied{};    ///< each channel's input term as applied (observers)
-  std::uint32_t status{0};
+  std::uint32_t status{0};         ///< controller/status.h StatusBit
+  /// Bit i (model::Channel order) set: channel i is not in charge at this step, it was
+  /// released to another loop (the x channel to the airspeed loop once the transition
+  /// starts) and its barrier is not checked.
+  std::uint8_t released_mask{0};
   TransitionCommand<T> transition{};  ///< transition manager only
 };
 

@@ -79,15 +79,7 @@
 
 namespace tricert::controller {
 
-/// Status bits of the PID baseline. They sit above the shared bits of controller/status.h
-/// (which stop at bit 6) so that one status word carries both; kThrustSaturated,
-/// kMomentSaturated, kAttitudeRefSaturated, kTiltGuard and kThrustFloor keep their meaning.
-enum PidStatusBit : std::uint32_t {
-  kPidVelocityLimited = 1u << 16,   ///< a velocity set-point was clamped to its limit
-  kPidAccelLimited = 1u << 17,      ///< an acceleration command was clamped to its limit
-  kPidRateLimited = 1u << 18,       ///< an angular-rate set-point was clamped to its limit
-  kPidIntegratorHeld = 1u << 19,    ///< anti-windup held an integrator this instant
-};
+// Status bits of the PID baseline: kPid* in controller/status.h (the registry).
 
 /// Gains and limits of the cascaded PID (host config; defaults tuned on the paper's Case 1
 /// vehicle, m = 9 kg, J = (2.1653, 2.5376, 0.6027) kg m^2, attitude limit 0.4 rad; the PX4

@@ -1,12 +1,18 @@
 #pragma once
 /// @file
-/// Status bits of a controller step (doc 00: the step returns a status word; NaN is never
-/// an error channel). Bits of all channels are OR-ed into the controller's word.
+/// The status-flag registry: every flag of every controller and of the allocation, in one
+/// place (doc 00: status flags live in one registry header with a static_assert that none
+/// overlap). A controller step returns a status word (NaN is never an error channel); the
+/// bits of all channels are OR-ed into the controller's word. A mask with a meaning of its
+/// own (which channels are released to another loop) is its own field
+/// (ControllerOutput::released_mask), never bits borrowed from the status word.
 
 #include <cstdint>
+#include <initializer_list>
 
 namespace tricert::controller {
 
+/// Bits of the controller status word (ControllerOutput::status, ChannelOutput::status).
 enum StatusBit : std::uint32_t {
   kStatusOk = 0,
   /// A measured |e1| exceeded the clamp fraction of kb: the barrier term used the clamped
@@ -24,6 +30,9 @@ enum StatusBit : std::uint32_t {
   kTiltGuard = 1u << 5,
   /// The thrust was below the floor that makes ux = m v_x / u1 meaningful: the floor was used.
   kThrustFloor = 1u << 6,
+  /// An interval scalar could not decide a comparison of the step (common/scalars.h): the
+  /// branch taken is one of the possible ones, so the output is not an enclosure.
+  kUndecidedComparison = 1u << 7,
   /// Transition manager (controller/transition_manager.h): the phase of the step. None of
   /// the three: hover (multicopter). P1: tilted to the transition tilt, accelerating;
   /// P2: airspeed passed the transition airspeed, tilting to fixed-wing; fixed-wing: the
@@ -31,10 +40,52 @@ enum StatusBit : std::uint32_t {
   kTransitionP1 = 1u << 8,
   kTransitionP2 = 1u << 9,
   kFixedWing = 1u << 10,
-  /// Channel i (model::Channel order) is not in charge at this step: it was released to
-  /// another loop (the x channel to the airspeed loop once the transition starts) and its
-  /// barrier is not checked. Bit kChannelReleased << i.
-  kChannelReleased = 1u << 16,
+  /// PID baseline (controller/pid_controller.h). kThrustSaturated, kMomentSaturated,
+  /// kAttitudeRefSaturated, kTiltGuard and kThrustFloor keep their meaning there.
+  kPidVelocityLimited = 1u << 11,  ///< a velocity set-point was clamped to its limit
+  kPidAccelLimited = 1u << 12,     ///< an acceleration command was clamped to its limit
+  kPidRateLimited = 1u << 13,      ///< an angular-rate set-point was clamped to its limit
+  kPidIntegratorHeld = 1u << 14,   ///< anti-windup held an integrator this instant
 };
+
+/// Bits of the allocation's status word (AllocationOutput::status; a word of its own).
+enum AllocationStatusBit : std::uint32_t {
+  kAllocationOk = 0,
+  kRotorAtMax = 1u << 0,             ///< a rotor is at w_max
+  kRotorAtZero = 1u << 1,            ///< a rotor is at zero speed
+  kTiltDiffAtLimit = 1u << 2,        ///< delta is at its limit (tilt_diff_max or the tilt range)
+  kElevonAtLimit = 1u << 3,          ///< an elevon is at +-elevon_max
+  kThrustReduced = 1u << 4,          ///< achieved thrust below the demand (shortfall > tol)
+  kThrustRaised = 1u << 5,           ///< achieved thrust above the demand (shortfall < -tol)
+  kYawReduced = 1u << 6,             ///< |Mz shortfall| > tol
+  kRollPitchReduced = 1u << 7,       ///< |Mx| or |My shortfall| > tol
+  kFixedWingGuard = 1u << 8,         ///< cos(a_c) < front_cos_guard: rotors at zero
+  kCollectiveTiltClamped = 1u << 9,  ///< a_c was outside [tilt_min, tilt_max]
+  kInputInvalid = 1u << 10,          ///< a non-finite input was replaced by 0
+};
+
+/// The allocation fell short of a demand (any shortfall bit).
+inline constexpr std::uint32_t kAllocationShortfall =
+    kThrustReduced | kThrustRaised | kYawReduced | kRollPitchReduced;
+
+/// True when every flag is one bit and no two flags share a bit.
+constexpr bool NoOverlap(std::initializer_list<std::uint32_t> flags) noexcept {
+  std::uint32_t seen = 0;
+  for (const std::uint32_t f : flags) {
+    if (f == 0 || (f & (f - 1)) != 0 || (seen & f) != 0) return false;
+    seen |= f;
+  }
+  return true;
+}
+
+static_assert(NoOverlap({kBarrierClamped, kBarrierCrossed, kAttitudeRefSaturated, kThrustSaturated,
+                         kMomentSaturated, kTiltGuard, kThrustFloor, kUndecidedComparison, kTransitionP1,
+                         kTransitionP2, kFixedWing, kPidVelocityLimited, kPidAccelLimited, kPidRateLimited,
+                         kPidIntegratorHeld}),
+              "controller status flags overlap");
+static_assert(NoOverlap({kRotorAtMax, kRotorAtZero, kTiltDiffAtLimit, kElevonAtLimit, kThrustReduced,
+                         kThrustRaised, kYawReduced, kRollPitchReduced, kFixedWingGuard,
+                         kCollectiveTiltClamped, kInputInvalid}),
+              "allocation status flags overlap");
 
 }  // namespace tricert::controller

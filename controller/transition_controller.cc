@@ -48,7 +48,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   for (int i = 0; i < 3; ++i) out.input[i] = {y[2 * i], y[2 * i + 1], ref.pos[i], ref.pos_dot[i]};
   if (requested) {
     out.input[1] = {y[2], y[3], y[2], y[3]};
-    out.status |= kChannelReleased << 1;
+    out.released_mask |= std::uint8_t{1u << 1};
   }
   for (int i = 0; i < 3; ++i) out.channel[i] = blf_.channel(i).CalcOutput(out.input[i], state.blf.channel[i]);
   const T v_h = out.channel[0].v, v_x = out.channel[1].v, v_y = out.channel[2].v;

@@ -9,7 +9,7 @@
 /// with the wing's lift known, then pitch in fixed-wing flight), the y channel throughout
 /// (cross-track through the force direction, the coordinated turn when wing-borne); the x
 /// channel is released to the airspeed loop once the transition starts (status bit
-/// kChannelReleased << 1: its barrier is not checked from then on).
+/// ControllerOutput::released_mask bit 1: its barrier is not checked from then on).
 ///
 /// Same interface as BlfController (InitialState, CalcOutput, CalcStateDerivative, Step,
 /// Advance, SetAppliedInput), so the simulator flies it the same way. Written once for every

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <thread>
 
@@ -16,15 +17,17 @@
 #include "model/control_plant.h"
 #include "reports/verdict.h"
 #include "reports/version.h"
-#include "verify/integrators.h"
+#include "sim/integrators.h"
 
 namespace tricert::reports {
 
 using model::ChannelName;
 using json = nlohmann::ordered_json;
-using verify::GainSet;
+using sim::GainSet;
 
 namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 void Num(std::string* out, double v) {
   char buf[32];
@@ -36,7 +39,7 @@ json Opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); 
 
 }  // namespace
 
-std::string ScenarioHash(const verify::Scenario& scenario) {
+std::string ScenarioHash(const sim::Scenario& scenario) {
   const std::filesystem::path& p = scenario.file;
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
@@ -70,7 +73,8 @@ json EnvelopeJson(const verify::EnvelopeReport& e) {
                      "rho from the gains (paper), M = xi^2/2 + r_d^2/4 from the observed sups"}};
 }
 
-std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& ev) {
+std::string TrajectoryCsv(const sim::Scenario& s, const verify::CheckedFlight& f) {
+  const sim::SimulationResult& r = f.result;
   const int n = r.num_channels;
   static const char* kState[12] = {"h_m", "h_rate_m_s", "x_m", "x_rate_m_s", "y_m", "y_rate_m_s",
                                    "roll_rad", "roll_rate_rad_s", "pitch_rad", "pitch_rate_rad_s",
@@ -90,16 +94,16 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
     const std::string c = ChannelName(i);
     out += ",d_" + c + ",dhat_" + c + ",d_eff_" + c;
   }
-  const bool env = !r.envelopes.empty();
+  const bool env = !f.envelopes.empty();
   if (env) {
     for (int i = 0; i < n; ++i) {
       const std::string c = ChannelName(i);
       out += ",V_" + c + ",B_" + c + ",e1_bound_" + c + ",e1_bound_log_" + c;
     }
   }
-  const verify::TrajectoryAttainability* att = ev.attainability;
+  const verify::TrajectoryAttainability* att = f.attainability ? &*f.attainability : nullptr;
   if (att != nullptr) out += ",attainable_margin_Nm";
-  out += ",status,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
+  out += ",status,released_mask,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     const auto& p = r.samples[k];
     Num(&out, p.t);
@@ -120,7 +124,7 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
     }
     if (env) {
       for (int i = 0; i < n; ++i) {
-        const auto& e = r.envelopes[static_cast<std::size_t>(i)];
+        const auto& e = f.envelopes[static_cast<std::size_t>(i)];
         if (k < e.v.size()) {
           for (double v : {e.v[k], e.b[k], e.e1_bound[k], e.e1_bound_log[k]}) out += ',', Num(&out, v);
         } else {
@@ -140,7 +144,7 @@ std::string TrajectoryCsv(const verify::Scenario& s, const verify::SimulationRes
       }
       out += ',', Num(&out, m);
     }
-    out += ',' + std::to_string(p.status) + ',' + std::to_string(p.allocation_status);
+    out += ',' + std::to_string(p.status) + ',' + std::to_string(p.released_mask) + ',' + std::to_string(p.allocation_status);
     for (double v : p.allocation_shortfall) out += ',', Num(&out, v);
     out += ',', Num(&out, p.collective_tilt_rad);
     out += ',', Num(&out, p.airspeed_m_s);
@@ -161,7 +165,7 @@ json Provenance() {
           {"version", kVersion},
           {"git_revision", kGitRevision},
           {"compiler", kCompiler},
-          {"dependencies", {{"sundials", verify::SundialsVersion()}, {"boost", kBoostVersion}, {"tomlplusplus", kTomlVersion},
+          {"dependencies", {{"sundials", sim::SundialsVersion()}, {"boost", kBoostVersion}, {"tomlplusplus", kTomlVersion},
                             {"nlohmann_json", kJsonVersion}, {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION)}, {"mpfr", mpfr_get_version()}}},
           {"machine", Machine()}};
 }
@@ -188,8 +192,8 @@ json BudgetJson(const verify::IntegrationBudget& b, int n) {
   auto rerun = [&](const verify::RerunComparison& c) {
     json e1 = json::object();
     for (int i = 0; i < n; ++i) e1[ChannelName(i)] = finite(c.max_e1_diff[i]);
-    return json{{"integrator", c.integrator}, {"mode", verify::ModeName(c.mode)}, {"rtol", c.rtol}, {"atol", c.atol},
-                {"ok", c.ok}, {"message", c.message}, {"verdict", c.verdict}, {"t_compared_s", c.t_compared},
+    return json{{"integrator", c.integrator}, {"mode", sim::ModeName(c.mode)}, {"rtol", c.rtol}, {"atol", c.atol},
+                {"ok", c.ok}, {"message", c.message}, {"barrier_crossed", c.crossed}, {"t_compared_s", c.t_compared},
                 {"max_state_diff", finite(c.max_state_diff)}, {"max_e1_diff", e1}};
   };
   json ch = json::object();
@@ -204,7 +208,8 @@ json BudgetJson(const verify::IntegrationBudget& b, int n) {
   return j;
 }
 
-json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, const FlightEvidence& ev) {
+json ResultJson(const sim::Scenario& s, const verify::CheckedFlight& f) {
+  const sim::SimulationResult& r = f.result;
   json j;
   j["schema"] = kResultSchema;
   j["scenario"] = {{"name", s.name}, {"file", s.file.string()}, {"hash", ScenarioHash(s)},
@@ -212,10 +217,11 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, co
                    {"plant", s.full_vehicle ? "full" : s.plant == model::PlantKind::kCascade ? "cascade" : "position_only"},
                    {"duration_s", s.duration_s}};
   j["gains"] = r.gains;
-  j["mode"] = verify::ModeName(r.mode);
+  j["mode"] = sim::ModeName(r.mode);
   j["seed"] = r.seed;
-  j["verdict"] = r.verdict;
-  j["reasons"] = r.reasons;
+  j["verdict"] = verify::VerdictName(f.verdict);
+  j["barrier_verdict"] = verify::VerdictName(verify::BarrierVerdict(f));
+  j["reasons"] = f.reasons;
   const GainSet* gs = s.IsPid(r.gains) ? nullptr : &s.Gains(r.gains);
   json ch = json::object();
   for (int i = 0; i < r.num_channels; ++i) {
@@ -242,7 +248,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, co
       ch[ChannelName(i)]["rho"] = an.rho;
       ch[ChannelName(i)]["rho_binding"] = an.binding;
     }
-    if (static_cast<std::size_t>(i) < r.envelopes.size()) ch[ChannelName(i)]["lyapunov"] = EnvelopeJson(r.envelopes[i]);
+    if (static_cast<std::size_t>(i) < f.envelopes.size()) ch[ChannelName(i)]["lyapunov"] = EnvelopeJson(f.envelopes[i]);
   }
   j["channels"] = ch;
   j["metrics_windows"] = {{"steady_state_after_s", s.steady_state_after_s},
@@ -262,7 +268,7 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, co
                                               {"my_Nm", r.max_abs_allocation_shortfall[2]},
                                               {"mz_Nm", r.max_abs_allocation_shortfall[3]}}}};
   }
-  if (r.transition) j["transition"] = verify::TransitionJson(*r.transition);
+  if (r.transition) j["transition"] = TransitionJson(*r.transition);
   j["integration"] = {{"method", r.integrator},
                       {"rtol", s.integration.rtol},
                       {"atol", s.integration.atol},
@@ -276,18 +282,77 @@ json ResultJson(const verify::Scenario& s, const verify::SimulationResult& r, co
                       {"error_test_failures", r.stats.error_test_failures},
                       {"solver_failures", r.stats.solver_failures},
                       {"restarts", r.stats.restarts}};
-  if (ev.budget != nullptr) j["integration_budget"] = BudgetJson(*ev.budget, r.num_channels);
-  if (ev.attainability != nullptr) j["attainability"] = AttainabilityJson(*ev.attainability);
+  if (f.budget) j["integration_budget"] = BudgetJson(*f.budget, r.num_channels);
+  if (f.attainability) j["attainability"] = AttainabilityJson(*f.attainability);
   j["wall_time_s"] = r.wall_time_s;
   j["provenance"] = Provenance();
   return j;
 }
 
-void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& s,
-                     const verify::SimulationResult& r, const FlightEvidence& ev) {
-  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, r, ev));
-  WriteFileAtomically(dir / "result.json", ResultJson(s, r, ev).dump(2) + "\n");
-  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, r, ev).dump(2) + "\n");
+void WriteRunOutputs(const std::filesystem::path& dir, const sim::Scenario& s, const verify::CheckedFlight& f) {
+  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, f));
+  WriteFileAtomically(dir / "result.json", ResultJson(s, f).dump(2) + "\n");
+  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, f).dump(2) + "\n");
+}
+
+nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t) {
+  using json = nlohmann::ordered_json;
+  const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  json phases = json::object();
+  for (int p = 0; p < sim::kNumTransitionPhases; ++p) {
+    json ch = json::object();
+    for (int i = 0; i < 6; ++i) ch[model::ChannelName(i)] = opt(t.max_barrier_ratio[p][i]);
+    phases[sim::TransitionPhaseName(p)] = {{"duration_s", t.phase_duration_s[p]}, {"max_barrier_ratio", ch}};
+  }
+  return {{"completed", t.completed},
+          {"not_completed", t.not_completed},
+          {"start_s", opt(t.start_s)},
+          {"transition_airspeed_reached_s", opt(t.p2_s)},
+          {"full_tilt_s", opt(t.full_tilt_s)},
+          {"final_tilt_deg", t.final_tilt_rad * kRadToDeg},
+          {"final_pitch_deg", t.final_pitch_rad * kRadToDeg},
+          {"final_airspeed_m_s", t.final_airspeed_m_s},
+          {"max_airspeed_m_s", t.max_airspeed_m_s},
+          {"min_airspeed_after_full_tilt_m_s", opt(t.min_airspeed_after_full_tilt_m_s)},
+          {"cruise_airspeed_band_m_s", {t.cruise_airspeed_min_m_s, t.cruise_airspeed_max_m_s}},
+          {"altitude", {{"start_m", t.start_altitude_m},
+                        {"commanded_m", t.commanded_altitude_m},
+                        {"max_drop_below_start_m", t.max_drop_below_start_m},
+                        {"max_drop_below_command_m", t.max_drop_below_command_m},
+                        {"max_rise_above_command_m", t.max_rise_above_command_m},
+                        {"stated_bound_m", t.altitude_loss_bound_m}}},
+          {"x_released_s", opt(t.x_released_s)},
+          {"phases", phases},
+          {"saturation_after_start_s", {{"allocation_short", t.allocation_short_s},
+                                        {"elevon_at_limit", t.elevon_at_limit_s},
+                                        {"rotor_at_max", t.rotor_at_max_s},
+                                        {"tilt_diff_at_limit", t.tilt_diff_at_limit_s},
+                                        {"moment_clamp", t.moment_saturated_s}}}};
+}
+
+RunEntry MakeRunEntry(const sim::Scenario& s, const verify::CheckedFlight& f, const std::filesystem::path& dir) {
+  RunEntry e;
+  e.scenario = s.name;
+  e.gains = f.result.gains;
+  e.mode = f.result.mode;
+  e.verdict = f.verdict;
+  e.barrier = verify::BarrierVerdict(f);
+  for (const verify::Requirement& q : f.requirements) {
+    if (q.required && q.verdict != verify::Verdict::kPass) e.not_passed.push_back(q.id);
+  }
+  e.dir = dir;
+  return e;
+}
+
+json RunSummaryJson(const std::vector<RunEntry>& runs) {
+  json a = json::array();
+  for (const RunEntry& e : runs) {
+    a.push_back({{"scenario", e.scenario}, {"gains", e.gains}, {"mode", sim::ModeName(e.mode)},
+                 {"verdict", verify::VerdictName(e.verdict)}, {"barrier_verdict", verify::VerdictName(e.barrier)},
+                 {"not_passed", e.not_passed}, {"result", (e.dir / "result.json").string()},
+                 {"verdict_file", (e.dir / "verdict.json").string()}});
+  }
+  return {{"schema", "tricert.run/2"}, {"runs", a}, {"provenance", Provenance()}};
 }
 
 }  // namespace tricert::reports

@@ -1,39 +1,50 @@
 #pragma once
 /// @file
-/// The outputs of `tricert simulate`: DIR/trajectory.csv (every recorded sample) and
-/// DIR/result.json (schema-versioned summary, verdict and provenance). Both are written
-/// atomically.
+/// The outputs of a checked flight (`tricert simulate`, `run`, `compare`):
+/// DIR/trajectory.csv (every recorded sample), DIR/result.json (schema-versioned summary,
+/// the flight's verdict and provenance) and DIR/verdict.json (reports/verdict.h), each
+/// written atomically. Serialisation only: every value comes from verify::CheckedFlight.
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "verify/scenario.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
+#include "sim/transition_stats.h"
 #include "verify/attainability.h"
 #include "verify/budget.h"
-#include "verify/simulate.h"
+#include "verify/check_flight.h"
 
 namespace tricert::reports {
 
-inline constexpr const char* kResultSchema = "tricert.simulate/1";
-
-/// The checks run beside a flight (either may be absent).
-struct FlightEvidence {
-  const verify::IntegrationBudget* budget{nullptr};
-  /// The commanded moments against the attainable set, one sample per recorded sample.
-  const verify::TrajectoryAttainability* attainability{nullptr};
-};
+inline constexpr const char* kResultSchema = "tricert.simulate/2";
 
 /// The CSV text: a header line, then one row per sample (SI units; names carry units).
-std::string TrajectoryCsv(const verify::Scenario& scenario, const verify::SimulationResult& r,
-                          const FlightEvidence& evidence = {});
-/// The result document; the evidence becomes its "integration_budget" and "attainability".
-nlohmann::ordered_json ResultJson(const verify::Scenario& scenario, const verify::SimulationResult& r,
-                                  const FlightEvidence& evidence = {});
-/// Writes both, and DIR/verdict.json (reports/verdict.h), into `dir` (created if needed).
-void WriteRunOutputs(const std::filesystem::path& dir, const verify::Scenario& scenario,
-                     const verify::SimulationResult& r, const FlightEvidence& evidence = {});
+std::string TrajectoryCsv(const sim::Scenario& scenario, const verify::CheckedFlight& f);
+/// The result document: the flight's verdict and reasons, per channel statistics, the
+/// envelopes, the budget and the attainability check where they ran.
+nlohmann::ordered_json ResultJson(const sim::Scenario& scenario, const verify::CheckedFlight& f);
+/// Writes trajectory.csv, result.json and verdict.json into `dir` (created if needed).
+void WriteRunOutputs(const std::filesystem::path& dir, const sim::Scenario& scenario, const verify::CheckedFlight& f);
+
+/// One flight of `tricert run`, for summary.json and the closing table.
+struct RunEntry {
+  std::string scenario, gains;
+  sim::Mode mode{sim::Mode::kSampled};
+  verify::Verdict verdict{verify::Verdict::kNotRun};  ///< the flight's (CheckedFlight::verdict)
+  verify::Verdict barrier{verify::Verdict::kNotRun};  ///< the worst BLF-* (BarrierVerdict)
+  std::vector<std::string> not_passed;                ///< ids of required non-pass requirements
+  std::filesystem::path dir;                          ///< its output folder
+};
+RunEntry MakeRunEntry(const sim::Scenario& scenario, const verify::CheckedFlight& f, const std::filesystem::path& dir);
+/// summary.json of `tricert run` (schema "tricert.run/2").
+nlohmann::ordered_json RunSummaryJson(const std::vector<RunEntry>& runs);
+
+/// The "transition" object of result.json.
+nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t);
 
 /// The "attainability" object.
 nlohmann::ordered_json AttainabilityJson(const verify::TrajectoryAttainability& a);
@@ -46,7 +57,7 @@ nlohmann::ordered_json EnvelopeJson(const verify::EnvelopeReport& e);
 
 /// A stable hash of the scenario file's bytes (FNV-1a 64, "fnv1a64:<16 hex digits>"): it
 /// identifies the configuration in provenance; it is not a cryptographic digest.
-std::string ScenarioHash(const verify::Scenario& s);
+std::string ScenarioHash(const sim::Scenario& s);
 
 /// Tool version, git revision, dependency versions and the machine.
 nlohmann::ordered_json Provenance();

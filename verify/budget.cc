@@ -5,11 +5,12 @@
 
 #include "common/config_reader.h"
 #include "model/control_plant.h"
+#include "verify/barrier.h"
 
 namespace tricert::verify {
 
-std::string SecondMethod(const IntegrationConfig& cfg, Mode mode) {
-  if (mode == Mode::kContinuous) return cfg.continuous_method == "bdf" ? "adams" : "bdf";
+std::string SecondMethod(const sim::IntegrationConfig& cfg, sim::Mode mode) {
+  if (mode == sim::Mode::kContinuous) return cfg.continuous_method == "bdf" ? "adams" : "bdf";
   return cfg.sampled_method == "dormand_prince" ? "verner" : "dormand_prince";
 }
 
@@ -21,8 +22,8 @@ double AbsDiff(double a, double b) {
   return std::isnan(d) ? HUGE_VAL : d;
 }
 
-RerunComparison Compare(const std::string& label, const SimulationResult& nominal,
-                        const SimulationResult& rerun, double rtol, double atol) {
+RerunComparison Compare(const std::string& label, const sim::SimulationResult& nominal,
+                        const sim::SimulationResult& rerun, double rtol, double atol) {
   RerunComparison c;
   c.label = label;
   c.integrator = rerun.integrator;
@@ -31,11 +32,11 @@ RerunComparison Compare(const std::string& label, const SimulationResult& nomina
   c.atol = atol;
   c.ok = rerun.integration_ok;
   c.message = rerun.integration_message;
-  c.verdict = rerun.verdict;
+  c.crossed = AnyBarrierCrossed(rerun);
   const std::size_t n = std::min(nominal.samples.size(), rerun.samples.size());
   for (std::size_t k = 0; k < n; ++k) {
-    const Sample& a = nominal.samples[k];
-    const Sample& b = rerun.samples[k];
+    const sim::Sample& a = nominal.samples[k];
+    const sim::Sample& b = rerun.samples[k];
     c.t_compared = a.t;
     for (std::size_t j = 0; j < a.x.size(); ++j) c.max_state_diff = std::max(c.max_state_diff, AbsDiff(a.x[j], b.x[j]));
     for (int i = 0; i < nominal.num_channels; ++i) {
@@ -45,14 +46,14 @@ RerunComparison Compare(const std::string& label, const SimulationResult& nomina
   return c;
 }
 
-SimulationResult Rerun(const Scenario& sc, const RunOptions& o, const SimulationResult& nominal,
-                       const IntegratorFactory& factory) {
-  RunOptions ro = o;
+sim::SimulationResult Rerun(const sim::Scenario& sc, const sim::RunOptions& o, const sim::SimulationResult& nominal,
+                       const sim::IntegratorFactory& factory) {
+  sim::RunOptions ro = o;
   ro.gains = nominal.gains;
   ro.seed = nominal.seed;
   ro.record = true;
   if (!ro.mode) ro.mode = nominal.mode;
-  return Simulate(sc, ro, factory);
+  return sim::Simulate(sc, ro, factory);
 }
 
 /// True if some channel crossed its barrier by more than factor x the largest e1
@@ -64,13 +65,13 @@ double MaxOf(const std::array<double, 6>& v, int n) {
   return m;
 }
 
-bool RobustCrossing(const Scenario& sc, const SimulationResult& nominal,
-                    const std::vector<const SimulationResult*>& reruns, double factor) {
+bool RobustCrossing(const sim::Scenario& sc, const sim::SimulationResult& nominal,
+                    const std::vector<const sim::SimulationResult*>& reruns, double factor) {
   std::array<double, 6> err{};
   for (std::size_t k = 0; k < nominal.samples.size(); ++k) {
-    const Sample& a = nominal.samples[k];
+    const sim::Sample& a = nominal.samples[k];
     for (int i = 0; i < nominal.num_channels; ++i) {
-      for (const SimulationResult* r : reruns) {
+      for (const sim::SimulationResult* r : reruns) {
         err[i] = std::max(err[i], k < r->samples.size() ? AbsDiff(a.e1_true[i], r->samples[k].e1_true[i]) : HUGE_VAL);
       }
       const double e = std::isfinite(a.e1_true[i]) ? std::abs(a.e1_true[i]) : HUGE_VAL;
@@ -82,29 +83,29 @@ bool RobustCrossing(const Scenario& sc, const SimulationResult& nominal,
 
 }  // namespace
 
-IntegrationBudget CheckIntegrationBudget(const Scenario& scenario, const RunOptions& options,
-                                         const SimulationResult& nominal, bool other_mode,
-                                         const IntegratorFactory& factory) {
+IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const sim::RunOptions& options,
+                                         const sim::SimulationResult& nominal, bool other_mode,
+                                         const sim::IntegratorFactory& factory) {
   IntegrationBudget b;
   b.tighten = scenario.integration.budget_tighten;
   b.factor = scenario.integration.budget_factor;
-  const IntegrationConfig& cfg = scenario.integration;
+  const sim::IntegrationConfig& cfg = scenario.integration;
 
-  Scenario tight = scenario;
+  sim::Scenario tight = scenario;
   tight.integration.rtol = cfg.rtol / b.tighten;
   tight.integration.atol = cfg.atol / b.tighten;
-  const SimulationResult rt = Rerun(tight, options, nominal, factory);
+  const sim::SimulationResult rt = Rerun(tight, options, nominal, factory);
   b.tightened = Compare("tightened", nominal, rt, tight.integration.rtol, tight.integration.atol);
 
-  Scenario second = scenario;
-  (nominal.mode == Mode::kContinuous ? second.integration.continuous_method : second.integration.sampled_method) =
+  sim::Scenario second = scenario;
+  (nominal.mode == sim::Mode::kContinuous ? second.integration.continuous_method : second.integration.sampled_method) =
       SecondMethod(cfg, nominal.mode);
-  const SimulationResult rs = Rerun(second, options, nominal, factory);
+  const sim::SimulationResult rs = Rerun(second, options, nominal, factory);
   b.second_method = Compare("second_method", nominal, rs, cfg.rtol, cfg.atol);
 
   if (other_mode) {
-    RunOptions om = options;
-    om.mode = nominal.mode == Mode::kContinuous ? Mode::kSampled : Mode::kContinuous;
+    sim::RunOptions om = options;
+    om.mode = nominal.mode == sim::Mode::kContinuous ? sim::Mode::kSampled : sim::Mode::kContinuous;
     b.other_mode = Compare("other_mode", nominal, Rerun(scenario, om, nominal, factory), cfg.rtol, cfg.atol);
   }
 
@@ -137,12 +138,12 @@ IntegrationBudget CheckIntegrationBudget(const Scenario& scenario, const RunOpti
                 std::string(!b.tightened.ok ? "tightened: " + b.tightened.message
                             : !b.second_method.ok ? "second method: " + b.second_method.message
                                                   : "shorter record") + ") did not cover the flight";
-  } else if (nominal.verdict == "fail") {
+  } else if (AnyBarrierCrossed(nominal)) {
     // A failure stands if it is beyond the integration error (a crossing by more than
     // factor x the e1 difference so far), or if both reruns fail too: an unstable flight
     // amplifies any difference, so a family of integrations that all fail is the evidence.
     const bool robust = RobustCrossing(scenario, nominal, {&rt, &rs}, b.factor);
-    const bool confirmed = rt.verdict == "fail" && rs.verdict == "fail";
+    const bool confirmed = AnyBarrierCrossed(rt) && AnyBarrierCrossed(rs);
     b.decisive = robust || confirmed;
     b.summary = robust ? "integration error budget: the barrier crossing exceeds " + FormatNumber(b.factor) +
                              " x the reruns' e1 difference"
@@ -161,24 +162,6 @@ IntegrationBudget CheckIntegrationBudget(const Scenario& scenario, const RunOpti
                                  " x the reruns' e1 difference";
   }
   return b;
-}
-
-CheckedFlight SimulateChecked(const Scenario& scenario, const RunOptions& options) {
-  CheckedFlight f;
-  RunOptions o = options;
-  o.record = true;  // the budget compares the records
-  f.result = Simulate(scenario, o);
-  f.budget = CheckIntegrationBudget(scenario, o, f.result);
-  ApplyIntegrationBudget(f.budget, &f.result);
-  return f;
-}
-
-void ApplyIntegrationBudget(const IntegrationBudget& budget, SimulationResult* r) {
-  r->reasons.push_back(budget.summary);
-  if (!budget.decisive && (r->verdict == "pass" || r->verdict == "fail")) {
-    r->reasons.push_back("verdict \"" + r->verdict + "\" made inconclusive by the integration error budget");
-    r->verdict = "inconclusive";
-  }
 }
 
 }  // namespace tricert::verify

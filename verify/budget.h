@@ -7,10 +7,10 @@
 /// Verner, any other table -> Dormand-Prince); the largest difference of the recorded
 /// states and of each channel's e1 against the nominal flight is the error estimate. The
 /// verdict stands when, in every channel, |kb - max|e1|| > budget_factor x that difference;
-/// otherwise a "pass" becomes "inconclusive". A "fail" stands if some crossing exceeds
+/// otherwise a pass becomes inconclusive (verify/barrier.h). A failure stands if some crossing exceeds
 /// budget_factor x the e1 difference up to that instant, or if both reruns fail as well
 /// (an unstable flight amplifies any difference; a family of integrations that all fail is
-/// the evidence); otherwise it too becomes "inconclusive". The other mode (continuous vs
+/// the evidence); otherwise it too becomes inconclusive. The other mode (continuous vs
 /// sampled-data) is flown too and its difference reported: that is a model difference
 /// (the controller's discretisation), not integration error, and does not enter the verdict.
 
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "verify/simulate.h"
+#include "sim/simulate.h"
 
 namespace tricert::verify {
 
@@ -27,11 +27,11 @@ namespace tricert::verify {
 struct RerunComparison {
   std::string label;       ///< "tightened", "second_method", "other_mode"
   std::string integrator;  ///< its method name
-  Mode mode{Mode::kSampled};
+  sim::Mode mode{sim::Mode::kSampled};
   double rtol{0}, atol{0};
   bool ok{true};            ///< integrated over the compared span without failure
   std::string message;      ///< SUNDIALS' message if not
-  std::string verdict;      ///< its own barrier verdict
+  bool crossed{false};      ///< some channel of the rerun reached its barrier
   double t_compared{0};     ///< the common span [0, t_compared] of both records
   double max_state_diff{0};              ///< max |x - x_nominal| over the 12 recorded states
   std::array<double, 6> max_e1_diff{};   ///< per channel, max |e1 - e1_nominal|
@@ -52,22 +52,11 @@ struct IntegrationBudget {
 
 /// Reruns and compares (the nominal's options with its mode/seed/gains). `other_mode`
 /// false skips the continuous-vs-sampled comparison.
-IntegrationBudget CheckIntegrationBudget(const Scenario& scenario, const RunOptions& options,
-                                         const SimulationResult& nominal, bool other_mode = true,
-                                         const IntegratorFactory& factory = SundialsFactory());
-
-/// Turns the nominal's "pass" or "fail" into "inconclusive" when the budget is not
-/// decisive, and adds the budget's summary to its reasons.
-void ApplyIntegrationBudget(const IntegrationBudget& budget, SimulationResult* nominal);
-
-/// A flight with its budget applied: what `tricert simulate` and `run` fly.
-struct CheckedFlight {
-  SimulationResult result;
-  IntegrationBudget budget;
-};
-CheckedFlight SimulateChecked(const Scenario& scenario, const RunOptions& options);
+IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const sim::RunOptions& options,
+                                         const sim::SimulationResult& nominal, bool other_mode = true,
+                                         const sim::IntegratorFactory& factory = sim::SundialsFactory());
 
 /// The second method for a configuration (see the file comment).
-std::string SecondMethod(const IntegrationConfig& cfg, Mode mode);
+std::string SecondMethod(const sim::IntegrationConfig& cfg, sim::Mode mode);
 
 }  // namespace tricert::verify

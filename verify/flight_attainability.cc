@@ -14,12 +14,12 @@ TrajectoryCheckOptions FlightCheckOptions() {
   return o;
 }
 
-TrajectoryAttainability CheckFlightAttainability(const Scenario& scenario, const SimulationResult& r,
+TrajectoryAttainability CheckFlightAttainability(const sim::Scenario& scenario, const sim::SimulationResult& r,
                                                  const TrajectoryCheckOptions& options) {
   if (r.samples.empty()) throw std::invalid_argument("CheckFlightAttainability: the flight has no recorded samples");
   std::vector<AttainabilityQuery> q;
   q.reserve(r.samples.size());
-  for (const Sample& s : r.samples) {
+  for (const sim::Sample& s : r.samples) {
     // The last sample repeats the time of the one before when a flight stopped exactly on
     // a sample; the check needs strictly increasing times.
     if (!q.empty() && !(s.t > q.back().t_s)) continue;

@@ -9,8 +9,8 @@
 /// Kept apart from simulate so that only this library links CGAL.
 
 #include "verify/attainability.h"
-#include "verify/scenario.h"
-#include "verify/simulate.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
 
 namespace tricert::verify {
 
@@ -22,7 +22,7 @@ TrajectoryCheckOptions FlightCheckOptions();
 
 /// Checks the flight's recorded samples (r.samples must not be empty). A commanded thrust
 /// outside what the rotors can produce (the empty set) counts as outside.
-TrajectoryAttainability CheckFlightAttainability(const Scenario& scenario, const SimulationResult& r,
+TrajectoryAttainability CheckFlightAttainability(const sim::Scenario& scenario, const sim::SimulationResult& r,
                                                  const TrajectoryCheckOptions& options = FlightCheckOptions());
 
 }  // namespace tricert::verify

@@ -5,8 +5,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
-
 #include "common/config_reader.h"
 #include "model/control_plant.h"
 
@@ -113,7 +111,7 @@ ChannelMetrics ComputeChannelMetrics(const std::vector<double>& t, const std::ve
   return m;
 }
 
-FlightMetrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& o,
+FlightMetrics ComputeMetrics(const std::vector<sim::Sample>& samples, const MetricsOptions& o,
                              std::string controller) {
   Require(o.num_channels >= 1 && o.num_channels <= model::kNumChannels,
           "ComputeMetrics: expected num_channels in [1, 6], got " + std::to_string(o.num_channels));
@@ -133,7 +131,7 @@ FlightMetrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOp
   f.num_channels = o.num_channels;
   std::vector<double> t;
   std::array<std::vector<double>, 6> e;
-  for (const Sample& s : samples) {
+  for (const sim::Sample& s : samples) {
     if (s.t < o.window_start_s) continue;
     t.push_back(s.t);
     for (int i = 0; i < o.num_channels; ++i) e[i].push_back(s.e1_true[i]);
@@ -155,100 +153,6 @@ FlightMetrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOp
     f.peak_moment_fraction = fr;
   }
   return f;
-}
-
-namespace {
-
-/// One row of the comparison table, the values as optionals (absent = empty / null).
-struct Row {
-  std::string controller, channel, unit;
-  std::array<std::optional<double>, 8> values;  ///< e0 .. settling_time_s
-  bool settled{false};
-  std::optional<double> peak_input;
-  const char* peak_input_unit{""};  ///< "" when the channel has no actuator of its own
-  std::optional<double> peak_input_fraction;
-};
-
-constexpr std::array<const char*, 8> kValueColumns{"e0",  "iae",       "itae",          "rms",
-                                                   "max_abs", "overshoot", "settling_band",
-                                                   "settling_time_s"};
-
-std::vector<Row> Rows(const std::vector<FlightMetrics>& flights) {
-  std::vector<Row> rows;
-  for (const FlightMetrics& f : flights) {
-    for (int i = 0; i < f.num_channels; ++i) {
-      const ChannelMetrics& c = f.channels[i];
-      Row r;
-      r.controller = f.controller;
-      r.channel = model::ChannelName(i);
-      r.unit = model::ChannelUnit(i);
-      r.values = {c.e0, c.iae, c.itae, c.rms, c.max_abs, c.overshoot, c.settling_band, c.settling_time_s};
-      r.settled = c.settling_time_s.has_value();
-      if (i == model::kAltitude) {
-        r.peak_input = f.peak_thrust_N;
-        r.peak_input_unit = "N";
-        r.peak_input_fraction = f.peak_thrust_fraction;
-      } else if (i >= model::kRoll) {
-        const int axis = i - model::kRoll;
-        r.peak_input = f.peak_moment_Nm[axis];
-        r.peak_input_unit = "N m";
-        if (f.peak_moment_fraction) r.peak_input_fraction = (*f.peak_moment_fraction)[axis];
-      }
-      rows.push_back(std::move(r));
-    }
-  }
-  return rows;
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + "\"";
-}
-
-std::string CsvNum(const std::optional<double>& v) { return v ? Num(*v) : std::string(); }
-
-nlohmann::ordered_json JsonNum(const std::optional<double>& v) {
-  if (!v || !std::isfinite(*v)) return nullptr;
-  return *v;
-}
-
-}  // namespace
-
-std::string ComparisonCsv(const std::vector<FlightMetrics>& flights) {
-  std::ostringstream os;
-  os << "controller,channel,unit";
-  for (const char* c : kValueColumns) os << ',' << c;
-  os << ",settled,peak_input,peak_input_unit,peak_input_fraction\n";
-  for (const Row& r : Rows(flights)) {
-    os << CsvField(r.controller) << ',' << r.channel << ',' << r.unit;
-    for (const auto& v : r.values) os << ',' << CsvNum(v);
-    os << ',' << (r.settled ? "true" : "false") << ',' << CsvNum(r.peak_input) << ','
-       << CsvField(r.peak_input_unit) << ',' << CsvNum(r.peak_input_fraction) << '\n';
-  }
-  return os.str();
-}
-
-nlohmann::ordered_json ComparisonJson(const std::vector<FlightMetrics>& flights) {
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  for (const Row& r : Rows(flights)) {
-    nlohmann::ordered_json j;
-    j["controller"] = r.controller;
-    j["channel"] = r.channel;
-    j["unit"] = r.unit;
-    for (std::size_t k = 0; k < kValueColumns.size(); ++k) j[kValueColumns[k]] = JsonNum(r.values[k]);
-    j["settled"] = r.settled;
-    j["peak_input"] = JsonNum(r.peak_input);
-    j["peak_input_unit"] = *r.peak_input_unit == '\0' ? nlohmann::ordered_json(nullptr)
-                                                       : nlohmann::ordered_json(r.peak_input_unit);
-    j["peak_input_fraction"] = JsonNum(r.peak_input_fraction);
-    rows.push_back(std::move(j));
-  }
-  return rows;
 }
 
 }  // namespace tricert::verify

@@ -50,9 +50,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
-#include "verify/simulate.h"
+#include "sim/simulate.h"
 
 namespace tricert::verify {
 
@@ -106,20 +104,7 @@ ChannelMetrics ComputeChannelMetrics(const std::vector<double>& t, const std::ve
 /// The metrics of a recorded flight (Sample.t, e1_true, u1_N, moment_Nm). Throws
 /// std::invalid_argument as above, for no sample in the window, num_channels outside
 /// [1, 6], or a limit that is not > 0.
-FlightMetrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& options,
+FlightMetrics ComputeMetrics(const std::vector<sim::Sample>& samples, const MetricsOptions& options,
                              std::string controller);
-
-/// The comparison table, one row per controller and channel (controller order, then
-/// channel order), columns
-///   controller, channel, unit, e0, iae, itae, rms, max_abs, overshoot, settling_band,
-///   settling_time_s, settled, peak_input, peak_input_unit, peak_input_fraction
-/// where peak_input is the channel's actuator: peak u1 [N] for altitude, peak |M| [N m] for
-/// roll, pitch, yaw, none for x and y (they act through the thrust's direction).
-/// CSV (RFC 4180; a header line; numbers in the shortest round-trip form; an absent value is
-/// an empty field; "inf"/"nan" as such).
-std::string ComparisonCsv(const std::vector<FlightMetrics>& flights);
-/// The same table as a JSON array of row objects with the same keys in the same order; an
-/// absent or non-finite value is null. (Include <nlohmann/json.hpp> to use the result.)
-nlohmann::ordered_json ComparisonJson(const std::vector<FlightMetrics>& flights);
 
 }  // namespace tricert::verify

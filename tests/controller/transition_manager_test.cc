@@ -235,7 +235,7 @@ TYPED_TEST(TransitionControllerTest, WingLiftLowersTheRotorThrustAndTheStepDoesN
   // THEN the rotors are asked for less thrust, x is released, the phase is P1 and the
   // manager's tilt command has started toward the transition tilt
   EXPECT_LT(moving.u1_N, still.u1_N - T(30));
-  EXPECT_NE(moving.status & (kChannelReleased << 1), 0u);
+  EXPECT_NE(moving.released_mask & (1u << 1), 0u);
   EXPECT_NE(moving.status & kTransitionP1, 0u);
   EXPECT_TRUE(moving.transition.active);
   EXPECT_GT(s.manager.tilt_rad, T(0));

@@ -1,1 +1,2 @@
 tricert_add_test(reports_verdict_test SOURCES verdict_test.cc LIBS tricert_reports)
+tricert_add_test(reports_compare_writer_test SOURCES compare_writer_test.cc LIBS tricert_reports)

@@ -1,9 +1,9 @@
-// Tests of reports/verdict.h: the verdict document's requirements, their verdicts and the
-// combination rule, on real flights.
+// Tests of reports/verdict.h: the verdict document renders the checked flight's
+// requirements (verify/check_flight.h) with their evidence, on real flights.
 
 #include "reports/verdict.h"
 
-#include "verify/flight_attainability.h"
+#include "verify/check_flight.h"
 
 #include <gtest/gtest.h>
 
@@ -26,23 +26,24 @@ const json& Find(const json& doc, const std::string& id) {
   return none;
 }
 
-verify::CheckedFlight Fly(const verify::Scenario& s, const std::string& gains) {
-  verify::RunOptions o;
+verify::CheckedFlight Fly(const sim::Scenario& s, const std::string& gains, const verify::CheckOptions& c = {}) {
+  sim::RunOptions o;
   o.gains = gains;
-  o.mode = verify::Mode::kSampled;
-  return verify::SimulateChecked(s, o);
+  o.mode = sim::Mode::kSampled;
+  return verify::CheckFlight(s, o, c);
 }
 
 TEST(VerdictTest, IaobsCase1PassesEveryRequirementButAttainabilityWithEvidence) {
-  const verify::Scenario s = verify::LoadScenario(kCase1);
+  const sim::Scenario s = sim::LoadScenario(kCase1);
   const auto f = Fly(s, "IAOBS");
-  const auto att = verify::CheckFlightAttainability(s, f.result);
-  const json j = VerdictJson(s, f.result, FlightEvidence{&f.budget, &att});
+  const json j = VerdictJson(s, f);
   EXPECT_EQ(j["schema"], kVerdictSchema);
   std::set<std::string> ids;
   for (const auto& q : j["requirements"]) {
     ids.insert(q["id"].get<std::string>());
-    EXPECT_TRUE(q.contains("requires") && q.contains("source") && q.contains("evidence")) << q["id"];
+    EXPECT_TRUE(q.contains("requires") && q.contains("source") && q.contains("evidence") && q.contains("summary"))
+        << q["id"];
+    EXPECT_EQ(q["required"], true);
     // THEN everything passes but ATTAIN: the first second's ~50 N m of moment demand is
     // beyond what the vehicle's rotors can give (doc 01 s8), so the document fails
     EXPECT_EQ(q["verdict"], q["id"] == "ATTAIN" ? "fail" : "pass") << q.dump(2);
@@ -66,9 +67,10 @@ TEST(VerdictTest, IaobsCase1PassesEveryRequirementButAttainabilityWithEvidence) 
 }
 
 TEST(VerdictTest, BsGainsFailTheGainConditionsAndSoTheDocument) {
-  const verify::Scenario s = verify::LoadScenario(kCase1);
-  const auto f = Fly(s, "BS");
-  const json j = VerdictJson(s, f.result, FlightEvidence{&f.budget, nullptr});
+  const sim::Scenario s = sim::LoadScenario(kCase1);
+  verify::CheckOptions c;
+  c.attainability = false;
+  const json j = VerdictJson(s, Fly(s, "BS", c));
   // THEN every GAIN fails on l = 1 (rho = 0), while the barriers pass: the document fails
   for (const char* ch : {"altitude", "roll", "yaw"}) {
     EXPECT_EQ(Find(j, std::string("GAIN-") + ch)["verdict"], "fail");
@@ -78,42 +80,30 @@ TEST(VerdictTest, BsGainsFailTheGainConditionsAndSoTheDocument) {
   EXPECT_EQ(j["verdict"], "fail");
 }
 
-TEST(VerdictTest, PidHasNoLyapunovOrGainRequirementsAndAMissingBudgetIsInconclusive) {
-  const verify::Scenario s = verify::LoadScenario(kCase1);
-  verify::RunOptions o;
-  o.gains = "PID";
-  const auto r = verify::Simulate(s, o);
-  const json j = VerdictJson(s, r, FlightEvidence{});
+TEST(VerdictTest, PidHasNoLyapunovOrGainRequirementsAndASwitchedOffCheckIsNotRun) {
+  const sim::Scenario s = sim::LoadScenario(kCase1);
+  verify::CheckOptions c;
+  c.integration_budget = false;
+  c.attainability = false;
+  const json j = VerdictJson(s, Fly(s, "PID", c));
   for (const auto& q : j["requirements"]) {
     const std::string id = q["id"];
     EXPECT_TRUE(id.rfind("LYAP-", 0) != 0 && id.rfind("GAIN-", 0) != 0) << id;
   }
-  EXPECT_EQ(Find(j, "INT-BUDGET")["verdict"], "inconclusive");
-  EXPECT_EQ(Find(j, "ATTAIN")["verdict"], "inconclusive");
-  EXPECT_NE(j["verdict"], "pass");
+  EXPECT_EQ(Find(j, "INT-BUDGET")["verdict"], "not_run");
+  EXPECT_EQ(Find(j, "ATTAIN")["verdict"], "not_run");
+  // a required check that did not run is never a pass
+  EXPECT_EQ(j["verdict"], "not_run");
 }
 
 TEST(VerdictTest, Case2PassesEveryRequirementIncludingAttainability) {
   // GIVEN Case 2 (position system, ideal attitude: no moments, the thrust near hover)
-  const verify::Scenario s = verify::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
+  const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
   const auto f = Fly(s, "IAOBS");
-  const auto att = verify::CheckFlightAttainability(s, f.result);
-  const json j = VerdictJson(s, f.result, FlightEvidence{&f.budget, &att});
+  const json j = VerdictJson(s, f);
   for (const auto& q : j["requirements"]) EXPECT_EQ(q["verdict"], "pass") << q.dump(2);
   EXPECT_EQ(j["verdict"], "pass");
   EXPECT_GT(Find(j, "ATTAIN")["evidence"]["worst_margin_Nm"].get<double>(), 0.0);
-}
-
-TEST(VerdictTest, CombineTakesTheWorst) {
-  auto doc = [](std::initializer_list<const char*> vs) {
-    json a = json::array();
-    for (const char* v : vs) a.push_back({{"verdict", v}});
-    return a;
-  };
-  EXPECT_EQ(CombineVerdicts(doc({"pass", "pass"})), "pass");
-  EXPECT_EQ(CombineVerdicts(doc({"pass", "inconclusive"})), "inconclusive");
-  EXPECT_EQ(CombineVerdicts(doc({"inconclusive", "fail", "pass"})), "fail");
-  EXPECT_EQ(CombineVerdicts(json::array()), "pass");
 }
 
 }  // namespace

@@ -133,9 +133,10 @@ TEST(CliTest, SimulateCase1WritesTrajectoryAndResult) {
   const fs::path out = dir / "case1";
   // GIVEN the shipped Case 1 WHEN `tricert simulate` flies it (its default: IAOBS, sampled)
   const CliRun r = Tricert({"simulate", kCase1, "--out", out.string()}, dir);
-  // THEN exit 0, a summary with the verdict, and both files
-  ASSERT_EQ(r.exit_code, 0) << Describe(r);
-  EXPECT_NE(r.out.find("verdict: pass"), std::string::npos) << Describe(r);
+  // THEN exit 1: every barrier holds, but the first second's moments are beyond what the
+  // vehicle's rotors give (ATTAIN, doc 01 s8), and every requirement decides by default
+  ASSERT_EQ(r.exit_code, 1) << Describe(r);
+  EXPECT_NE(r.out.find("verdict: fail (barriers: pass)"), std::string::npos) << Describe(r);
   ASSERT_TRUE(fs::exists(out / "trajectory.csv"));
   ASSERT_TRUE(fs::exists(out / "result.json"));
 
@@ -168,8 +169,9 @@ TEST(CliTest, SimulateCase1WritesTrajectoryAndResult) {
 
   // result.json: the verdict and every channel's summary.
   const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
-  EXPECT_EQ(j["schema"], "tricert.simulate/1");
-  EXPECT_EQ(j["verdict"], "pass");
+  EXPECT_EQ(j["schema"], "tricert.simulate/2");
+  EXPECT_EQ(j["verdict"], "fail");
+  EXPECT_EQ(j["barrier_verdict"], "pass");
   EXPECT_EQ(j["gains"], "IAOBS");
   EXPECT_EQ(j["mode"], "sampled");
   EXPECT_EQ(j["seed"], 1);
@@ -190,13 +192,75 @@ TEST(CliTest, SimulateCase1WritesTrajectoryAndResult) {
   }
   // The two files tell the same story: the CSV's max |e1_ratio_x| is the JSON's.
   EXPECT_TRUE(CompareNear(max_ratio_x, j["channels"]["x"]["max_barrier_ratio"].get<double>(), 1e-15, 0.0));
+  // AND verdict.json's verdict is result.json's (one verdict, computed once)
+  const auto v = nlohmann::json::parse(ReadText(out / "verdict.json"));
+  EXPECT_EQ(v["verdict"], j["verdict"]);
+}
+
+TEST(CliTest, RequireChoosesTheRequirementsThatDecide) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1 IAOBS (fails ATTAIN only) WHEN only the barriers and the budget decide
+  const CliRun r = Tricert({"simulate", kCase1, "--require", "BLF,INT-BUDGET", "--out", (dir / "o").string()}, dir);
+  // THEN exit 0, and ATTAIN is still reported as a failure that does not decide
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  const auto v = nlohmann::json::parse(ReadText(dir / "o" / "verdict.json"));
+  EXPECT_EQ(v["verdict"], "pass");
+  bool attain = false;
+  for (const auto& q : v["requirements"]) {
+    if (q["id"] == "ATTAIN") {
+      attain = true;
+      EXPECT_EQ(q["verdict"], "fail");
+      EXPECT_EQ(q["required"], false);
+    }
+  }
+  EXPECT_TRUE(attain);
+  // AND an unknown requirement is bad input, named, before any flight
+  const CliRun bad = Tricert({"simulate", kCase1, "--require", "BLF,WING", "--out", (dir / "p").string()}, dir);
+  EXPECT_EQ(bad.exit_code, 2) << Describe(bad);
+  EXPECT_NE(bad.err.find("\"WING\""), std::string::npos) << Describe(bad);
+  EXPECT_FALSE(fs::exists(dir / "p"));
+}
+
+TEST(CliTest, ReportedBarrierRatiosAreTheTrajectorysForEveryController) {
+  // GIVEN Case 1 WHEN flown with each controller (the PID's status bits once collided with
+  // the "released" mask and switched its attitude checks off)
+  for (const char* gains : {"IAOBS", "BS", "PID"}) {
+    SCOPED_TRACE(gains);
+    const fs::path dir = FreshDir();
+    const CliRun r = Tricert({"simulate", kCase1, "--gains", gains, "--out", (dir / "o").string()}, dir);
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << Describe(r);
+    // THEN every channel's max_barrier_ratio in result.json is the max |e1_ratio_<ch>| of
+    // trajectory.csv
+    std::ifstream csv(dir / "o" / "trajectory.csv");
+    std::string header;
+    ASSERT_TRUE(std::getline(csv, header));
+    const auto columns = SplitCsvLine(header);
+    std::vector<std::size_t> col;
+    for (const char* ch : kChannels) {
+      const auto at = std::find(columns.begin(), columns.end(), std::string("e1_ratio_") + ch);
+      ASSERT_NE(at, columns.end()) << ch;
+      col.push_back(static_cast<std::size_t>(at - columns.begin()));
+    }
+    std::vector<double> max_ratio(col.size(), 0.0);
+    for (std::string line; std::getline(csv, line);) {
+      const auto cells = SplitCsvLine(line);
+      for (std::size_t i = 0; i < col.size(); ++i) max_ratio[i] = std::max(max_ratio[i], std::abs(std::stod(cells[col[i]])));
+    }
+    const auto j = nlohmann::json::parse(ReadText(dir / "o" / "result.json"));
+    for (std::size_t i = 0; i < col.size(); ++i) {
+      EXPECT_TRUE(CompareNear(j["channels"][kChannels[i]]["max_barrier_ratio"].get<double>(), max_ratio[i], 1e-15, 0.0))
+          << kChannels[i];
+    }
+  }
 }
 
 TEST(CliTest, SimulateContinuousMode) {
   const fs::path dir = FreshDir();
   const fs::path out = dir / "case1_continuous";
-  // GIVEN Case 1 WHEN flown with --mode continuous --gains BS THEN exit 0 and the result says so
-  const CliRun r = Tricert({"simulate", kCase1, "--mode", "continuous", "--gains", "BS", "--out", out.string()}, dir);
+  // GIVEN Case 1 WHEN flown with --mode continuous --gains BS, the barriers alone deciding
+  // (BS fails GAIN: rho = 0) THEN exit 0 and the result says so
+  const CliRun r = Tricert({"simulate", kCase1, "--mode", "continuous", "--gains", "BS", "--require", "BLF", "--out",
+                            out.string()}, dir);
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
   EXPECT_EQ(j["verdict"], "pass");

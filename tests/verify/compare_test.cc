@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/errors.h"
 #include "tests/common/files.h"
 
@@ -16,20 +18,23 @@ using tricert::testing::kCase1;
 
 TEST(CompareTest, FliesEveryControllerOfTheScenarioInOrder) {
   // GIVEN Case 1, which defines IAOBS, BS and a [pid] table
-  const Scenario s = LoadScenario(kCase1);
+  const sim::Scenario s = sim::LoadScenario(kCase1);
   ASSERT_EQ(s.ControllerNames(), (std::vector<std::string>{"IAOBS", "BS", "PID"}));
   // WHEN the three are compared in sampled-data mode over the steady state (t >= 4 s)
-  RunOptions opt;
-  opt.mode = Mode::kSampled;
-  const Comparison c = CompareControllers(s, opt, {}, 4.0);
+  sim::RunOptions opt;
+  opt.mode = sim::Mode::kSampled;
+  CheckOptions check;
+  check.compare_modes = false;
+  check.attainability = false;
+  const Comparison c = CompareControllers(s, opt, {}, 4.0, check);
   // THEN there is one flight and one metrics row set per controller, in order, all inside
   // their barriers, with the metrics window starting at 4 s
   ASSERT_EQ(c.flights.size(), 3u);
   ASSERT_EQ(c.metrics.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(c.flights[i].gains, s.ControllerNames()[i]);
+    EXPECT_EQ(c.flights[i].result.gains, s.ControllerNames()[i]);
     EXPECT_EQ(c.metrics[i].controller, s.ControllerNames()[i]);
-    EXPECT_EQ(c.flights[i].verdict, "pass") << c.flights[i].gains;
+    EXPECT_EQ(BarrierVerdict(c.flights[i]), Verdict::kPass) << c.flights[i].result.gains;
     EXPECT_NEAR(c.metrics[i].t0, 4.0, 1e-9);
   }
   // AND the paper's steady-state claim holds on this model: IAOBS has the smallest x and y
@@ -41,18 +46,25 @@ TEST(CompareTest, FliesEveryControllerOfTheScenarioInOrder) {
   }
 }
 
+TEST(CompareTest, AWindowPastTheFlightIsRefusedBeforeFlying) {
+  const sim::Scenario s = sim::LoadScenario(kCase1);
+  EXPECT_THROW(CompareControllers(s, {}, {}, s.duration_s), ConfigError);
+  EXPECT_THROW(CompareControllers(s, {}, {}, 1e9), ConfigError);
+  EXPECT_THROW(CompareControllers(s, {}, {}, std::nan("")), ConfigError);
+}
+
 TEST(CompareTest, PidIsSelectedByNameOnlyWhenTheScenarioHasOne) {
   // GIVEN Case 1 (with [pid]) WHEN "PID" is flown THEN it is the PID baseline
-  const Scenario s = LoadScenario(kCase1);
-  RunOptions opt;
+  const sim::Scenario s = sim::LoadScenario(kCase1);
+  sim::RunOptions opt;
   opt.gains = "PID";
-  const auto r = Simulate(s, opt);
+  const auto r = sim::Simulate(s, opt);
   EXPECT_EQ(r.gains, "PID");
   EXPECT_TRUE(r.integration_ok);
   // AND a scenario without [pid] refuses the name, listing its gain sets
-  Scenario no_pid = s;
+  sim::Scenario no_pid = s;
   no_pid.pid.reset();
-  EXPECT_THROW(Simulate(no_pid, opt), ConfigError);
+  EXPECT_THROW(sim::Simulate(no_pid, opt), ConfigError);
 }
 
 }  // namespace

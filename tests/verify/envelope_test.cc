@@ -13,7 +13,8 @@
 
 #include "tests/common/compare.h"
 #include "verify/lyapunov.h"
-#include "verify/simulate.h"
+#include "sim/simulate.h"
+#include "verify/check_flight.h"
 
 namespace tricert::verify {
 namespace {
@@ -167,17 +168,18 @@ TEST(EnvelopeTest, BadSeriesAreRefused) {
 
 TEST(EnvelopeTest, PaperCase1EnvelopesHoldAndBoundTheError) {
   // GIVEN the paper's Case 1 with its IAOBS gains, in both modes
-  const Scenario sc = LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case1.toml");
-  for (Mode m : {Mode::kContinuous, Mode::kSampled}) {
-    RunOptions o;
+  const sim::Scenario sc = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case1.toml");
+  for (sim::Mode m : {sim::Mode::kContinuous, sim::Mode::kSampled}) {
+    sim::RunOptions o;
     o.gains = "IAOBS";
     o.mode = m;
-    const SimulationResult r = Simulate(sc, o);
-    ASSERT_EQ(r.envelopes.size(), 6u);
+    const sim::SimulationResult r = sim::Simulate(sc, o);
+    const std::vector<EnvelopeReport> envelopes = MonitorFlightEnvelopes(sc, r);
+    ASSERT_EQ(envelopes.size(), 6u);
     for (int i = 0; i < 6; ++i) {
-      const EnvelopeReport& e = r.envelopes[i];
+      const EnvelopeReport& e = envelopes[i];
       // THEN every channel's V stays under its envelope, and so |e1| under its bound
-      EXPECT_TRUE(e.held) << i << " " << ModeName(m);
+      EXPECT_TRUE(e.held) << i << " " << sim::ModeName(m);
       EXPECT_GE(e.min_bound_margin, 0.0) << i;
       EXPECT_GT(e.analysis.rho, 0.0) << i;
       ASSERT_TRUE(e.level_e1_bound.has_value());
@@ -187,9 +189,9 @@ TEST(EnvelopeTest, PaperCase1EnvelopesHoldAndBoundTheError) {
     }
   }
   // and a PID run has no envelope (no BLF)
-  RunOptions p;
+  sim::RunOptions p;
   p.gains = "PID";
-  EXPECT_TRUE(Simulate(sc, p).envelopes.empty());
+  EXPECT_TRUE(MonitorFlightEnvelopes(sc, sim::Simulate(sc, p)).empty());
 }
 
 }  // namespace

@@ -12,17 +12,17 @@
 namespace tricert::verify {
 namespace {
 
-SimulationResult Fly(const std::string& name) {
-  const Scenario s = LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/" + name);
-  RunOptions o;
-  o.mode = Mode::kSampled;
-  return Simulate(s, o);
+sim::SimulationResult Fly(const std::string& name) {
+  const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/" + name);
+  sim::RunOptions o;
+  o.mode = sim::Mode::kSampled;
+  return sim::Simulate(s, o);
 }
 
 TEST(FlightAttainabilityTest, FullVehicleCase1AsksForMomentsTheRotorsCannotGiveAtFirst) {
   // GIVEN Case 1 on the full vehicle: its first second demands up to ~50 N m (doc 01 s8)
-  const Scenario s = LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case1_full.toml");
-  const SimulationResult r = Fly("paper_case1_full.toml");
+  const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case1_full.toml");
+  const sim::SimulationResult r = Fly("paper_case1_full.toml");
   const TrajectoryAttainability a = CheckFlightAttainability(s, r);
   // THEN one margin per sample, some of them negative in the first second, and the time
   // outside is the count of those samples times the 10 ms period
@@ -33,13 +33,13 @@ TEST(FlightAttainabilityTest, FullVehicleCase1AsksForMomentsTheRotorsCannotGiveA
   EXPECT_NEAR(a.time_outside_s, 0.01 * static_cast<double>(a.samples_outside), 1e-9);
   // and a sample's margin is that of the set built at its own operating point
   const auto& k = a.samples[static_cast<std::size_t>(std::llround(a.worst_margin_t_s / 0.01))];
-  const Sample& smp = r.samples[static_cast<std::size_t>(std::llround(a.worst_margin_t_s / 0.01))];
+  const sim::Sample& smp = r.samples[static_cast<std::size_t>(std::llround(a.worst_margin_t_s / 0.01))];
   const AttainableMomentSet set(s.vehicle, {smp.collective_tilt_rad, smp.u1_N, smp.airspeed_m_s});
   EXPECT_NEAR(k.margin_Nm, set.SignedDistance(smp.moment_Nm), 1e-2);
 }
 
 TEST(FlightAttainabilityTest, Case2StaysInside) {
-  const Scenario s = LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
+  const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
   const TrajectoryAttainability a = CheckFlightAttainability(s, Fly("paper_case2.toml"));
   EXPECT_EQ(a.samples_outside, 0u);
   EXPECT_GT(a.worst_margin_Nm, 0.0);
@@ -47,8 +47,8 @@ TEST(FlightAttainabilityTest, Case2StaysInside) {
 }
 
 TEST(FlightAttainabilityTest, AFlightWithoutSamplesIsRefused) {
-  const Scenario s = LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
-  EXPECT_THROW(CheckFlightAttainability(s, SimulationResult{}), std::invalid_argument);
+  const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
+  EXPECT_THROW(CheckFlightAttainability(s, sim::SimulationResult{}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 // Tests of the transition flight (issue 3, deliverable 4): scenarios/transition.toml flown
-// closed loop (verify/simulate.h with controller/transition_controller.h), its summary
-// (verify/transition_report.h) and result.json block, and the [transition] table's
-// located errors. Each flight is 14 s of the full vehicle (~20 ms in Release).
+// closed loop (sim/simulate.h with controller/transition_controller.h), its summary
+// (sim/transition_stats.h), its requirement TRANS (verify/check_flight.h) and result.json
+// block, and the [transition] table's located errors. Each flight is 14 s of the full
+// vehicle (~20 ms in Release).
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 
 #include "common/errors.h"
@@ -13,8 +15,9 @@
 #include "model/trim.h"
 #include "reports/run_writer.h"
 #include "tests/common/files.h"
-#include "verify/scenario.h"
-#include "verify/simulate.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
+#include "verify/check_flight.h"
 
 namespace tricert::verify {
 namespace {
@@ -24,11 +27,18 @@ using tricert::testing::ReadText;
 
 const std::string kTransition = kSourceDir + "/scenarios/transition.toml";
 
-SimulationResult Fly(const Scenario& s, const std::string& gains = "") {
-  RunOptions opt;
+/// The flight checked on its barriers and its transition (the budget and the attainability
+/// check, tested elsewhere, are off: the verdict is decided by BLF and TRANS).
+CheckedFlight Fly(const sim::Scenario& s, const std::string& gains = "",
+                  std::optional<sim::Mode> mode = std::nullopt) {
+  sim::RunOptions opt;
   opt.gains = gains;
-  opt.record = false;
-  return Simulate(s, opt);
+  opt.mode = mode;
+  CheckOptions c;
+  c.integration_budget = false;
+  c.attainability = false;
+  c.require = RequirementFilter::Parse("BLF,TRANS");
+  return CheckFlight(s, opt, c);
 }
 
 /// The shipped file with one line replaced (the test fails if the line is not there).
@@ -40,9 +50,10 @@ std::string WithLine(const std::string& from, const std::string& to) {
   return text;
 }
 
-void ExpectCompletedInsideEveryBarrier(const Scenario& s, const SimulationResult& r) {
+void ExpectCompletedInsideEveryBarrier(const sim::Scenario& s, const CheckedFlight& f) {
+  const sim::SimulationResult& r = f.result;
   ASSERT_TRUE(r.transition.has_value());
-  const TransitionSummary& t = *r.transition;
+  const sim::TransitionSummary& t = *r.transition;
   // THEN it reaches full tilt, ends inside the cruise band, loses less altitude than the
   // scenario states, and every channel in charge stayed inside its barrier
   ASSERT_TRUE(t.full_tilt_s.has_value());
@@ -55,7 +66,7 @@ void ExpectCompletedInsideEveryBarrier(const Scenario& s, const SimulationResult
   for (int i = 0; i < r.num_channels; ++i) {
     EXPECT_FALSE(r.channels[i].first_violation_s.has_value()) << model::ChannelName(i);
     EXPECT_LT(r.channels[i].max_barrier_ratio, 1.0) << model::ChannelName(i);
-    for (int p = 0; p < kNumTransitionPhases; ++p) {
+    for (int p = 0; p < sim::kNumTransitionPhases; ++p) {
       if (t.max_barrier_ratio[p][i]) {
         EXPECT_LT(*t.max_barrier_ratio[p][i], 1.0) << model::ChannelName(i) << " " << p;
       }
@@ -68,17 +79,17 @@ void ExpectCompletedInsideEveryBarrier(const Scenario& s, const SimulationResult
   EXPECT_FALSE(t.max_barrier_ratio[3][model::kX].has_value());
   ASSERT_TRUE(t.x_released_s.has_value());
   EXPECT_DOUBLE_EQ(*t.x_released_s, s.reference.start_s);
-  EXPECT_EQ(r.verdict, "pass");
+  EXPECT_EQ(f.verdict, Verdict::kPass);
 }
 
 TEST(TransitionTest, TransitionScenarioCompletes) {
   // GIVEN the shipped transition: hover at 30 m, 18 m/s commanded at 1 s, IAOBS, 100 Hz
-  const Scenario s = LoadScenario(kTransition);
+  const sim::Scenario s = sim::LoadScenario(kTransition);
   // WHEN it is flown
-  const SimulationResult r = Fly(s);
-  ExpectCompletedInsideEveryBarrier(s, r);
+  const CheckedFlight f = Fly(s);
+  ExpectCompletedInsideEveryBarrier(s, f);
   // AND result.json carries the transition's numbers
-  const auto j = reports::ResultJson(s, r);
+  const auto j = reports::ResultJson(s, f);
   ASSERT_TRUE(j.contains("transition"));
   EXPECT_TRUE(j["transition"]["completed"].get<bool>());
   EXPECT_TRUE(j["transition"]["full_tilt_s"].is_number());
@@ -89,17 +100,14 @@ TEST(TransitionTest, TransitionScenarioCompletes) {
 }
 
 TEST(TransitionTest, TransitionScenarioCompletesInContinuousMode) {
-  const Scenario s = LoadScenario(kTransition);
-  RunOptions opt;
-  opt.mode = Mode::kContinuous;
-  opt.record = false;
-  ExpectCompletedInsideEveryBarrier(s, Simulate(s, opt));
+  const sim::Scenario s = sim::LoadScenario(kTransition);
+  ExpectCompletedInsideEveryBarrier(s, Fly(s, "", sim::Mode::kContinuous));
 }
 
 TEST(TransitionTest, CruiseEndsNearTheLevelTrim) {
   // GIVEN the shipped transition flown to its end
-  const Scenario s = LoadScenario(kTransition);
-  const SimulationResult r = Fly(s);
+  const sim::Scenario s = sim::LoadScenario(kTransition);
+  const sim::SimulationResult r = Fly(s).result;
   ASSERT_TRUE(r.transition.has_value());
   // THEN its final pitch is the level trim's at its final airspeed (model/trim.h: alpha =
   // theta in level flight) within 0.5 deg: the manager's known lift and the fixed-wing
@@ -112,70 +120,73 @@ TEST(TransitionTest, CruiseEndsNearTheLevelTrim) {
 }
 
 TEST(TransitionTest, TransitionScenarioCompletesWithTheBsGains) {
-  const Scenario s = LoadScenario(kTransition);
+  const sim::Scenario s = sim::LoadScenario(kTransition);
   ExpectCompletedInsideEveryBarrier(s, Fly(s, "BS"));
 }
 
 TEST(TransitionTest, AStatedBoundTheFlightExceedsFailsIt) {
   // GIVEN the same flight held to a 1 mm altitude loss
-  const Scenario s = LoadScenarioFromString(WithLine("max_altitude_loss_m = 2.0", "max_altitude_loss_m = 0.001"),
+  const sim::Scenario s = sim::LoadScenarioFromString(WithLine("max_altitude_loss_m = 2.0", "max_altitude_loss_m = 0.001"),
                                             "transition_tight.toml");
-  const SimulationResult r = Fly(s);
+  const CheckedFlight f = Fly(s);
+  const sim::SimulationResult& r = f.result;
   // THEN the transition is not completed, and the verdict says why
   ASSERT_TRUE(r.transition.has_value());
   EXPECT_FALSE(r.transition->completed);
-  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_EQ(f.verdict, Verdict::kFail);
+  EXPECT_EQ(BarrierVerdict(f), Verdict::kPass);
   bool said = false;
-  for (const auto& why : r.reasons) said = said || why.find("altitude loss") != std::string::npos;
+  for (const auto& why : f.reasons) said = said || (why.rfind("TRANS fail", 0) == 0 && why.find("altitude loss") != std::string::npos);
   EXPECT_TRUE(said);
 }
 
 TEST(TransitionTest, WithoutTheKnownLiftTheAltitudeBarrierFails) {
   // GIVEN the same flight with the wing's lift and drag NOT known to the altitude law and
   // the observers (doc 01 s8, mechanism 1)
-  const Scenario s = LoadScenarioFromString(
+  const sim::Scenario s = sim::LoadScenarioFromString(
       WithLine("max_altitude_loss_m = 2.0", "known_aero = false\nmax_altitude_loss_m = 2.0"), "transition_unknown.toml");
-  const SimulationResult r = Fly(s);
+  const CheckedFlight f = Fly(s);
+  const sim::SimulationResult& r = f.result;
   // THEN the altitude barrier is crossed after full tilt and the transition does not complete
   ASSERT_TRUE(r.transition.has_value());
   ASSERT_TRUE(r.channels[model::kAltitude].first_violation_s.has_value());
   ASSERT_TRUE(r.transition->full_tilt_s.has_value());
   EXPECT_GT(*r.channels[model::kAltitude].first_violation_s, *r.transition->full_tilt_s);
   EXPECT_FALSE(r.transition->completed);
-  EXPECT_EQ(r.verdict, "fail");
+  EXPECT_EQ(f.verdict, Verdict::kFail);
 }
 
 TEST(TransitionTest, AHeadwindNeedsTheWindEstimate) {
   // GIVEN a 3 m/s headwind (flying north into wind from the north)
   const std::string windy = WithLine("[initial]", "[wind]\nnorth_m_s = -3.0\n\n[initial]");
   // WHEN the air-data system knows the wind THEN the transition completes at 18 m/s of air
-  const Scenario known = LoadScenarioFromString(windy, "transition_headwind.toml");
+  const sim::Scenario known = sim::LoadScenarioFromString(windy, "transition_headwind.toml");
   ExpectCompletedInsideEveryBarrier(known, Fly(known));
   // WHEN the manager's air data are the ground velocity THEN the ground speed settles below
   // the 16 m/s transition airspeed (the true airspeed is above it): no full tilt, a fail
   std::string text = windy;
   const std::string from = "max_altitude_loss_m = 2.0";
   text.replace(text.find(from), from.size(), "wind_known = false\n" + from);
-  const SimulationResult r = Fly(LoadScenarioFromString(text, "transition_headwind_unknown.toml"));
-  ASSERT_TRUE(r.transition.has_value());
-  EXPECT_FALSE(r.transition->full_tilt_s.has_value());
-  EXPECT_EQ(r.verdict, "fail");
+  const CheckedFlight f = Fly(sim::LoadScenarioFromString(text, "transition_headwind_unknown.toml"));
+  ASSERT_TRUE(f.result.transition.has_value());
+  EXPECT_FALSE(f.result.transition->full_tilt_s.has_value());
+  EXPECT_EQ(f.verdict, Verdict::kFail);
 }
 
 TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
   // GIVEN the flight stopped at 5 s, before the transition airspeed
-  const Scenario s = LoadScenarioFromString(WithLine("duration_s = 14.0", "duration_s = 5.0"), "transition_5s.toml");
-  const SimulationResult r = Fly(s);
-  ASSERT_TRUE(r.transition.has_value());
-  EXPECT_FALSE(r.transition->full_tilt_s.has_value());
-  EXPECT_FALSE(r.transition->completed);
-  EXPECT_EQ(r.verdict, "fail");
+  const sim::Scenario s = sim::LoadScenarioFromString(WithLine("duration_s = 14.0", "duration_s = 5.0"), "transition_5s.toml");
+  const CheckedFlight f = Fly(s);
+  ASSERT_TRUE(f.result.transition.has_value());
+  EXPECT_FALSE(f.result.transition->full_tilt_s.has_value());
+  EXPECT_FALSE(f.result.transition->completed);
+  EXPECT_EQ(f.verdict, Verdict::kFail);
 }
 
 TEST(TransitionTest, TransitionTableErrorsAreLocated) {
   // A tilt beyond fixed-wing: file:line:column, the dotted field, the value, the range.
   try {
-    LoadScenarioFromString(WithLine("transition_tilt_deg = 40.0", "transition_tilt_deg = 95.0"), "t.toml");
+    sim::LoadScenarioFromString(WithLine("transition_tilt_deg = 40.0", "transition_tilt_deg = 95.0"), "t.toml");
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
@@ -184,16 +195,16 @@ TEST(TransitionTest, TransitionTableErrorsAreLocated) {
     EXPECT_NE(m.find("expected"), std::string::npos) << m;
   }
   // A cruise airspeed below the transition airspeed.
-  EXPECT_THROW(LoadScenarioFromString(WithLine("airspeed_m_s = 18.0", "airspeed_m_s = 15.5"), "t.toml"), ConfigError);
+  EXPECT_THROW(sim::LoadScenarioFromString(WithLine("airspeed_m_s = 18.0", "airspeed_m_s = 15.5"), "t.toml"), ConfigError);
   // A misspelt field.
-  EXPECT_THROW(LoadScenarioFromString(WithLine("p2_duration_s = 0.5", "p2_duration = 0.5"), "t.toml"), ConfigError);
+  EXPECT_THROW(sim::LoadScenarioFromString(WithLine("p2_duration_s = 0.5", "p2_duration = 0.5"), "t.toml"), ConfigError);
   // The transition needs the full vehicle.
-  EXPECT_THROW(LoadScenarioFromString(WithLine("plant = \"full\"", "plant = \"cascade\""), "t.toml"), ConfigError);
+  EXPECT_THROW(sim::LoadScenarioFromString(WithLine("plant = \"full\"", "plant = \"cascade\""), "t.toml"), ConfigError);
   // The PID baseline has no transition.
-  const Scenario s = LoadScenario(kTransition);
-  RunOptions opt;
+  const sim::Scenario s = sim::LoadScenario(kTransition);
+  sim::RunOptions opt;
   opt.gains = "PID";
-  EXPECT_THROW(Simulate(s, opt), ConfigError);
+  EXPECT_THROW(sim::Simulate(s, opt), ConfigError);
 }
 
 }  // namespace

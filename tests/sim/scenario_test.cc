@@ -6,7 +6,7 @@
 // checked to have happened exactly once, so a change of the shipped file cannot turn these
 // tests into tests of an unchanged file.
 
-#include "verify/scenario.h"
+#include "sim/scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -25,7 +25,7 @@
 #include "tests/common/compare.h"
 #include "tests/common/files.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 namespace {
 
 using tricert::testing::CompareNear;
@@ -307,4 +307,4 @@ TEST(ScenarioTest, SamplePeriodTooLongForTheForwardEulerObserverIsRefused) {
 }
 
 }  // namespace
-}  // namespace tricert::verify
+}  // namespace tricert::sim

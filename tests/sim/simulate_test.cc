@@ -5,7 +5,8 @@
 // with held noise: one CVODE restart per sample) in Release, ~20x that under ASan+UBSan
 // Debug, so the flights below are few and each test flies only what it checks.
 
-#include "verify/simulate.h"
+#include "sim/simulate.h"
+#include "verify/check_flight.h"
 
 #include <gtest/gtest.h>
 
@@ -26,9 +27,9 @@
 #include "model/control_plant.h"
 #include "tests/common/compare.h"
 #include "tests/common/files.h"
-#include "verify/scenario.h"
+#include "sim/scenario.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 namespace {
 
 using tricert::testing::CompareNear;
@@ -37,7 +38,7 @@ using tricert::testing::kCase2;
 using tricert::testing::kSourceDir;
 using tricert::testing::ReadText;
 
-const std::string kReferenceAnswer = kSourceDir + "/tests/verify/data/paper_case1_iaobs_sampled.json";
+const std::string kReferenceAnswer = kSourceDir + "/tests/sim/data/paper_case1_iaobs_sampled.json";
 
 
 /// Case 1 with one integrator step allowed per sample interval: its integration must fail.
@@ -81,7 +82,7 @@ TEST_P(BarrierTest, EveryChannelStaysInsideItsBarrier) {
   const SimulationResult r = Fly(s, fc.gains, fc.mode, /*record=*/true);
   // THEN the integration reached the end and every channel kept |e1| < kb
   ASSERT_TRUE(r.integration_ok) << r.integration_message;
-  EXPECT_EQ(r.verdict, "pass");
+  for (int i = 0; i < r.num_channels; ++i) EXPECT_FALSE(r.channels[i].first_violation_s) << i;
   EXPECT_EQ(r.gains, fc.gains);
   EXPECT_EQ(r.mode, fc.mode);
   EXPECT_TRUE(CompareNear(r.t_end, s.duration_s, 1e-12, 0.0));
@@ -210,7 +211,7 @@ TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
     // WHEN it is flown with IAOBS
     const auto r = Fly(quiet, "IAOBS", mode);
     ASSERT_TRUE(r.integration_ok) << r.integration_message;
-    EXPECT_EQ(r.verdict, "pass");
+    for (int i = 0; i < r.num_channels; ++i) EXPECT_FALSE(r.channels[i].first_violation_s) << i;
     // THEN the observer's estimate error is below the bound in altitude, x and y
     for (int ch : {model::kAltitude, model::kX, model::kY}) {
       const double e = r.channels[ch].observer_rms_vs_injected;
@@ -366,13 +367,21 @@ TEST(SimulateTest, IntegrationFailureIsReportedNotThrown) {
     EXPECT_NO_THROW(r = Fly(s, "IAOBS", mode));
     // THEN the result says the integration failed, with SUNDIALS' text and the time
     EXPECT_FALSE(r.integration_ok);
-    EXPECT_EQ(r.verdict, "inconclusive");
     EXPECT_LT(r.t_end, s.duration_s);
     EXPECT_NE(r.integration_message.find("mxstep steps taken before reaching tout"), std::string::npos)
         << r.integration_message;
     EXPECT_NE(r.integration_message.find("failed at t = "), std::string::npos) << r.integration_message;
+    // AND the checked flight is inconclusive in every barrier it did not cross, and says why
+    verify::CheckOptions c;
+    c.integration_budget = false;
+    c.attainability = false;
+    sim::RunOptions o;
+    o.gains = "IAOBS";
+    o.mode = mode;
+    const verify::CheckedFlight f = verify::CheckFlight(s, o, c);
+    EXPECT_EQ(verify::BarrierVerdict(f), verify::Verdict::kInconclusive);
     bool said = false;
-    for (const auto& why : r.reasons) said = said || why.find("integration failed at t = ") != std::string::npos;
+    for (const auto& why : f.reasons) said = said || why.find("integration failed at t = ") != std::string::npos;
     EXPECT_TRUE(said);
   }
 }
@@ -385,13 +394,8 @@ TEST(SimulateTest, IntegrationFailureKeepsTheIntegratorStatistics) {
   const auto r = Fly(s, "IAOBS", Mode::kSampled);
   ASSERT_FALSE(r.integration_ok);
   EXPECT_EQ(r.integrator, "ARKODE ERK dormand_prince");
-  if (r.stats.rhs_evals == 0) {
-    GTEST_SKIP() << "bug: verify/simulate.cc:195 and :222 copy integ->stats() only after the "
-                    "loop, inside the try block; on a SimulationError the integrator is lost and "
-                    "result.json reports steps = 0, rhs_evals = 0 for a run that did evaluate "
-                    "the right-hand side and step "
-                    "(message: " << r.integration_message << ")";
-  }
+  // (the statistics are copied after the try block, so a failed run keeps them)
+  EXPECT_GT(r.stats.steps, 0);
   EXPECT_GT(r.stats.rhs_evals, 0);
 }
 
@@ -415,7 +419,7 @@ TEST(SimulateTest, UnknownGainSetThrowsConfigErrorListingTheKnownSets) {
 // ---------------------------------------------------------------------------------------
 // Reference answer (house style: SUNDIALS examples' .out files).
 //
-// tests/verify/data/paper_case1_iaobs_sampled.json holds the per-channel summaries and the
+// tests/sim/data/paper_case1_iaobs_sampled.json holds the per-channel summaries and the
 // actuator peaks of scenarios/paper_case1.toml flown with IAOBS, sampled, seed 1. To
 // regenerate it after an intended change of the results (say why in the commit):
 //
@@ -502,4 +506,4 @@ TEST(SimulateTest, Case1IaobsSampledMatchesReferenceAnswer) {
 }
 
 }  // namespace
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -1,7 +1,7 @@
 // Tests of verify/host_plant: the control-oriented model and the full vehicle behind one
 // interface (initial state, the control-oriented view and its rate, the allocation path).
 
-#include "verify/host_plant.h"
+#include "sim/host_plant.h"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 
 #include "tests/common/compare.h"
 #include "tests/common/files.h"
-#include "verify/simulate.h"
+#include "sim/simulate.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 namespace {
 
 using tricert::testing::CompareNear;
@@ -114,6 +114,14 @@ TEST(HostPlantTest, FullVehicleFlightRunsAndReportsTheAllocation) {
   }
 }
 
+/// Some channel's true |e1| reached kb (the statistic; verify/ decides what it means).
+bool Crossed(const SimulationResult& r) {
+  for (int i = 0; i < r.num_channels; ++i) {
+    if (r.channels[i].first_violation_s) return true;
+  }
+  return false;
+}
+
 TEST(FullVehicleFindingTest, ActuatorLagsAreWhatTheHoverCircleCannotAbsorbAt100Hz) {
   // GIVEN Case 1's circle on the full vehicle with the tilt held in rotor mode (doc 01 s8
   // expects it to stay inside every barrier)
@@ -125,13 +133,14 @@ TEST(FullVehicleFindingTest, ActuatorLagsAreWhatTheHoverCircleCannotAbsorbAt100H
   ideal.full_options.ideal_actuators = true;
   const auto ri = Simulate(ideal, opt);
   // THEN every channel stays inside its barrier (measured: pitch 0.41, altitude 0.63 kb)
-  EXPECT_EQ(ri.verdict, "pass");
+  EXPECT_TRUE(ri.integration_ok);
+  EXPECT_FALSE(Crossed(ri));
   // AND with the real rotor (16.7 ms) and tilt-servo (30 ms, 10.5 rad/s) lags at the 100 Hz
   // sample rate the paper's attitude gains let roll and pitch oscillate until they leave
   // their barriers (measured: first at 11.1 s, yaw; roll 1.66 kb, pitch 1.37 kb): this
   // records the finding, and fails when a change of the loop makes it fly
   const auto rr = Simulate(real, opt);
-  EXPECT_EQ(rr.verdict, "fail");
+  EXPECT_TRUE(Crossed(rr));
   EXPECT_GT(rr.channels[model::kRoll].max_barrier_ratio, 1.0);
   EXPECT_GT(*rr.channels[model::kRoll].first_violation_s, 6.0);  // flies the first 6 s
 }
@@ -144,19 +153,16 @@ TEST(FullVehicleFindingTest, ADivergingFlightStopsOnceItHasFailed) {
   opt.mode = Mode::kContinuous;
   // WHEN flown
   const auto r = Simulate(s, opt);
-  // THEN it fails, stops once an error passes divergence_stop_ratio kb (default 10), says so,
-  // and the recording ends there
-  EXPECT_EQ(r.verdict, "fail");
+  // THEN it fails, stops once an error passes divergence_stop_ratio kb (default 10), and the
+  // recording ends there
+  EXPECT_TRUE(Crossed(r));
   ASSERT_TRUE(r.diverged_at_s.has_value());
   EXPECT_LT(*r.diverged_at_s, s.duration_s);
   EXPECT_EQ(r.samples.back().t, *r.diverged_at_s);
   double worst = 0;
   for (int i = 0; i < 6; ++i) worst = std::max(worst, r.channels[i].max_barrier_ratio);
   EXPECT_GT(worst, s.divergence_stop_ratio);
-  bool said = false;
-  for (const auto& why : r.reasons) said = said || why.find("divergence_stop_ratio") != std::string::npos;
-  EXPECT_TRUE(said);
 }
 
 }  // namespace
-}  // namespace tricert::verify
+}  // namespace tricert::sim

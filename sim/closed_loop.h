@@ -15,13 +15,13 @@
 #include "controller/blf_controller.h"
 #include <memory>
 
-#include "verify/host_controller.h"
-#include "verify/host_plant.h"
+#include "sim/host_controller.h"
+#include "sim/host_plant.h"
 #include "model/control_plant.h"
-#include "verify/integrators.h"
-#include "verify/scenario.h"
+#include "sim/integrators.h"
+#include "sim/scenario.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 class ClosedLoop {
  public:
@@ -96,4 +96,4 @@ class ClosedLoop {
   double segment_t_{0.0};
 };
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

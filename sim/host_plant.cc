@@ -1,9 +1,9 @@
-#include "verify/host_plant.h"
+#include "sim/host_plant.h"
 
 #include <cmath>
 #include <cstring>
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 namespace {
 
@@ -187,4 +187,4 @@ std::unique_ptr<HostPlant> MakeHostPlant(const Scenario& scenario) {
   return std::make_unique<ControlOrientedPlant>(scenario);
 }
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

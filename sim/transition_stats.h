@@ -4,16 +4,14 @@
 /// the time of each phase, when the commanded tilt reached fixed-wing, the altitude lost,
 /// the airspeeds, each checked channel's barrier use per phase, the actuator saturation
 /// after the transition started, and whether the transition completed within the bounds
-/// the scenario states ([transition]). A transition that does not complete fails the run.
+/// the scenario states ([transition]). verify/ turns completion into requirement TRANS.
 
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-namespace tricert::verify {
+namespace tricert::sim {
 
 struct Sample;
 struct Scenario;
@@ -68,13 +66,4 @@ class TransitionMonitor {
   bool first_{true};
 };
 
-/// Appends the transition's lines to r->reasons and fails the verdict if it did not
-/// complete (an integration failure stays inconclusive). No-op without a summary.
-void ApplyTransitionVerdict(SimulationResult* r);
-
-/// The "transition" object of result.json.
-nlohmann::ordered_json TransitionJson(const TransitionSummary& t);
-/// The lines the CLI prints.
-std::vector<std::string> TransitionLines(const TransitionSummary& t);
-
-}  // namespace tricert::verify
+}  // namespace tricert::sim

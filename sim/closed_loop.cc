@@ -1,11 +1,11 @@
-#include "verify/closed_loop.h"
+#include "sim/closed_loop.h"
 
 #include <cstring>
 
 #include "common/errors.h"
 #include "controller/transition_controller.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 namespace {
 constexpr std::uint64_t kMeasurementStream = 100;  // + state index
@@ -112,4 +112,4 @@ void ClosedLoop::PlantRhs(double t, const double* x, const HeldInput& u, double*
   plant_->Derivative(t, x, u, scenario_.disturbance.At(t), segment_t_, xdot);
 }
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -1,4 +1,4 @@
-#include "verify/scenario.h"
+#include "sim/scenario.h"
 
 #include <cmath>
 #include <numbers>
@@ -9,7 +9,7 @@
 #include "controller/transition_config.h"
 #include "model/aerodynamics.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 using model::kNumChannels;
 
@@ -508,4 +508,4 @@ Scenario LoadScenarioFromString(const std::string& text, const std::string& name
   return Load(root);
 }
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -14,9 +14,9 @@
 #include "controller/allocation.h"
 #include "model/control_plant.h"
 #include "model/full_plant.h"
-#include "verify/scenario.h"
+#include "sim/scenario.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 /// What the plant receives over one segment.
 struct HeldInput {
@@ -59,4 +59,4 @@ class HostPlant {
 /// Makes the scenario's plant.
 std::unique_ptr<HostPlant> MakeHostPlant(const Scenario& scenario);
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 /// y' = f(t, y) on plain arrays: the one right-hand side that every integrator (and the
 /// Boost.Odeint peer in bench/) calls.
@@ -63,4 +63,4 @@ std::unique_ptr<Integrator> MakeArkodeErk(OdeRhs& rhs, int n, double t0, const d
 /// SUNDIALS' version string, for provenance.
 std::string SundialsVersion();
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -1,15 +1,13 @@
-#include "verify/simulate.h"
+#include "sim/simulate.h"
 
 #include <chrono>
 #include <cmath>
-#include <sstream>
 
 #include "common/config_reader.h"
 #include "common/errors.h"
 #include "controller/allocation.h"
-#include "verify/envelope.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 IntegratorFactory SundialsFactory() {
   return [](OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg) {
@@ -32,7 +30,7 @@ class Monitor {
     if (keep_) r_->samples.push_back(smp);
     if (transition_) transition_->Add(smp, dt);
     for (int i = 0; i < n_; ++i) {
-      if (smp.status & (controller::kChannelReleased << i)) continue;  // not in charge: unchecked
+      if (smp.released_mask & (1u << i)) continue;  // not in charge: unchecked
       auto& c = r_->channels[i];
       const double kb = s_.kb[i];
       // A non-finite error (a diverged state) counts as a violation, never as a pass.
@@ -62,9 +60,7 @@ class Monitor {
     if (smp.status & controller::kThrustSaturated) r_->thrust_saturated_s += dt;
     if (smp.status & controller::kMomentSaturated) r_->moment_saturated_s += dt;
     if (smp.status & controller::kAttitudeRefSaturated) r_->attitude_ref_saturated_s += dt;
-    constexpr std::uint32_t kShort = controller::kThrustReduced | controller::kThrustRaised |
-                                     controller::kYawReduced | controller::kRollPitchReduced;
-    if (smp.allocation_status & kShort) r_->allocation_short_s += dt;
+    if (smp.allocation_status & controller::kAllocationShortfall) r_->allocation_short_s += dt;
     r_->allocation_status_or |= smp.allocation_status;
     for (int i = 0; i < 4; ++i) {
       r_->max_abs_allocation_shortfall[i] = std::max(r_->max_abs_allocation_shortfall[i], std::abs(smp.allocation_shortfall[i]));
@@ -131,89 +127,12 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   s.uy = out.uy;
   s.moment_Nm = out.moment_Nm;
   s.status = out.status;
+  s.released_mask = out.released_mask;
   s.allocation_status = u.allocation_status;
   s.allocation_shortfall = u.allocation_shortfall;
   s.collective_tilt_rad = u.collective_tilt_rad;
   s.airspeed_m_s = plant.Airspeed(x);
   return s;
-}
-
-/// The envelope monitor on every channel of a BLF run (needs the recorded samples).
-std::vector<EnvelopeReport> MonitorEnvelopes(const Scenario& sc, const std::string& gains,
-                                             const std::vector<Sample>& samples) {
-  std::vector<EnvelopeReport> out;
-  if (sc.IsPid(gains) || samples.size() < 3) return out;
-  const GainSet& g = sc.Gains(gains);
-  for (int i = 0; i < sc.NumChannels(); ++i) {
-    ChannelSeries cs;
-    cs.gains = g.channel[i];
-    cs.kb = sc.kb[i];
-    for (const Sample& smp : samples) {
-      // A channel released by the transition manager (x, to the airspeed loop) is no
-      // longer in charge of its error: its envelope covers the flight until then.
-      if (smp.status & (controller::kChannelReleased << i)) break;
-      cs.t.push_back(smp.t);
-      cs.e1.push_back(smp.e1_true[i]);
-      cs.x2.push_back(smp.x[2 * i + 1]);
-      cs.r_dot.push_back(smp.ref_dot[i]);
-      cs.d.push_back(smp.d_effective[i]);
-      cs.d_hat.push_back(smp.d_hat[i]);
-      cs.xc_dot.push_back(smp.xc_dot[i]);
-      cs.input_mismatch.push_back(smp.input_mismatch[i]);
-    }
-    out.push_back(cs.t.size() >= 3 ? MonitorEnvelope(cs) : EnvelopeReport{});
-  }
-  return out;
-}
-
-void SetVerdict(const Scenario& s, SimulationResult* r) {
-  const int n = r->num_channels;
-  bool violated = false;
-  std::ostringstream util;
-  for (int i = 0; i < n; ++i) {
-    const auto& c = r->channels[i];
-    util << (i ? ", " : "") << model::ChannelName(i) << " " << FormatNumber(std::round(c.max_barrier_ratio * 1000) / 1000);
-    if (c.first_violation_s) {
-      violated = true;
-      std::ostringstream os;
-      os << model::ChannelName(i) << ": the true |e1| reached kb = " << s.kb[i] << " "
-         << model::ChannelUnit(i) << " at t = " << *c.first_violation_s << " s (max " << c.max_barrier_ratio << " kb)";
-      r->reasons.push_back(os.str());
-    }
-    if (c.first_measured_crossing_s) {
-      std::ostringstream os;
-      os << model::ChannelName(i) << ": the measured |e1| crossed kb at t = " << *c.first_measured_crossing_s
-         << " s (measured max " << c.max_measured_barrier_ratio << " kb; barrier term clamped in "
-         << c.barrier_clamp_count << " samples)";
-      r->reasons.push_back(os.str());
-    }
-  }
-  if (r->diverged_at_s) {
-    r->reasons.push_back("the flight was stopped at t = " + FormatMeasured(*r->diverged_at_s, 4) +
-                         " s: an error passed " + FormatNumber(s.divergence_stop_ratio) +
-                         " kb (scenario.divergence_stop_ratio); it had failed already");
-  }
-  if (violated) {
-    r->verdict = "fail";
-  } else if (!r->integration_ok) {
-    r->verdict = "inconclusive";
-    r->reasons.push_back("integration failed at t = " + FormatNumber(r->t_end) + " s: " + r->integration_message);
-  } else {
-    r->verdict = "pass";
-    r->reasons.push_back("every channel stayed inside its barrier; max |e1|/kb: " + util.str());
-  }
-  if (r->allocation_short_s > 0) {
-    const auto& m = r->max_abs_allocation_shortfall;
-    r->reasons.push_back("the allocation could not produce the commands for " + FormatMeasured(r->allocation_short_s, 3) +
-                         " s (largest shortfall: thrust " + FormatMeasured(m[0], 3) + " N, moments " + FormatMeasured(m[1], 3) +
-                         ", " + FormatMeasured(m[2], 3) + ", " + FormatMeasured(m[3], 3) +
-                         " N m): the theory assumes every commanded input is produced");
-  }
-  if (r->thrust_saturated_s > 0 || r->moment_saturated_s > 0) {
-    r->reasons.push_back("actuator limits were reached (thrust " + FormatMeasured(r->thrust_saturated_s, 3) +
-                         " s, moments " + FormatMeasured(r->moment_saturated_s, 3) +
-                         " s): the theory assumes unlimited inputs there");
-  }
 }
 
 }  // namespace
@@ -327,11 +246,8 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   if (integ) r.stats = integ->stats();
   r.t_end = t_reached;
   mon.Finish();
-  r.envelopes = MonitorEnvelopes(scenario, r.gains, r.samples);
-  SetVerdict(scenario, &r);
-  ApplyTransitionVerdict(&r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

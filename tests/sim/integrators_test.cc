@@ -1,7 +1,7 @@
 // Tests of verify/integrators: accuracy on a problem with a known solution, restarts, the
 // reported failure, and that the project's vector kernels change no result (bit for bit).
 
-#include "verify/integrators.h"
+#include "sim/integrators.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@
 
 #include "common/errors.h"
 #include "tests/common/compare.h"
-#include "verify/scenario.h"
-#include "verify/simulate.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 namespace {
 
 using tricert::testing::CompareNear;
@@ -152,4 +152,4 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.label); });
 
 }  // namespace
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -1,4 +1,4 @@
-#include "verify/integrators.h"
+#include "sim/integrators.h"
 
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
@@ -16,7 +16,7 @@
 
 #include "common/errors.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 void IntegratorStats::Add(const IntegratorStats& o) {
   steps += o.steps;
@@ -490,4 +490,4 @@ std::unique_ptr<Integrator> MakeArkodeErk(OdeRhs& rhs, int n, double t0, const d
   return std::make_unique<ArkodeErk>(rhs, n, t0, y0, table, opt);
 }
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

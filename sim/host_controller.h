@@ -12,7 +12,7 @@
 
 #include "controller/blf_controller.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 class HostController {
  public:
@@ -93,4 +93,4 @@ class ControllerAdapter final : public HostController {
   std::string name_;
 };
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

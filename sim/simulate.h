@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// One closed-loop flight of a scenario, integrated with SUNDIALS, and the barrier monitor
-/// along it (doc 02 s1): per channel the true and the measured barrier utilisation
-/// max |e1|/kb, the first violation, RMS errors, the observer's estimate error; the
-/// actuator use; the integration statistics; a verdict.
+/// One closed-loop flight of a scenario, integrated with SUNDIALS, and the statistics along
+/// it: per channel the true and the measured barrier utilisation max |e1|/kb, the first
+/// crossing, RMS errors, the observer's estimate error; the actuator use; the integration
+/// statistics. No verdicts: verify/check_flight.h decides what these mean (doc 00).
 
 #include <array>
 #include <cstdint>
@@ -13,13 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "verify/closed_loop.h"
-#include "verify/envelope.h"
-#include "verify/integrators.h"
-#include "verify/scenario.h"
-#include "verify/transition_report.h"
+#include "sim/closed_loop.h"
+#include "sim/integrators.h"
+#include "sim/scenario.h"
+#include "sim/transition_stats.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 /// One recorded instant (every sample period).
 struct Sample {
@@ -39,7 +38,8 @@ struct Sample {
   std::array<double, 6> d_injected{};   ///< injected disturbance d
   std::array<double, 6> d_hat{};        ///< observer estimate
   std::array<double, 6> d_effective{};  ///< x2' - a x2 - v_applied, the lumped disturbance
-  std::uint32_t status{0};
+  std::uint32_t status{0};                 ///< controller::StatusBit
+  std::uint8_t released_mask{0};           ///< bit i: channel i released (not checked)
   std::uint32_t allocation_status{0};      ///< full vehicle: controller::AllocationStatusBit
   std::array<double, 4> allocation_shortfall{};  ///< thrust, Mx, My, Mz not achieved
   double collective_tilt_rad{0};           ///< commanded front tilt
@@ -84,12 +84,6 @@ struct SimulationResult {
   double allocation_short_s{0};
   std::uint32_t allocation_status_or{0};
   std::array<double, 4> max_abs_allocation_shortfall{};
-  /// The Lyapunov envelope monitor per channel (verify/envelope.h): BLF gain sets with
-  /// recorded samples only (empty for PID or record = false). A channel released by the
-  /// transition manager has its envelope up to its release (shorter series).
-  std::vector<EnvelopeReport> envelopes;
-  std::string verdict;               ///< "pass" | "fail" | "inconclusive"
-  std::vector<std::string> reasons;  ///< why, in words
   double wall_time_s{0};
   std::vector<Sample> samples;
   /// Scenarios with [transition]: what the transition achieved (verify/transition_report.h).
@@ -110,9 +104,9 @@ struct RunOptions {
 };
 
 /// Flies the scenario. Integration failures do not throw: the result says so
-/// (integration_ok = false, the message, verdict "inconclusive" unless a barrier already
-/// failed). Throws ConfigError for an unknown gain set.
+/// (integration_ok = false, SUNDIALS' message, the statistics up to the failure). Throws
+/// ConfigError for an unknown gain set.
 SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
                           const IntegratorFactory& factory = SundialsFactory());
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

@@ -19,7 +19,7 @@
 #include "model/control_plant.h"
 #include "model/full_plant.h"
 
-namespace tricert::verify {
+namespace tricert::sim {
 
 enum class Mode { kContinuous, kSampled };
 const char* ModeName(Mode m);
@@ -162,4 +162,4 @@ Scenario LoadScenario(const std::filesystem::path& path);
 /// Same from text (tests); `name` stands for the file in messages.
 Scenario LoadScenarioFromString(const std::string& text, const std::string& name);
 
-}  // namespace tricert::verify
+}  // namespace tricert::sim

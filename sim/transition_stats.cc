@@ -1,0 +1,105 @@
+#include "sim/transition_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/config_reader.h"
+#include "controller/allocation.h"
+#include "controller/status.h"
+#include "model/control_plant.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
+
+namespace tricert::sim {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+int PhaseOf(std::uint32_t status) {
+  if (status & controller::kFixedWing) return 3;
+  if (status & controller::kTransitionP2) return 2;
+  if (status & controller::kTransitionP1) return 1;
+  return 0;
+}
+
+
+}  // namespace
+
+const char* TransitionPhaseName(int phase) {
+  static const char* kNames[kNumTransitionPhases] = {"hover", "p1_accelerate", "p2_tilt_up", "fixed_wing"};
+  return phase >= 0 && phase < kNumTransitionPhases ? kNames[phase] : "?";
+}
+
+TransitionMonitor::TransitionMonitor(const Scenario& s) : s_(s) {
+  sum_.altitude_loss_bound_m = s.transition->max_altitude_loss_m;
+  sum_.cruise_airspeed_min_m_s = s.transition->cruise_airspeed_min_m_s;
+  sum_.cruise_airspeed_max_m_s = s.transition->cruise_airspeed_max_m_s;
+}
+
+void TransitionMonitor::Add(const Sample& smp, double dt) {
+  if (first_) {
+    sum_.start_altitude_m = smp.x[0];
+    sum_.commanded_altitude_m = smp.ref[0];
+    first_ = false;
+  }
+  const int phase = PhaseOf(smp.status);
+  const double t = smp.t;
+  sum_.phase_duration_s[phase] += dt;
+  if (phase >= 1 && !sum_.start_s) sum_.start_s = t;
+  if (phase >= 2 && !sum_.p2_s) sum_.p2_s = t;
+  if (phase == 3 && !sum_.full_tilt_s) sum_.full_tilt_s = t;
+  const double h = smp.x[0];
+  sum_.max_drop_below_start_m = std::max(sum_.max_drop_below_start_m, sum_.start_altitude_m - h);
+  sum_.max_drop_below_command_m = std::max(sum_.max_drop_below_command_m, smp.ref[0] - h);
+  sum_.max_rise_above_command_m = std::max(sum_.max_rise_above_command_m, h - smp.ref[0]);
+  sum_.final_airspeed_m_s = smp.airspeed_m_s;
+  sum_.max_airspeed_m_s = std::max(sum_.max_airspeed_m_s, smp.airspeed_m_s);
+  if (sum_.full_tilt_s) {
+    sum_.min_airspeed_after_full_tilt_m_s =
+        std::min(sum_.min_airspeed_after_full_tilt_m_s.value_or(HUGE_VAL), smp.airspeed_m_s);
+  }
+  sum_.final_tilt_rad = smp.collective_tilt_rad;
+  sum_.final_pitch_rad = smp.x[8];
+  for (int i = 0; i < s_.NumChannels(); ++i) {
+    if (smp.released_mask & (1u << i)) {
+      if (i == model::kX && !sum_.x_released_s) sum_.x_released_s = t;
+      continue;
+    }
+    const double r = std::isfinite(smp.e1_true[i]) ? std::abs(smp.e1_true[i]) / s_.kb[i] : HUGE_VAL;
+    auto& slot = sum_.max_barrier_ratio[phase][i];
+    slot = std::max(slot.value_or(0.0), r);
+  }
+  if (phase >= 1) {
+    const std::uint32_t a = smp.allocation_status;
+    if (a & controller::kAllocationShortfall) sum_.allocation_short_s += dt;
+    if (a & controller::kElevonAtLimit) sum_.elevon_at_limit_s += dt;
+    if (a & controller::kRotorAtMax) sum_.rotor_at_max_s += dt;
+    if (a & controller::kTiltDiffAtLimit) sum_.tilt_diff_at_limit_s += dt;
+    if (smp.status & controller::kMomentSaturated) sum_.moment_saturated_s += dt;
+  }
+}
+
+TransitionSummary TransitionMonitor::Finish(double t_end, double duration_s) const {
+  TransitionSummary t = sum_;
+  auto& why = t.not_completed;
+  if (t_end < duration_s - 1e-9) why.push_back("the flight ended at t = " + FormatMeasured(t_end, 4) + " s of " +
+                                               FormatNumber(duration_s) + " s");
+  if (!t.full_tilt_s) {
+    why.push_back("the commanded tilt never reached fixed-wing (final " + FormatMeasured(t.final_tilt_rad * kRadToDeg, 3) +
+                  " deg)");
+  }
+  if (t.final_airspeed_m_s < t.cruise_airspeed_min_m_s || t.final_airspeed_m_s > t.cruise_airspeed_max_m_s) {
+    why.push_back("final airspeed " + FormatMeasured(t.final_airspeed_m_s, 4) + " m/s outside the cruise band [" +
+                  FormatNumber(t.cruise_airspeed_min_m_s) + ", " + FormatNumber(t.cruise_airspeed_max_m_s) + "] m/s");
+  }
+  if (t.max_drop_below_start_m > t.altitude_loss_bound_m) {
+    why.push_back("altitude loss " + FormatMeasured(t.max_drop_below_start_m, 3) + " m above the stated bound " +
+                  FormatNumber(t.altitude_loss_bound_m) + " m");
+  }
+  t.completed = why.empty();
+  return t;
+}
+
+}  // namespace tricert::sim

@@ -1,0 +1,5 @@
+# GoogleTest suites of sim/ (doc 00: one test file per source file).
+tricert_add_test(sim_simulate_test SOURCES simulate_test.cc LIBS tricert_verify tricert_reports)
+tricert_add_test(sim_scenario_test SOURCES scenario_test.cc LIBS tricert_sim)
+tricert_add_test(sim_integrators_test SOURCES integrators_test.cc LIBS tricert_sim)
+tricert_add_test(sim_host_plant_test SOURCES host_plant_test.cc LIBS tricert_sim)

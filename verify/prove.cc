@@ -1,0 +1,100 @@
+#include "verify/prove.h"
+
+#include <cmath>
+
+#include "common/config_reader.h"
+#include "common/errors.h"
+#include "model/control_plant.h"
+#include "sim/simulate.h"
+#include "verify/check_flight.h"
+
+namespace tricert::verify {
+
+namespace {
+
+void Check(bool ok, const std::string& flag, double v, const std::string& expected) {
+  if (!ok) throw ConfigError(flag + " = " + FormatNumber(v) + ": expected " + expected);
+}
+
+int ChannelIndex(const sim::Scenario& s, const std::string& name) {
+  for (int i = 0; i < s.NumChannels(); ++i) {
+    if (name == model::ChannelName(i)) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
+void Validate(const ProveRequest& q, const sim::Scenario& s) {
+  if (ChannelIndex(s, q.channel) < 0) {
+    std::string names;
+    for (int i = 0; i < s.NumChannels(); ++i) names += std::string(i ? ", " : "") + model::ChannelName(i);
+    throw ConfigError("--channel " + q.channel + ": expected one of this scenario's channels (" + names + ")");
+  }
+  const auto finite = [](double v) { return std::isfinite(v); };
+  Check(finite(q.eps) && q.eps > 0 && q.eps < 1, "--eps", q.eps, "a value in (0, 1)");
+  Check(finite(q.e2_max) && q.e2_max > 0, "--e2-max", q.e2_max, "a finite value > 0");
+  Check(finite(q.dtilde_max) && q.dtilde_max > 0, "--dtilde-max", q.dtilde_max, "a finite value > 0");
+  Check(finite(q.ef_max) && q.ef_max > 0, "--ef-max", q.ef_max, "a finite value > 0");
+  Check(finite(q.xi) && q.xi >= 0, "--xi", q.xi, "a finite value >= 0");
+  Check(finite(q.r_d) && q.r_d >= 0, "--r-d", q.r_d, "a finite value >= 0");
+  if (q.rho) Check(finite(*q.rho) && *q.rho >= 0, "--rho", *q.rho, "a finite value >= 0");
+  if (q.m) Check(finite(*q.m) && *q.m >= 0, "--m", *q.m, "a finite value >= 0");
+  Check(q.max_depth >= 1 && q.max_depth <= 200, "--max-depth", q.max_depth, "an integer in [1, 200]");
+  Check(q.max_boxes >= 1, "--max-boxes", static_cast<double>(q.max_boxes), "an integer >= 1");
+  Check(q.search_iterations >= 0 && q.search_iterations <= 60, "--search-iterations", q.search_iterations,
+        "an integer in [0, 60]");
+}
+
+ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {
+  Validate(q, s);
+  ChannelProof out;
+  out.scenario = s.name;
+  out.channel = q.channel;
+  out.channel_index = ChannelIndex(s, q.channel);
+  const int ch = out.channel_index;
+  const sim::GainSet& g = s.Gains(q.gains);
+  out.gains = g.name;
+  DecayProblem& p = out.problem;
+  p.gains = g.channel[ch];
+  p.kb = s.kb[ch];
+  p.eps = q.eps;
+  p.e2_max = q.e2_max;
+  p.dtilde_max = q.dtilde_max;
+  p.ef_max = q.ef_max;
+  p.xi = q.xi;
+  p.r_d = q.r_d;
+  out.analysis = controller::AnalyzeGains(p.gains);
+  p.rho = q.rho.value_or(out.analysis.rho);
+  p.m = q.m.value_or(PaperM(q.xi, q.r_d));
+  ProofLimits lim;
+  lim.max_depth = q.max_depth;
+  lim.max_boxes = q.max_boxes;
+  out.proof = ProveDecay(p, lim);
+  out.rho_search = LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, q.search_iterations, lim);
+  out.m_search = SmallestClosingM(p, 0.0, p.m, q.search_iterations, lim);
+  // The certificate needs V(0) of the scenario's initial state and, to be applicable, the
+  // flight's d' and alpha'' within the assumed bounds: fly it once (continuous mode, the
+  // theorem's setting) and take both from the envelope monitor.
+  sim::RunOptions fo;
+  fo.gains = g.name;
+  fo.mode = sim::Mode::kContinuous;
+  const sim::SimulationResult flight = sim::Simulate(s, fo);
+  const std::vector<EnvelopeReport> envelopes = MonitorFlightEnvelopes(s, flight);
+  if (static_cast<std::size_t>(ch) >= envelopes.size() || envelopes[ch].v.empty()) {
+    throw SimulationError("prove: the " + q.channel + " channel's flight has fewer than 3 samples in charge");
+  }
+  out.flight = envelopes[ch];
+  out.at_rho_m = CertifyInvariantSet(p, out.proof, out.flight.v0);
+  DecayProblem pm = p;
+  pm.m = out.m_search.value;
+  out.at_smallest_m = CertifyInvariantSet(pm, out.m_search.at_value, out.flight.v0);
+  DecayProblem pr = p;
+  pr.rho = out.rho_search.value;
+  if (out.rho_search.any_proved) out.at_largest_rho = CertifyInvariantSet(pr, out.rho_search.at_value, out.flight.v0);
+  out.assumptions = CheckAssumptions(p, out.flight);
+  out.verdict = out.proof.Proved() ? Verdict::kPass : out.proof.counterexample ? Verdict::kFail : Verdict::kInconclusive;
+  return out;
+}
+
+}  // namespace tricert::verify
