@@ -169,11 +169,47 @@ std::string ProofText(const verify::ChannelProof& c) {
   return o;
 }
 
+namespace {
+
+/// The ids, with a per-channel family whose every channel is listed shortened to "FAM (all)".
+std::string CompactIds(const std::vector<std::string>& ids, int num_channels) {
+  std::string out;
+  std::vector<bool> used(ids.size(), false);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (used[k]) continue;
+    const std::string& id = ids[k];
+    const auto dash = id.find('-');
+    const std::string fam = dash == std::string::npos ? id : id.substr(0, dash);
+    bool all = (fam == "BLF" || fam == "LYAP" || fam == "GAIN");
+    std::vector<std::size_t> members;
+    for (int i = 0; all && i < num_channels; ++i) {
+      const std::string want = fam + "-" + model::ChannelName(i);
+      bool found = false;
+      for (std::size_t j = 0; j < ids.size(); ++j) {
+        if (ids[j] == want) {
+          members.push_back(j);
+          found = true;
+        }
+      }
+      all = found;
+    }
+    out += out.empty() ? "" : ", ";
+    if (all) {
+      for (std::size_t j : members) used[j] = true;
+      out += fam + " (all)";
+    } else {
+      out += id;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string RunTableText(const std::vector<RunEntry>& runs) {
   std::string o = Fmt("\n%-24s %-8s %-11s %-13s %-13s %s\n", "scenario", "gains", "mode", "barriers", "verdict", "not passed");
   for (const RunEntry& e : runs) {
-    std::string np;
-    for (const std::string& id : e.not_passed) np += (np.empty() ? "" : ", ") + id;
+    const std::string np = CompactIds(e.not_passed, e.num_channels);
     o += Fmt("%-24s %-8s %-11s %-13s %-13s %s\n", e.scenario.c_str(), e.gains.c_str(), sim::ModeName(e.mode),
              verify::VerdictName(e.barrier), verify::VerdictName(e.verdict), np.empty() ? "-" : np.c_str());
   }

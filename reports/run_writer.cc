@@ -335,6 +335,7 @@ RunEntry MakeRunEntry(const sim::Scenario& s, const verify::CheckedFlight& f, co
   e.scenario = s.name;
   e.gains = f.result.gains;
   e.mode = f.result.mode;
+  e.num_channels = f.result.num_channels;
   e.verdict = f.verdict;
   e.barrier = verify::BarrierVerdict(f);
   for (const verify::Requirement& q : f.requirements) {

@@ -34,6 +34,7 @@ void WriteRunOutputs(const std::filesystem::path& dir, const sim::Scenario& scen
 struct RunEntry {
   std::string scenario, gains;
   sim::Mode mode{sim::Mode::kSampled};
+  int num_channels{6};
   verify::Verdict verdict{verify::Verdict::kNotRun};  ///< the flight's (CheckedFlight::verdict)
   verify::Verdict barrier{verify::Verdict::kNotRun};  ///< the worst BLF-* (BarrierVerdict)
   std::vector<std::string> not_passed;                ///< ids of required non-pass requirements
