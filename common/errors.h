@@ -21,6 +21,12 @@ class SimulationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The command was interrupted (SIGINT, SIGTERM): nothing half-done was written.
+class InterruptedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A file could not be read or written.
 class IoError : public std::runtime_error {
  public:

@@ -289,10 +289,19 @@ json ResultJson(const sim::Scenario& s, const verify::CheckedFlight& f) {
   return j;
 }
 
+std::vector<std::pair<std::string, std::string>> RunOutputFiles(const sim::Scenario& s, const verify::CheckedFlight& f) {
+  return {{"trajectory.csv", TrajectoryCsv(s, f)},
+          {"result.json", ResultJson(s, f).dump(2) + "\n"},
+          {"verdict.json", VerdictJson(s, f).dump(2) + "\n"}};
+}
+
+void WriteRunOutputs(OutputFolder& folder, const sim::Scenario& s, const verify::CheckedFlight& f) {
+  folder.Commit(RunOutputFiles(s, f));
+}
+
 void WriteRunOutputs(const std::filesystem::path& dir, const sim::Scenario& s, const verify::CheckedFlight& f) {
-  WriteFileAtomically(dir / "trajectory.csv", TrajectoryCsv(s, f));
-  WriteFileAtomically(dir / "result.json", ResultJson(s, f).dump(2) + "\n");
-  WriteFileAtomically(dir / "verdict.json", VerdictJson(s, f).dump(2) + "\n");
+  OutputFolder folder(dir);
+  WriteRunOutputs(folder, s, f);
 }
 
 nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t) {

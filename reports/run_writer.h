@@ -7,10 +7,12 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "common/output_folder.h"
 #include "sim/scenario.h"
 #include "sim/simulate.h"
 #include "sim/transition_stats.h"
@@ -27,7 +29,12 @@ std::string TrajectoryCsv(const sim::Scenario& scenario, const verify::CheckedFl
 /// The result document: the flight's verdict and reasons, per channel statistics, the
 /// envelopes, the budget and the attainability check where they ran.
 nlohmann::ordered_json ResultJson(const sim::Scenario& scenario, const verify::CheckedFlight& f);
-/// Writes trajectory.csv, result.json and verdict.json into `dir` (created if needed).
+/// trajectory.csv, result.json and verdict.json: a flight's files, one set.
+std::vector<std::pair<std::string, std::string>> RunOutputFiles(const sim::Scenario& scenario,
+                                                                const verify::CheckedFlight& f);
+/// Replaces the folder's contents with RunOutputFiles as one set (common/output_folder.h).
+void WriteRunOutputs(OutputFolder& folder, const sim::Scenario& scenario, const verify::CheckedFlight& f);
+/// The same into `dir`, taken for this call (throws IoError if another writer holds it).
 void WriteRunOutputs(const std::filesystem::path& dir, const sim::Scenario& scenario, const verify::CheckedFlight& f);
 
 /// One flight of `tricert run`, for summary.json and the closing table.

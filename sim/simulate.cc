@@ -135,6 +135,8 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   return s;
 }
 
+bool Cancelled(const RunOptions& o) { return o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed); }
+
 }  // namespace
 
 SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
@@ -188,11 +190,15 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
           r.diverged_at_s = tk;
           break;
         }
+        if (Cancelled(options)) {
+          r.interrupted = true;
+          break;
+        }
         if (k > 0) integ->Restart(tk, x.data());
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
-      if (!r.diverged_at_s) {
+      if (!r.diverged_at_s && !r.interrupted) {
         const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
         auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
         const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
@@ -233,11 +239,15 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
           r.diverged_at_s = tk;
           break;
         }
+        if (Cancelled(options)) {
+          r.interrupted = true;
+          break;
+        }
         if (k > 0 && jumps_at(k)) integ->Restart(tk, z.data());
         integ->AdvanceTo(time_of(k + 1), z.data(), next_jump_after(k));
         t_reached = time_of(k + 1);
       }
-      if (!r.diverged_at_s) record(n_samples, t_reached, 0.0);
+      if (!r.diverged_at_s && !r.interrupted) record(n_samples, t_reached, 0.0);
     }
   } catch (const SimulationError& e) {
     r.integration_ok = false;

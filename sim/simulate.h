@@ -6,6 +6,7 @@
 /// statistics. No verdicts: verify/check_flight.h decides what these mean (doc 00).
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -73,6 +74,8 @@ struct SimulationResult {
   /// Set when the flight was stopped early because an error passed
   /// scenario.divergence_stop_ratio kb (the time it did).
   std::optional<double> diverged_at_s;
+  /// RunOptions::cancel was set: the flight stopped at t_end (SIGINT/SIGTERM).
+  bool interrupted{false};
   int num_channels{6};
   std::array<ChannelSummary, 6> channels{};
   double peak_thrust_N{0};
@@ -101,6 +104,8 @@ struct RunOptions {
   std::optional<Mode> mode;          ///< overrides scenario.integration.mode
   std::optional<std::uint64_t> seed; ///< overrides scenario.seed
   bool record{true};                 ///< keep every sample (false: summaries only)
+  /// Polled at every sample: once set, the flight stops and says so (result.interrupted).
+  const std::atomic<bool>* cancel{nullptr};
 };
 
 /// Flies the scenario. Integration failures do not throw: the result says so

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "common/config_reader.h"
+#include "common/errors.h"
 #include "controller/gains.h"
 #include "controller/status.h"
 #include "model/control_plant.h"
@@ -213,8 +214,15 @@ CheckedFlight CheckFlight(const sim::Scenario& scenario, const sim::RunOptions& 
   o.record = true;  // the envelopes, the budget and the attainability check read the record
   f.result = sim::Simulate(scenario, o);
   const sim::SimulationResult& r = f.result;
+  const auto interrupted = [&o] {
+    if (o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed)) {
+      throw InterruptedError("interrupted: the flight was stopped before its checks completed");
+    }
+  };
+  interrupted();
   f.envelopes = MonitorFlightEnvelopes(scenario, r);
   if (check.integration_budget) f.budget = CheckIntegrationBudget(scenario, o, r, check.compare_modes);
+  interrupted();
   if (check.attainability && !r.samples.empty()) f.attainability = CheckFlightAttainability(scenario, r);
 
   f.requirements = BarrierRequirements(scenario, r, f.budget ? &*f.budget : nullptr);

@@ -4,10 +4,12 @@
 // scenarios are given as scenarios/....
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -503,3 +505,105 @@ TEST(CliTest, ProveCertifiesTheHoverFlightsRollBound) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Starts `tricert <args...>` (stdout, stderr to /dev/null) and returns its pid.
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string bin = TRICERT_BINARY;
+    argv.push_back(bin.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    ::execv(TRICERT_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// The seed a flight folder's three files say they hold; -1 where one disagrees.
+long SeedOfSet(const fs::path& dir, const std::string& trajectory_a, const std::string& trajectory_b) {
+  const auto r = nlohmann::json::parse(ReadText(dir / "result.json"));
+  const auto v = nlohmann::json::parse(ReadText(dir / "verdict.json"));
+  const std::string t = ReadText(dir / "trajectory.csv");
+  const long seed = r["seed"].get<long>();
+  if (v["run"]["seed"].get<long>() != seed) return -1;
+  if (t != (seed == 1 ? trajectory_a : trajectory_b)) return -1;
+  return seed;
+}
+
+}  // namespace
+
+TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
+  const fs::path dir = FreshDir();
+  const fs::path out = dir / "flight";
+  // GIVEN two flights of Case 2 that differ (seeds 1 and 2), each written once for reference
+  const std::vector<std::string> a = {"simulate", "scenarios/paper_case2.toml", "--seed", "1", "--out", out.string()};
+  const std::vector<std::string> b = {"simulate", "scenarios/paper_case2.toml", "--seed", "2", "--out", out.string()};
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(Tricert(b, dir).exit_code, 0);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string trajectory_b = ReadText(out / "trajectory.csv");
+  ASSERT_EQ(Tricert(a, dir).exit_code, 0);
+  const std::string trajectory_a = ReadText(out / "trajectory.csv");
+  ASSERT_NE(trajectory_a, trajectory_b);
+  // WHEN the seed-2 flight is killed (SIGKILL) at instants spread over its run, including
+  // while it writes, again and again
+  int old_sets = 0, new_sets = 0;
+  constexpr int kKills = 12;
+  for (int k = 0; k < kKills; ++k) {
+    const long before = SeedOfSet(out, trajectory_a, trajectory_b);
+    const long flown = before == 1 ? 2 : 1;
+    const pid_t pid = Spawn(flown == 2 ? b : a);
+    ::usleep(static_cast<useconds_t>(1e6 * run_s * 1.3 * (k + 1) / kKills));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    // THEN the folder holds one consistent set: the previous one or the new one
+    const long seed = SeedOfSet(out, trajectory_a, trajectory_b);
+    ASSERT_TRUE(seed == before || seed == flown) << "a mixed set after the kill at step " << k;
+    (seed == flown ? new_sets : old_sets) += 1;
+  }
+  // AND both outcomes were seen (the kills came before and after the swap)
+  EXPECT_GT(old_sets, 0);
+  EXPECT_GT(new_sets, 0);
+  // AND the next run cleans the dead runs' temporaries and locks
+  ASSERT_EQ(Tricert(a, dir).exit_code, 0);
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    EXPECT_EQ(n.find("flight.tmp."), std::string::npos) << n;
+    EXPECT_NE(n, "flight.lock");
+  }
+}
+
+TEST(CliTest, SigintEndsAFlightCleanlyAndWritesNothing) {
+  const fs::path dir = FreshDir();
+  const fs::path out = dir / "flight";
+  // GIVEN a long flight (the full-vehicle circle with its budget reruns, about 2 s)
+  const pid_t pid = Spawn({"simulate", "scenarios/paper_case1_full_hover.toml", "--out", out.string()});
+  ::usleep(300000);
+  // WHEN interrupted THEN it exits 128 + SIGINT, writes no folder and leaves no temporary
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find("flight"), std::string::npos) << e.path();
+  }
+}
+
+TEST(CliTest, RunRefusesTwoScenariosThatWouldShareAFolder) {
+  const fs::path dir = FreshDir();
+  fs::copy_file(kCase1, dir / "copy.toml");
+  const CliRun r = Tricert({"run", kCase1, (dir / "copy.toml").string(), "--out", (dir / "o").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("expected distinct names"), std::string::npos) << Describe(r);
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}

@@ -9,6 +9,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +18,8 @@
 #include "common/atomic_file.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "common/interrupt.h"
+#include "common/output_folder.h"
 #include "controller/gains.h"
 #include "model/trim.h"
 #include "reports/compare_writer.h"
@@ -39,11 +43,15 @@ std::optional<sim::Mode> ParseMode(const std::string& s) {
   return s == "continuous" ? sim::Mode::kContinuous : sim::Mode::kSampled;
 }
 
-/// The one flight pipeline of `simulate` and `run`: check, write, print.
-verify::CheckedFlight FlyAndWrite(const sim::Scenario& s, const sim::RunOptions& opt, const verify::CheckOptions& check,
+/// The one flight pipeline of `simulate` and `run`: take the folder (one writer), check,
+/// write the set, print. SIGINT/SIGTERM stop the flight; nothing is written then.
+verify::CheckedFlight FlyAndWrite(const sim::Scenario& s, sim::RunOptions opt, const verify::CheckOptions& check,
                                   const std::filesystem::path& dir) {
+  OutputFolder folder(dir);
+  for (const auto& p : folder.cleaned()) std::fprintf(stderr, "tricert: removed the stale '%s'\n", p.string().c_str());
+  opt.cancel = &InterruptFlag();
   verify::CheckedFlight f = verify::CheckFlight(s, opt, check);
-  reports::WriteRunOutputs(dir, s, f);
+  reports::WriteRunOutputs(folder, s, f);
   std::fputs(reports::FlightText(s, f).c_str(), stdout);
   std::printf("  wrote %s/trajectory.csv, result.json and verdict.json\n", dir.string().c_str());
   return f;
@@ -51,6 +59,7 @@ verify::CheckedFlight FlyAndWrite(const sim::Scenario& s, const sim::RunOptions&
 
 int Simulate(const std::string& file, const std::string& gains, const std::string& mode,
              std::optional<std::uint64_t> seed, const verify::CheckOptions& check, const std::string& out) {
+  if (out.empty()) throw ConfigError("--out = \"\": expected a folder");
   const auto s = sim::LoadScenario(file);
   sim::RunOptions opt;
   opt.gains = gains;
@@ -75,9 +84,12 @@ int Compare(const std::string& file, const std::string& mode, std::optional<std:
   sim::RunOptions opt;
   opt.mode = ParseMode(mode);
   opt.seed = seed;
-  const auto c = verify::CompareControllers(s, opt, {}, window_start_s, check);
+  opt.cancel = &InterruptFlag();
   const std::filesystem::path dir(out);
-  for (const auto& f : c.flights) reports::WriteRunOutputs(dir / f.result.gains, s, f);
+  std::vector<std::unique_ptr<OutputFolder>> folders;  // every controller's folder taken before flying
+  for (const auto& name : s.ControllerNames()) folders.push_back(std::make_unique<OutputFolder>(PathUnder(dir, name)));
+  const auto c = verify::CompareControllers(s, opt, {}, window_start_s, check);
+  for (std::size_t i = 0; i < c.flights.size(); ++i) reports::WriteRunOutputs(*folders[i], s, c.flights[i]);
   WriteFileAtomically(dir / "compare.csv", reports::ComparisonCsv(c.metrics));
   WriteFileAtomically(dir / "compare.json", reports::CompareJson(s, c, window_start_s).dump(2) + "\n");
   std::fputs(reports::CompareText(s, c).c_str(), stdout);
@@ -110,21 +122,45 @@ int Prove(const std::string& file, const verify::ProveRequest& request, const st
 }
 
 int Run(const std::vector<std::string>& files, const verify::CheckOptions& check, const std::string& out, bool strict) {
-  std::vector<sim::Scenario> scenarios;  // every file read and checked before any flight
-  for (const auto& f : files) scenarios.push_back(sim::LoadScenario(f));
-  std::vector<reports::RunEntry> runs;
+  // Every file is read and checked, and every output folder named, before any flight; two
+  // flights never share a folder.
+  std::vector<sim::Scenario> scenarios;
+  std::map<std::string, std::string> seen;  // scenario name -> its file
+  for (const auto& f : files) {
+    scenarios.push_back(sim::LoadScenario(f));
+    const std::string& name = scenarios.back().name;
+    if (const auto [it, fresh] = seen.emplace(name, f); !fresh) {
+      throw ConfigError(f + ": scenario.name = \"" + name + "\" is also the name of " + it->second +
+                        ": expected distinct names (each names its output folder under --out)");
+    }
+  }
+  std::vector<std::pair<const sim::Scenario*, sim::RunOptions>> flights;
+  std::vector<std::filesystem::path> dirs;
   for (const auto& s : scenarios) {
     for (const auto& name : s.ControllerNames()) {
       for (auto mode : {sim::Mode::kContinuous, sim::Mode::kSampled}) {
         sim::RunOptions opt;
         opt.gains = name;
         opt.mode = mode;
-        const auto dir = std::filesystem::path(out) / s.name / (name + "-" + sim::ModeName(mode));
-        runs.push_back(reports::MakeRunEntry(s, FlyAndWrite(s, opt, check, dir), dir));
+        flights.emplace_back(&s, opt);
+        dirs.push_back(PathUnder(out, std::filesystem::path(s.name) / (name + "-" + sim::ModeName(mode))));
       }
     }
   }
-  WriteFileAtomically(std::filesystem::path(out) / "summary.json", reports::RunSummaryJson(runs).dump(2) + "\n");
+  std::vector<reports::RunEntry> runs;
+  const auto summary = [&] {
+    WriteFileAtomically(std::filesystem::path(out) / "summary.json", reports::RunSummaryJson(runs).dump(2) + "\n");
+  };
+  try {
+    for (std::size_t k = 0; k < flights.size(); ++k) {
+      const sim::Scenario& s = *flights[k].first;
+      runs.push_back(reports::MakeRunEntry(s, FlyAndWrite(s, flights[k].second, check, dirs[k]), dirs[k]));
+    }
+  } catch (...) {
+    summary();  // what was flown is summarised, whatever stopped the rest
+    throw;
+  }
+  summary();
   std::fputs(reports::RunTableText(runs).c_str(), stdout);
   std::printf("wrote %s/summary.json\n", out.c_str());
   bool all_pass = true;
@@ -210,6 +246,7 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : kExitBadInput;
   }
+  InstallInterruptHandlers();
   try {
     verify::CheckOptions check;
     check.require = verify::RequirementFilter::Parse(require);
@@ -238,6 +275,9 @@ int main(int argc, char** argv) {
   } catch (const IoError& e) {
     std::fprintf(stderr, "tricert: error: %s\n", e.what());
     return kExitBadInput;
+  } catch (const InterruptedError& e) {
+    std::fprintf(stderr, "tricert: %s (signal %d); temporaries removed\n", e.what(), InterruptSignal());
+    return 128 + (InterruptSignal() != 0 ? InterruptSignal() : 2);
   } catch (const SimulationError& e) {
     std::fprintf(stderr, "tricert: error: %s\n", e.what());
     return kExitInconclusive;
