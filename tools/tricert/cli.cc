@@ -1,0 +1,333 @@
+// tricert's command line (tools/tricert/cli.h). Thin: every subcommand parses its
+// arguments, calls the libraries and prints what reports/ renders (doc 00).
+//
+// Exit codes (verify::ExitCode): 0 every required requirement passed, 1 one failed,
+// 2 bad input (usage, scenario file, a flag's value), 3 inconclusive (or a required check
+// did not run, or the integration failed), 128 + signal when interrupted.
+
+#include "tools/tricert/cli.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/atomic_file.h"
+#include "common/config_reader.h"
+#include "common/errors.h"
+#include "common/interrupt.h"
+#include "common/output_folder.h"
+#include "controller/gains.h"
+#include "model/trim.h"
+#include "reports/compare_writer.h"
+#include "reports/console.h"
+#include "reports/proof_writer.h"
+#include "reports/run_writer.h"
+#include "reports/version.h"
+#include "sim/scenario.h"
+#include "verify/check_flight.h"
+#include "verify/compare.h"
+#include "verify/prove.h"
+
+namespace tricert::cli {
+
+namespace {
+
+constexpr int kExitPass = 0, kExitFail = 1, kExitBadInput = 2, kExitInconclusive = 3;
+
+std::optional<sim::Mode> ParseMode(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  return s == "continuous" ? sim::Mode::kContinuous : sim::Mode::kSampled;
+}
+
+/// The one flight pipeline of `simulate` and `run`: take the folder (one writer), check,
+/// write the set, print. SIGINT/SIGTERM stop the flight; nothing is written then.
+verify::CheckedFlight FlyAndWrite(const sim::Scenario& s, sim::RunOptions opt, const verify::CheckOptions& check,
+                                  const std::filesystem::path& dir) {
+  OutputFolder folder(dir);
+  for (const auto& p : folder.cleaned()) std::fprintf(stderr, "tricert: removed the stale '%s'\n", p.string().c_str());
+  opt.cancel = &InterruptFlag();
+  verify::CheckedFlight f = verify::CheckFlight(s, opt, check);
+  reports::WriteRunOutputs(folder, s, f);
+  std::fputs(reports::FlightText(s, f).c_str(), stdout);
+  std::printf("  wrote %s/trajectory.csv, result.json and verdict.json\n", dir.string().c_str());
+  return f;
+}
+
+int Simulate(const std::string& file, const std::string& gains, const std::string& mode,
+             std::optional<std::uint64_t> seed, const verify::CheckOptions& check, const std::string& out) {
+  if (out.empty()) throw ConfigError("--out = \"\": expected a folder");
+  const auto s = sim::LoadScenario(file);
+  sim::RunOptions opt;
+  opt.gains = gains;
+  opt.mode = ParseMode(mode);
+  opt.seed = seed;
+  return verify::ExitCode(FlyAndWrite(s, opt, check, out).verdict);
+}
+
+int CheckGains(const std::string& file, const std::string& gains) {
+  const auto s = sim::LoadScenario(file);
+  const auto& g = s.Gains(gains);
+  std::fputs(reports::GainsText(s, g).c_str(), stdout);
+  for (int i = 0; i < s.NumChannels(); ++i) {
+    if (!controller::AnalyzeGains(g.channel[i]).Guaranteed()) return kExitFail;
+  }
+  return kExitPass;
+}
+
+int Compare(const std::string& file, const std::string& mode, std::optional<std::uint64_t> seed,
+            const verify::CheckOptions& check, const std::string& out, double window_start_s) {
+  const auto s = sim::LoadScenario(file);
+  sim::RunOptions opt;
+  opt.mode = ParseMode(mode);
+  opt.seed = seed;
+  opt.cancel = &InterruptFlag();
+  const std::filesystem::path dir(out);
+  std::vector<std::unique_ptr<OutputFolder>> folders;  // every controller's folder taken before flying
+  for (const auto& name : s.ControllerNames()) folders.push_back(std::make_unique<OutputFolder>(PathUnder(dir, name)));
+  const auto c = verify::CompareControllers(s, opt, {}, window_start_s, check);
+  for (std::size_t i = 0; i < c.flights.size(); ++i) reports::WriteRunOutputs(*folders[i], s, c.flights[i]);
+  WriteFileAtomically(dir / "compare.csv", reports::ComparisonCsv(c.metrics));
+  WriteFileAtomically(dir / "compare.json", reports::CompareJson(s, c, window_start_s).dump(2) + "\n");
+  std::fputs(reports::CompareText(s, c).c_str(), stdout);
+  std::printf("  wrote %s/compare.csv, %s/compare.json and one folder per controller\n", out.c_str(), out.c_str());
+  return kExitPass;
+}
+
+int Trim(const std::string& file, const std::vector<double>& airspeeds) {
+  const auto s = sim::LoadScenario(file);
+  const auto hover = model::SolveHoverTrim(s.vehicle);
+  std::printf("%s: hover trim (collective tilt 0, doc 01 s8)\n%s\n", s.name.c_str(), model::Describe(hover).c_str());
+  bool all = hover.converged;
+  for (double v : airspeeds) {
+    model::LevelTrimRequest req;
+    req.airspeed_m_s = v;
+    const auto level = model::SolveLevelTrim(s.vehicle, req);
+    std::printf("level flight in fixed-wing mode at %s m/s\n%s\n", FormatNumber(v).c_str(), model::Describe(level).c_str());
+    all = all && level.converged;
+  }
+  return all ? kExitPass : kExitFail;
+}
+
+int Prove(const std::string& file, const verify::ProveRequest& request, const std::string& out) {
+  const auto s = sim::LoadScenario(file);
+  const verify::ChannelProof proof = verify::ProveChannel(s, request);
+  WriteFileAtomically(std::filesystem::path(out) / "proof.json", reports::ProofJson(proof).dump(2) + "\n");
+  std::fputs(reports::ProofText(proof).c_str(), stdout);
+  std::printf("  wrote %s/proof.json\n", out.c_str());
+  return verify::ExitCode(proof.verdict);
+}
+
+int Run(const std::vector<std::string>& files, const verify::CheckOptions& check, const std::string& out, bool strict) {
+  // Every file is read and checked, and every output folder named, before any flight; two
+  // flights never share a folder.
+  std::vector<sim::Scenario> scenarios;
+  std::map<std::string, std::string> seen;  // scenario name -> its file
+  for (const auto& f : files) {
+    scenarios.push_back(sim::LoadScenario(f));
+    const std::string& name = scenarios.back().name;
+    if (const auto [it, fresh] = seen.emplace(name, f); !fresh) {
+      throw ConfigError(f + ": scenario.name = \"" + name + "\" is also the name of " + it->second +
+                        ": expected distinct names (each names its output folder under --out)");
+    }
+  }
+  std::vector<std::pair<const sim::Scenario*, sim::RunOptions>> flights;
+  std::vector<std::filesystem::path> dirs;
+  for (const auto& s : scenarios) {
+    for (const auto& name : s.ControllerNames()) {
+      for (auto mode : {sim::Mode::kContinuous, sim::Mode::kSampled}) {
+        sim::RunOptions opt;
+        opt.gains = name;
+        opt.mode = mode;
+        flights.emplace_back(&s, opt);
+        dirs.push_back(PathUnder(out, std::filesystem::path(s.name) / (name + "-" + sim::ModeName(mode))));
+      }
+    }
+  }
+  std::vector<reports::RunEntry> runs;
+  const auto summary = [&] {
+    WriteFileAtomically(std::filesystem::path(out) / "summary.json", reports::RunSummaryJson(runs).dump(2) + "\n");
+  };
+  try {
+    for (std::size_t k = 0; k < flights.size(); ++k) {
+      const sim::Scenario& s = *flights[k].first;
+      runs.push_back(reports::MakeRunEntry(s, FlyAndWrite(s, flights[k].second, check, dirs[k]), dirs[k]));
+    }
+  } catch (...) {
+    summary();  // what was flown is summarised, whatever stopped the rest
+    throw;
+  }
+  summary();
+  std::fputs(reports::RunTableText(runs).c_str(), stdout);
+  std::printf("wrote %s/summary.json\n", out.c_str());
+  bool all_pass = true;
+  for (const auto& e : runs) all_pass = all_pass && e.verdict == verify::Verdict::kPass;
+  return (strict && !all_pass) ? kExitFail : kExitPass;
+}
+
+/// An unsigned integer flag: digits only (no sign, no wrap), at most `max`.
+std::uint64_t ParseUnsigned(const std::string& flag, const std::string& text, std::uint64_t max) {
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+  if (!digits || errno == ERANGE || v > max) {
+    throw ConfigError(flag + " = " + text + ": expected an integer in [0, " + std::to_string(max) + "]");
+  }
+  return v;
+}
+
+void CheckFinite(const std::string& flag, double v, bool positive) {
+  if (!std::isfinite(v) || (positive && !(v > 0))) {
+    throw ConfigError(flag + " = " + FormatNumber(v) + ": expected a finite value" + (positive ? " > 0" : ""));
+  }
+}
+
+}  // namespace
+
+Invocation Parse(const std::vector<std::string>& args) {
+  CLI::App app{"tricert: certifies the state-constrained flight controller of a tilt-rotor tricopter.\n"
+               "Exit codes: 0 every required requirement passed, 1 one failed, 2 bad input, 3 inconclusive\n"
+               "(or a required check not run), 128 + signal when interrupted."};
+  app.set_version_flag("--version", std::string("tricert ") + reports::kVersion + " (" + reports::kGitRevision + ")");
+  app.require_subcommand(1);
+
+  Invocation v;
+  std::string require = "all", seed_text;
+  const std::string require_help =
+      "Requirements that decide the verdict and the exit code, comma-separated: BLF, LYAP, GAIN (or BLF-roll, ...), "
+      "INT-BUDGET, ALLOC, ATTAIN, TRANS, or all (default all)";
+
+  auto* sim_cmd = app.add_subcommand("simulate", "Fly one scenario closed-loop and check its requirements");
+  sim_cmd->add_option("scenario", v.file, "Scenario TOML file")->required();
+  sim_cmd->add_option("--gains", v.gains, "Gain set name, or PID for the [pid] baseline (default: the scenario's default_gains)");
+  sim_cmd->add_option("--mode", v.mode, "continuous | sampled (default: the scenario's)")
+      ->check(CLI::IsMember({"continuous", "sampled"}));
+  sim_cmd->add_option("--seed", seed_text, "Noise seed, an integer in [0, 2^63 - 1] (default: the scenario's)");
+  sim_cmd->add_option("--require", require, require_help);
+  sim_cmd->add_option("--out", v.out, "Output folder for trajectory.csv, result.json and verdict.json")->required();
+
+  auto* chk = app.add_subcommand("check-gains", "Check the paper's decay-rate conditions per channel");
+  chk->add_option("scenario", v.file, "Scenario TOML file")->required();
+  chk->add_option("--gains", v.gains, "Gain set name (default: the scenario's default_gains)");
+
+  auto* cmp = app.add_subcommand("compare", "Fly every controller of a scenario (BLF gain sets and PID) and tabulate IAE, ITAE, RMS, max error, overshoot, settling time, peak actuator use");
+  cmp->add_option("scenario", v.file, "Scenario TOML file")->required();
+  cmp->add_option("--mode", v.mode, "continuous | sampled (default: the scenario's)")
+      ->check(CLI::IsMember({"continuous", "sampled"}));
+  cmp->add_option("--seed", seed_text, "Noise seed, an integer in [0, 2^63 - 1] (default: the scenario's)");
+  auto* from = cmp->add_option("--from", v.window_start_s, "Metrics from this time [s], before the flight's end (default: the whole flight)");
+  cmp->add_option("--require", require, require_help);
+  cmp->add_option("--out", v.out, "Output folder: compare.csv, compare.json, one folder per controller")->required();
+
+  auto* trim = app.add_subcommand("trim", "Hover trim and level-flight trims of the scenario's full vehicle, or which limit binds");
+  trim->add_option("scenario", v.file, "Scenario TOML file (its [vehicle])")->required();
+  trim->add_option("--airspeed", v.airspeeds, "Level-flight airspeeds [m/s], each finite and > 0 (default 15 18 22 25)");
+
+  double rho_value = 0.0, m_value = 0.0;
+  auto* prv = app.add_subcommand("prove", "Interval proof of the decay inequality V' + rho V - M <= 0 for one channel (rigorous, MPFR-rounded)");
+  prv->add_option("scenario", v.file, "Scenario TOML file")->required();
+  prv->add_option("--channel", v.prove.channel, "altitude | x | y | roll | pitch | yaw (default roll)");
+  prv->add_option("--gains", v.prove.gains, "Gain set name (default: the scenario's default_gains)");
+  prv->add_option("--eps", v.prove.eps, "Box: |e1| <= kb (1 - eps), eps in (0, 1) (default 0.05)");
+  prv->add_option("--e2-max", v.prove.e2_max, "Box: |e2| bound, > 0 (default 1)");
+  prv->add_option("--dtilde-max", v.prove.dtilde_max, "Box: |dtilde| bound, > 0 (default 1)");
+  prv->add_option("--ef-max", v.prove.ef_max, "Box: |ef| bound, > 0 (default 1)");
+  prv->add_option("--xi", v.prove.xi, "Bound on |d'|, >= 0 (default 0.5)");
+  prv->add_option("--r-d", v.prove.r_d, "Bound on |alpha''|, >= 0 (default 0.5)");
+  auto* rho_opt = prv->add_option("--rho", rho_value, "Decay rate to prove, >= 0 (default: the paper's rho of the gains)");
+  auto* m_opt = prv->add_option("--m", m_value, "M, >= 0 (default: the paper's xi^2/2 + r_d^2/4)");
+  std::string depth_text, boxes_text, iterations_text;
+  prv->add_option("--max-depth", depth_text, "Branch-and-bound depth limit, in [1, 200] (default 60)");
+  prv->add_option("--max-boxes", boxes_text, "Enclosure limit, in [1, 10^9] (default 200000)");
+  prv->add_option("--search-iterations", iterations_text,
+                  "Bisection steps of the largest-rho and smallest-M searches, in [0, 60] (default 12)");
+  prv->add_option("--out", v.out, "Output folder for proof.json")->required();
+
+  auto* run = app.add_subcommand("run", "Fly every gain set of each scenario in both modes; print the verdicts");
+  run->add_option("scenarios", v.files, "Scenario TOML files")->required();
+  run->add_option("--require", require, require_help);
+  run->add_option("--out", v.out, "Output folder (one subfolder per run, plus summary.json)")->required();
+  run->add_flag("--strict", v.strict, "Exit 1 unless every run passes");
+
+  const auto known = [&app](const std::string& name) {
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      if (sub->get_name() == name) return true;
+    }
+    return false;
+  };
+  if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !known(args[0])) {
+    throw UsageExit(2, "tricert: unknown subcommand '" + args[0] +
+                           "': expected one of simulate, check-gains, compare, trim, prove, run (see --help)\n", true);
+  }
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    std::ostringstream out, err;
+    const int rc = app.exit(e, out, err);
+    throw UsageExit(rc == 0 ? 0 : 2, rc == 0 ? out.str() : err.str(), rc != 0);
+  }
+  for (CLI::App* sub : app.get_subcommands()) v.command = sub->get_name();
+  if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove") {
+    if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
+  }
+  if (!seed_text.empty()) v.seed = ParseUnsigned("--seed", seed_text, static_cast<std::uint64_t>(INT64_MAX));
+  if (from->count() > 0) CheckFinite("--from", v.window_start_s, false);
+  for (double a : v.airspeeds) CheckFinite("--airspeed", a, true);
+  if (rho_opt->count() > 0) v.prove.rho = rho_value;
+  if (m_opt->count() > 0) v.prove.m = m_value;
+  if (!depth_text.empty()) v.prove.max_depth = static_cast<int>(ParseUnsigned("--max-depth", depth_text, 200));
+  if (!boxes_text.empty()) v.prove.max_boxes = ParseUnsigned("--max-boxes", boxes_text, 1000000000ULL);
+  if (!iterations_text.empty()) v.prove.search_iterations = static_cast<int>(ParseUnsigned("--search-iterations", iterations_text, 60));
+  v.check.require = verify::RequirementFilter::Parse(require);
+  if (v.command == "compare") v.check.compare_modes = false;  // a comparison of controllers, one mode
+  return v;
+}
+
+int Execute(const Invocation& v) {
+  if (v.command == "simulate") return Simulate(v.file, v.gains, v.mode, v.seed, v.check, v.out);
+  if (v.command == "check-gains") return CheckGains(v.file, v.gains);
+  if (v.command == "trim") return Trim(v.file, v.airspeeds);
+  if (v.command == "prove") return Prove(v.file, v.prove, v.out);
+  if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s);
+  if (v.command == "run") return Run(v.files, v.check, v.out, v.strict);
+  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run");
+}
+
+int Main(int argc, char** argv) {
+  InstallInterruptHandlers();
+  try {
+    const Invocation v = Parse(std::vector<std::string>(argv + 1, argv + argc));
+    return Execute(v);
+  } catch (const UsageExit& e) {
+    std::fputs(e.what(), e.to_stderr() ? stderr : stdout);
+    return e.code();
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "tricert: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "tricert: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const InterruptedError& e) {
+    std::fprintf(stderr, "tricert: %s (signal %d); temporaries removed\n", e.what(), InterruptSignal());
+    return 128 + (InterruptSignal() != 0 ? InterruptSignal() : 2);
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "tricert: error: %s\n", e.what());
+    return kExitInconclusive;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tricert: internal error: %s\n", e.what());
+    return kExitInconclusive;
+  }
+}
+
+}  // namespace tricert::cli

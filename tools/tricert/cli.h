@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// The tricert command line, split into parsing (every flag checked, nothing run) and
+/// execution, so that the parser can be fuzzed on its own (fuzz/) and a bad number is
+/// refused before any work starts.
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "verify/check_flight.h"
+#include "verify/prove.h"
+
+namespace tricert::cli {
+
+/// A parsed command line.
+struct Invocation {
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run
+  std::string file, gains, mode, out;
+  std::optional<std::uint64_t> seed;
+  verify::CheckOptions check;
+  double window_start_s{-1e308};  ///< compare --from (default: the whole flight)
+  std::vector<double> airspeeds{15.0, 18.0, 22.0, 25.0};
+  verify::ProveRequest prove;
+  std::vector<std::string> files;
+  bool strict{false};
+};
+
+/// --help, --version or a usage error: what to print and the exit code (0 or 2).
+class UsageExit : public std::runtime_error {
+ public:
+  UsageExit(int code, std::string text, bool to_stderr)
+      : std::runtime_error(text), code_(code), to_stderr_(to_stderr) {}
+  int code() const { return code_; }
+  bool to_stderr() const { return to_stderr_; }
+
+ private:
+  int code_;
+  bool to_stderr_;
+};
+
+/// Parses and checks every flag (numbers through the same rules as the scenario fields:
+/// finite, in range, integer width). Throws UsageExit, or ConfigError for a bad value.
+Invocation Parse(const std::vector<std::string>& args);
+
+/// Runs a parsed command; returns the exit code (verify::ExitCode for checked flights).
+/// Throws what the libraries throw (ConfigError, IoError, SimulationError, InterruptedError).
+int Execute(const Invocation& invocation);
+
+/// Parse, Execute, and the mapping of errors to messages and exit codes.
+int Main(int argc, char** argv);
+
+}  // namespace tricert::cli
