@@ -73,11 +73,12 @@ std::string FlightText(const sim::Scenario& s, const verify::CheckedFlight& f) {
                       r.gains.c_str(), sim::ModeName(r.mode), static_cast<unsigned long long>(r.seed),
                       r.integrator.c_str(), r.stats.steps, r.stats.rhs_evals, r.wall_time_s);
   o += Fmt("  %-9s %10s %12s %10s %12s %12s\n", "channel", "max|e|/kb", "meas max/kb", "rms", "rms steady", "obs rms");
+  const auto cell = [](const std::optional<double>& v) { return v ? Fmt("%12.4g", *v) : Fmt("%12s", "no samples"); };
   for (int i = 0; i < r.num_channels; ++i) {
     const auto& c = r.channels[i];
-    o += Fmt("  %-9s %10.4f %12.4f %10.4g %12.4g %12.4g%s\n", model::ChannelName(i), c.max_barrier_ratio,
-             c.max_measured_barrier_ratio, c.rms_error, c.rms_error_steady, c.observer_rms_vs_injected,
-             c.first_violation_s ? "  VIOLATED" : "");
+    o += Fmt("  %-9s %10.4f %12.4f %10.4g %s %s%s\n", model::ChannelName(i), c.max_barrier_ratio,
+             c.max_measured_barrier_ratio, c.rms_error, cell(c.rms_error_steady).c_str(),
+             cell(c.observer_rms_vs_injected).c_str(), c.first_violation_s ? "  VIOLATED" : "");
   }
   o += Fmt("  peak thrust %.1f N, peak |M| %.1f %.1f %.1f N m\n", r.peak_thrust_N, r.peak_moment_Nm[0],
            r.peak_moment_Nm[1], r.peak_moment_Nm[2]);

@@ -235,12 +235,12 @@ json ResultJson(const sim::Scenario& s, const verify::CheckedFlight& f) {
         {"first_measured_crossing_s", Opt(c.first_measured_crossing_s)},
         {"margin", s.kb[i] - c.max_abs_error},
         {"rms_error", c.rms_error},
-        {"rms_error_steady", c.rms_error_steady},
+        {"rms_error_steady", Opt(c.rms_error_steady)},
         {"max_abs_error", c.max_abs_error},
         {"final_abs_error", c.final_abs_error},
         {"barrier_clamp_count", c.barrier_clamp_count},
-        {"observer_rms_error_vs_injected", c.observer_rms_vs_injected},
-        {"observer_rms_error_vs_effective", c.observer_rms_vs_effective}};
+        {"observer_rms_error_vs_injected", Opt(c.observer_rms_vs_injected)},
+        {"observer_rms_error_vs_effective", Opt(c.observer_rms_vs_effective)}};
     if (gs != nullptr) {  // the BLF channel's gains and the paper's decay rate
       const auto& g = gs->channel[i];
       const auto an = controller::AnalyzeGains(g);

@@ -80,9 +80,11 @@ class Monitor {
     for (int i = 0; i < n_; ++i) {
       auto& c = r_->channels[i];
       c.rms_error = count_ ? std::sqrt(sum_e2_[i] / count_) : 0.0;
-      c.rms_error_steady = count_steady_ ? std::sqrt(sum_e2_steady_[i] / count_steady_) : 0.0;
-      c.observer_rms_vs_injected = count_obs_ ? std::sqrt(sum_di_[i] / count_obs_) : 0.0;
-      c.observer_rms_vs_effective = count_obs_ ? std::sqrt(sum_de_[i] / count_obs_) : 0.0;
+      if (count_steady_ > 0) c.rms_error_steady = std::sqrt(sum_e2_steady_[i] / count_steady_);
+      if (count_obs_ > 0) {
+        c.observer_rms_vs_injected = std::sqrt(sum_di_[i] / count_obs_);
+        c.observer_rms_vs_effective = std::sqrt(sum_de_[i] / count_obs_);
+      }
     }
   }
   bool keep_{true};

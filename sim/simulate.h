@@ -53,12 +53,16 @@ struct ChannelSummary {
   double max_measured_barrier_ratio{0};
   std::optional<double> first_measured_crossing_s;
   double rms_error{0};                   ///< RMS of e1_true over the flight
-  double rms_error_steady{0};            ///< after scenario.steady_state_after_s
+  /// After scenario.steady_state_after_s; absent when no sample lies in that window (no
+  /// samples, never 0).
+  std::optional<double> rms_error_steady;
   double max_abs_error{0};
   double final_abs_error{0};
   long barrier_clamp_count{0};           ///< samples where the barrier term was clamped
-  double observer_rms_vs_injected{0};    ///< RMS(dhat - d) after scenario.observer_after_s
-  double observer_rms_vs_effective{0};   ///< RMS(dhat - d_effective) after the same time
+  /// RMS(dhat - d) after scenario.observer_after_s, and RMS(dhat - d_effective) after the
+  /// same time; absent when no sample lies in that window.
+  std::optional<double> observer_rms_vs_injected;
+  std::optional<double> observer_rms_vs_effective;
 };
 
 struct SimulationResult {

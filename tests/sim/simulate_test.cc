@@ -139,8 +139,8 @@ TEST(SimulateTest, IaobsHasSmallerSteadyPositionErrorThanBsInCase1) {
     // THEN IAOBS has the smaller steady RMS position error in x and y
     for (int ch : {model::kX, model::kY}) {
       SCOPED_TRACE(model::ChannelName(ch));
-      const double e_ia = ia.channels[ch].rms_error_steady;
-      const double e_bs = bs.channels[ch].rms_error_steady;
+      const double e_ia = ia.channels[ch].rms_error_steady.value();
+      const double e_bs = bs.channels[ch].rms_error_steady.value();
       std::printf("[ measured ] %s %s rms_error_steady: IAOBS %.5f m, BS %.5f m\n", ModeName(mode),
                   model::ChannelName(ch), e_ia, e_bs);
       EXPECT_GT(e_ia, 0.0);
@@ -214,7 +214,7 @@ TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
     for (int i = 0; i < r.num_channels; ++i) EXPECT_FALSE(r.channels[i].first_violation_s) << i;
     // THEN the observer's estimate error is below the bound in altitude, x and y
     for (int ch : {model::kAltitude, model::kX, model::kY}) {
-      const double e = r.channels[ch].observer_rms_vs_injected;
+      const double e = r.channels[ch].observer_rms_vs_injected.value();
       std::printf("[ measured ] no noise, %s, %s: observer RMS %.4f m/s^2\n", ModeName(mode),
                   model::ChannelName(ch), e);
       EXPECT_GT(e, 0.0) << model::ChannelName(ch);
@@ -237,7 +237,7 @@ TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
   const auto r = Fly(noisy, "IAOBS", Mode::kSampled);
   ASSERT_TRUE(r.integration_ok) << r.integration_message;
   for (int ch : {model::kAltitude, model::kX, model::kY}) {
-    const double e = r.channels[ch].observer_rms_vs_injected;
+    const double e = r.channels[ch].observer_rms_vs_injected.value();
     std::printf("[ measured ] with noise, sampled, %s: observer RMS %.4f m/s^2\n",
                 model::ChannelName(ch), e);
     EXPECT_LT(e, kBoundWithNoise) << model::ChannelName(ch);
@@ -304,7 +304,7 @@ TEST(SimulateTest, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
   }
   for (int i = 0; i < a.num_channels; ++i) {
     EXPECT_EQ(Bits(a.channels[i].rms_error), Bits(b.channels[i].rms_error));
-    EXPECT_EQ(Bits(a.channels[i].observer_rms_vs_injected), Bits(b.channels[i].observer_rms_vs_injected));
+    EXPECT_EQ(Bits(a.channels[i].observer_rms_vs_injected.value()), Bits(b.channels[i].observer_rms_vs_injected.value()));
   }
   // WHEN it is flown with another seed
   opt.seed = 8;
@@ -447,7 +447,7 @@ nlohmann::ordered_json Summaries(const Scenario& s, const SimulationResult& r) {
     const auto& c = r.channels[i];
     ch[model::ChannelName(i)] = {{"max_barrier_ratio", c.max_barrier_ratio},
                                  {"rms_error", c.rms_error},
-                                 {"rms_error_steady", c.rms_error_steady}};
+                                 {"rms_error_steady", c.rms_error_steady.value()}};
   }
   return {{"about", "Reference answer of tests/verify/simulate_test.cc (Case1IaobsSampledMatchesReferenceAnswer); "
                     "regenerate as described there"},
@@ -502,6 +502,31 @@ TEST(SimulateTest, Case1IaobsSampledMatchesReferenceAnswer) {
     EXPECT_TRUE(CompareNear(r.peak_moment_Nm[i], want["peak_moment_Nm"][i].get<double>(),
                             kReferenceRelTol, 0.0))
         << "peak_moment_Nm[" << i << "]";
+  }
+}
+
+}  // namespace
+}  // namespace tricert::sim
+
+namespace tricert::sim {
+namespace {
+
+TEST(SimulateTest, AnInterruptedFlightStopsAndItsEmptyWindowsHaveNoSamples) {
+  // GIVEN Case 1 and a cancel flag already set (SIGINT before the first step)
+  const Scenario s = LoadScenario(kCase1);
+  const std::atomic<bool> cancel{true};
+  RunOptions opt;
+  opt.cancel = &cancel;
+  // WHEN flown THEN it stops after the first sample and says so
+  const SimulationResult r = Simulate(s, opt);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(r.t_end, 0.0);
+  ASSERT_EQ(r.samples.size(), 1u);
+  // AND the steady-state and observer windows (from 4 s and 2 s) hold no sample: no
+  // samples, never an RMS of 0
+  for (int i = 0; i < r.num_channels; ++i) {
+    EXPECT_FALSE(r.channels[i].rms_error_steady.has_value()) << i;
+    EXPECT_FALSE(r.channels[i].observer_rms_vs_injected.has_value()) << i;
   }
 }
 
