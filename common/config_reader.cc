@@ -1,9 +1,8 @@
 #include "common/config_reader.h"
 
 #include <algorithm>
-#include <charconv>
-#include <cstdio>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <toml++/toml.h>
@@ -12,36 +11,27 @@
 
 namespace tricert {
 
-bool Range::Contains(double v) const {
-  if (!std::isfinite(v)) return false;
-  const bool lo_ok = lo_open ? v > lo : v >= lo;
-  const bool hi_ok = hi_open ? v < hi : v <= hi;
-  return lo_ok && hi_ok;
+namespace {
+
+/// "a number in (0, 2)", "a number > 0", "a number" (the reader's own range messages).
+std::string NumberIn(const Range& r) {
+  const std::string d = DescribeRange(r);
+  if (d == "finite") return "a finite number";
+  return std::string("a number ") + (d[0] == '(' || d[0] == '[' ? "in " : "") + d;
 }
 
-std::string FormatNumber(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::abs(v) >= 1e300) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-std::string FormatMeasured(double v, int digits) {
-  if (!std::isfinite(v)) return FormatNumber(v);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
-std::string Range::ToString() const {
-  return std::string(lo_open ? "(" : "[") + FormatNumber(lo) + ", " + FormatNumber(hi) +
-         (hi_open ? ")" : "]");
-}
+}  // namespace
 
 struct ConfigReader::Source {
   toml::table root;
+  /// Where each value and table the readers saw came from, by dotted path.
+  struct Origin {
+    std::string position;   ///< "file:line:col"
+    std::string file_key;   ///< the key the file used (a <base>_deg for a <base>_rad field)
+    bool degrees{false};    ///< the file gave this radian field in degrees
+  };
+  std::map<std::string, Origin> origins;
+  std::map<std::string, std::string> aliases;  ///< config field path -> file path
 };
 
 namespace {
@@ -68,13 +58,14 @@ std::string TypeName(const toml::node& n) {
   }
 }
 
-std::string Loc(const std::string& file, const toml::source_region& r) {
+std::string Pos(const std::string& file, const toml::source_region& r) {
   std::ostringstream os;
   os << file;
   if (r.begin.line > 0) os << ':' << r.begin.line << ':' << r.begin.column;
-  os << ": ";
   return os.str();
 }
+
+std::string Loc(const std::string& file, const toml::source_region& r) { return Pos(file, r) + ": "; }
 
 }  // namespace
 
@@ -125,20 +116,76 @@ std::string ConfigReader::Path(std::string_view key) const {
   return path_ + "." + std::string(key);
 }
 
-std::string ConfigReader::Where(std::string_view key) const {
+std::string ConfigReader::Position(std::string_view key) const {
   const toml::node* n = key.empty() ? table_ : table_->get(key);
   if (n == nullptr) n = table_;
-  return Loc(*file_, n->source());
+  return Pos(*file_, n->source());
 }
+
+std::string ConfigReader::Where(std::string_view key) const { return Position(key) + ": "; }
 
 void ConfigReader::Fail(std::string_view key, const std::string& value,
                         const std::string& expected) const {
-  throw ConfigError(Where(key) + Path(key) + " = " + value + ": expected " + expected);
+  ConfigErrorInfo i;
+  i.field = Path(key);
+  i.value = value;
+  i.expected = expected;
+  i.position = Position(key);
+  throw ConfigError(std::move(i));
 }
 
 const toml::node* ConfigReader::Get(std::string_view key) {
   read_.insert(std::string(key));
-  return table_->get(key);
+  const toml::node* n = table_->get(key);
+  if (n != nullptr) src_->origins[Path(key)] = {Position(key), Path(key), false};
+  return n;
+}
+
+void ConfigReader::Alias(const std::string& field_path, const std::string& file_path) {
+  src_->aliases[field_path] = file_path;
+}
+
+ConfigError ConfigReader::Locate(const ConfigError& error) const {
+  ConfigErrorInfo i = error.info();
+  if (i.field.empty() || !i.position.empty()) return error;
+  const auto& origins = src_->origins;
+  auto o = origins.find(i.field);
+  if (o == origins.end()) {
+    const auto a = src_->aliases.find(i.field);
+    if (a != src_->aliases.end()) o = origins.find(a->second);
+  }
+  if (o != origins.end()) {
+    i.position = o->second.position;
+    if (o->second.degrees && i.number && i.unit == "rad") {
+      // In the file's unit, rounded to 12 digits (95 deg, not 95.00000000000001).
+      const auto deg = [](double rad) {
+        return std::isfinite(rad) ? std::stod(FormatMeasured(rad * 180.0 / std::numbers::pi, 12)) : rad;
+      };
+      i.number = deg(*i.number);
+      i.value = FormatNumber(*i.number);
+      i.unit = "deg";
+      if (i.range) {
+        i.range->lo = deg(i.range->lo);
+        i.range->hi = deg(i.range->hi);
+        i.expected = ExpectedValue(*i.range, "deg", i.bound_by);
+      }
+    }
+    i.field = o->second.file_key;
+    return ConfigError(std::move(i));
+  }
+  // Not in the file (a default, or a field the file cannot set): the nearest table it has.
+  std::string p = i.field;
+  i.position = *file_;
+  while (!p.empty()) {
+    const auto cut = p.find_last_of(".[");
+    p = cut == std::string::npos ? std::string() : p.substr(0, cut);
+    const auto t = origins.find(p);
+    if (t != origins.end()) {
+      i.position = t->second.position;
+      break;
+    }
+  }
+  return ConfigError(std::move(i));
 }
 
 ConfigReader ConfigReader::Table(std::string_view key) {
@@ -179,6 +226,7 @@ std::vector<ConfigReader> ConfigReader::TableArray(std::string_view key) {
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);
     const std::string p = Path(key) + "[" + std::to_string(i) + "]";
+    src_->origins[p] = {Pos(*file_, e.source()), p, false};
     if (!e.is_table()) {
       throw ConfigError(Loc(*file_, e.source()) + p + " = " + NodeText(e) +
                         ": expected a table, got " + TypeName(e));
@@ -190,10 +238,22 @@ std::vector<ConfigReader> ConfigReader::TableArray(std::string_view key) {
   return out;
 }
 
+double ConfigReader::Number(std::string_view key) {
+  if (!Has(key)) throw ConfigError(Where() + "missing field " + Path(key) + ": expected a number");
+  return Number(key, 0.0);
+}
+
+double ConfigReader::Number(std::string_view key, double fallback) {
+  const toml::node* n = Get(key);
+  if (n == nullptr) return fallback;
+  if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
+  if (const auto* f = n->as_floating_point()) return f->get();
+  Fail(key, NodeText(*n), "a number, got " + TypeName(*n));
+}
+
 double ConfigReader::Number(std::string_view key, const Range& range) {
   if (!Has(key)) {
-    throw ConfigError(Where() + "missing field " + Path(key) + ": expected a number in " +
-                      range.ToString());
+    throw ConfigError(Where() + "missing field " + Path(key) + ": expected " + NumberIn(range));
   }
   return Number(key, 0.0, range);
 }
@@ -207,10 +267,18 @@ double ConfigReader::Number(std::string_view key, double fallback, const Range& 
   } else if (const auto* f = n->as_floating_point()) {
     v = f->get();
   } else {
-    Fail(key, NodeText(*n), "a number in " + range.ToString() + ", got " + TypeName(*n));
+    Fail(key, NodeText(*n), NumberIn(range) + ", got " + TypeName(*n));
   }
-  if (!range.Contains(v)) Fail(key, FormatNumber(v), "a number in " + range.ToString());
+  if (!range.Contains(v)) Fail(key, FormatNumber(v), NumberIn(range));
   return v;
+}
+
+std::int64_t ConfigReader::Integer(std::string_view key, std::int64_t fallback) {
+  const toml::node* n = Get(key);
+  if (n == nullptr) return fallback;
+  const auto* i = n->as_integer();
+  if (i == nullptr) Fail(key, NodeText(*n), "an integer, got " + TypeName(*n));
+  return i->get();
 }
 
 std::int64_t ConfigReader::Integer(std::string_view key, std::int64_t fallback,
@@ -266,6 +334,7 @@ std::optional<double> ConfigReader::OptAngle(std::string_view base, const Range&
   }
   constexpr double kDeg = std::numbers::pi / 180.0;
   if (Has(deg)) {
+    src_->origins[Path(rad)] = {Position(deg), Path(deg), true};
     const Range r{range_rad.lo / kDeg, range_rad.hi / kDeg, range_rad.lo_open,
                   range_rad.hi_open};
     return Number(deg, 0.0, r) * kDeg;
@@ -282,8 +351,21 @@ double ConfigReader::Angle(std::string_view base, const Range& range_rad) {
   auto v = OptAngle(base, range_rad);
   if (!v) {
     throw ConfigError(Where() + "missing field " + Path(std::string(base) + "_deg") + " (or " +
-                      std::string(base) + "_rad): expected an angle in " +
-                      range_rad.ToString() + " rad");
+                      std::string(base) + "_rad): expected an angle " +
+                      DescribeRange(range_rad, "rad"));
+  }
+  return *v;
+}
+
+double ConfigReader::Angle(std::string_view base, double fallback_rad) {
+  return OptAngle(base, Range{-Range::kInf, Range::kInf, true, true}).value_or(fallback_rad);
+}
+
+double ConfigReader::Angle(std::string_view base) {
+  auto v = OptAngle(base, Range{-Range::kInf, Range::kInf, true, true});
+  if (!v) {
+    throw ConfigError(Where() + "missing field " + Path(std::string(base) + "_deg") + " (or " +
+                      std::string(base) + "_rad): expected an angle");
   }
   return *v;
 }

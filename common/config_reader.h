@@ -1,12 +1,16 @@
 #pragma once
 /// @file
-/// Typed, range-checked reading of TOML configuration files (toml++).
+/// Typed reading of TOML configuration files (toml++).
 ///
-/// Every error names the file, the line and column, the dotted field, the value found and
-/// what was expected (doc 00, Drake SimulatorConfig; PX4 @min/@max), for example
-///   scenarios/x.toml:41:9: gains.BS.attitude.tau_s = -0.5: expected a number in (0, inf)
-/// Unknown keys are errors too (a misspelt gain must not silently keep its default):
-/// each reader remembers which keys were read, and Finish() rejects the others.
+/// The reader checks what is the file's business: syntax, types, names (unknown keys are
+/// errors: a misspelt gain must not silently keep its default; each reader remembers which
+/// keys were read, and Finish() rejects the others), required fields and both _deg and
+/// _rad given. Ranges are the config structs' Validate() (common/validate.h); the reader
+/// records where every value came from, and Locate() adds the file:line:column of the
+/// field a ConfigError names (doc 00: "the TOML reader only adds file:line:column"), e.g.
+///   scenarios/x.toml:41:9: gains.BS.attitude.tau_s = -0.5 s: expected a value > 0 s
+/// The range-checked getters (Number(key, range), ...) remain for small files without a
+/// config struct of their own.
 
 #include <cstdint>
 #include <filesystem>
@@ -17,6 +21,10 @@
 #include <string_view>
 #include <vector>
 
+#include "common/errors.h"
+#include "common/range.h"
+#include "common/validate.h"
+
 namespace toml {
 inline namespace v3 {
 class table;
@@ -25,29 +33,6 @@ class node;
 }  // namespace toml
 
 namespace tricert {
-
-/// An accepted interval of real values, printed in messages as "(0, inf)", "[0, 1]", ...
-struct Range {
-  double lo{-1e308};
-  double hi{1e308};
-  bool lo_open{true};
-  bool hi_open{true};
-
-  static Range Any() { return {}; }
-  static Range Positive() { return {0.0, 1e308, true, true}; }
-  static Range NonNegative() { return {0.0, 1e308, false, true}; }
-  static Range Open(double lo, double hi) { return {lo, hi, true, true}; }
-  static Range Closed(double lo, double hi) { return {lo, hi, false, false}; }
-  static Range LeftOpen(double lo, double hi) { return {lo, hi, true, false}; }
-
-  bool Contains(double v) const;
-  std::string ToString() const;
-};
-
-/// Formats a double the way messages and reports print it (shortest round-trip form).
-std::string FormatNumber(double v);
-/// Formats a measured value for a sentence: `digits` significant digits ("3.79", "144.7").
-std::string FormatMeasured(double v, int digits = 4);
 
 class ConfigReader {
  public:
@@ -72,8 +57,12 @@ class ConfigReader {
   /// An array of tables (`[[x]]` or `x = [{...}, {...}]`); empty if absent.
   std::vector<ConfigReader> TableArray(std::string_view key);
 
+  /// A number (integer or float) of any value, range checked later by a Validate().
+  double Number(std::string_view key);
+  double Number(std::string_view key, double fallback);
   double Number(std::string_view key, const Range& range);
   double Number(std::string_view key, double fallback, const Range& range);
+  std::int64_t Integer(std::string_view key, std::int64_t fallback);
   std::int64_t Integer(std::string_view key, std::int64_t fallback, std::int64_t lo,
                        std::int64_t hi);
   bool Bool(std::string_view key, bool fallback);
@@ -86,15 +75,32 @@ class ConfigReader {
   /// `range_rad` is checked after conversion and printed in the unit the file used.
   double Angle(std::string_view base, double fallback_rad, const Range& range_rad);
   double Angle(std::string_view base, const Range& range_rad);
+  /// Same without a range (checked later by a Validate(), which names the field
+  /// "<base>_rad"; Locate() reports it in the unit the file used).
+  double Angle(std::string_view base, double fallback_rad);
+  double Angle(std::string_view base);
 
   /// Throws for the first key of this table that no call above has read.
   void Finish() const;
 
   /// "file:line:col: " of the given key (or of this table when empty), for messages.
   std::string Where(std::string_view key = {}) const;
+  /// "file:line:col" of the key's value (or of this table when empty or absent).
+  std::string Position(std::string_view key = {}) const;
   /// The dotted path of a key of this table ("gains.IAOBS.attitude.tau_s").
   std::string Path(std::string_view key) const;
   const std::string& file() const { return *file_; }
+
+  /// Declares that the config field `field_path` got its value from the file's
+  /// `file_path` (a gain set's [attitude] default that fills the roll channel, say), so
+  /// that Locate() reports the key the user wrote.
+  void Alias(const std::string& field_path, const std::string& file_path);
+  /// `error` with the position of the field it names: the value's file:line:column when the
+  /// file gave the field (under its own name, through Alias(), or as <base>_deg for a
+  /// <base>_rad field: then the field, value and range are given in degrees), else that of
+  /// the nearest enclosing table the file has, else just the file. An error that has a
+  /// position or names no field is returned as it is.
+  ConfigError Locate(const ConfigError& error) const;
 
  private:
   struct Source;

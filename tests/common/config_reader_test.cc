@@ -37,13 +37,14 @@ std::string ErrorOf(F&& f) {
   return "";
 }
 
-TEST(RangeTest, PrintsOpenAndClosedEndsAndInfinity) {
-  // GIVEN the named ranges WHEN printed THEN brackets follow openness, 1e308 prints as inf
-  EXPECT_EQ(Range::Positive().ToString(), "(0, inf)");
-  EXPECT_EQ(Range::NonNegative().ToString(), "[0, inf)");
-  EXPECT_EQ(Range::Closed(-1, 2.5).ToString(), "[-1, 2.5]");
-  EXPECT_EQ(Range::LeftOpen(0, 1).ToString(), "(0, 1]");
-  EXPECT_EQ(Range::Any().ToString(), "(-inf, inf)");
+TEST(RangeTest, PrintsOpenAndClosedEndsAndNoInfiniteBound) {
+  // GIVEN the named ranges WHEN printed THEN brackets follow openness, and a side without a
+  // bound is not printed as a number (common/validate.h DescribeRange)
+  EXPECT_EQ(DescribeRange(Range::Positive()), "> 0");
+  EXPECT_EQ(DescribeRange(Range::NonNegative()), ">= 0");
+  EXPECT_EQ(DescribeRange(Range::Closed(-1, 2.5)), "[-1, 2.5]");
+  EXPECT_EQ(DescribeRange(Range::LeftOpen(0, 1)), "(0, 1]");
+  EXPECT_EQ(DescribeRange(Range::Any()), "finite");
 }
 
 TEST(RangeTest, ContainsRespectsEndsAndRejectsNonFinite) {
@@ -99,7 +100,7 @@ TEST(ConfigReaderTest, WrongTypeNamesFieldValueAndGotType) {
   const std::string msg = ErrorOf([&] { gains.Number("tau_s", Range::Positive()); });
   // THEN the message has the value's location, the dotted field, the value, the expected
   // range and the type found
-  EXPECT_EQ(msg, "case.toml:2:9: gains.tau_s = \"fast\": expected a number in (0, inf), got string");
+  EXPECT_EQ(msg, "case.toml:2:9: gains.tau_s = \"fast\": expected a number > 0, got string");
 }
 
 TEST(ConfigReaderTest, OtherWrongTypesSayWhatWasFound) {
@@ -119,7 +120,7 @@ TEST(ConfigReaderTest, OutOfRangeNamesFieldValueAndRange) {
   auto att = r.Table("gains").Table("BS").Table("attitude");
   // WHEN read with their ranges THEN the message has location, dotted path, value, range
   EXPECT_EQ(ErrorOf([&] { att.Number("tau_s", Range::Positive()); }),
-            "x.toml:2:9: gains.BS.attitude.tau_s = -0.5: expected a number in (0, inf)");
+            "x.toml:2:9: gains.BS.attitude.tau_s = -0.5: expected a number > 0");
   EXPECT_EQ(ErrorOf([&] { att.Integer("n", 1, 0, 10); }),
             "x.toml:3:5: gains.BS.attitude.n = 11: expected an integer in [0, 10]");
   // AND a value on the edge of a closed range is accepted
@@ -132,7 +133,7 @@ TEST(ConfigReaderTest, MissingRequiredFieldOrTableIsNamed) {
   auto gains = r.Table("gains");
   // WHEN they are read THEN the message names the dotted path and what was expected
   EXPECT_THAT(ErrorOf([&] { gains.Number("tau_s", Range::Positive()); }),
-              HasSubstr("missing field gains.tau_s: expected a number in (0, inf)"));
+              HasSubstr("missing field gains.tau_s: expected a number > 0"));
   EXPECT_THAT(ErrorOf([&] { gains.Table("roll"); }), HasSubstr("missing table [gains.roll]"));
   EXPECT_THAT(ErrorOf([&] { gains.String("name"); }), HasSubstr("missing field gains.name"));
 }
@@ -248,6 +249,79 @@ TEST(ConfigReaderTest, ParseFileOfMissingFileIsConfigError) {
   // GIVEN a path that does not exist WHEN parsed THEN a ConfigError names it
   const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / "no_such.toml";
   EXPECT_THAT(ErrorOf([&] { ConfigReader::ParseFile(p); }), HasSubstr("no_such.toml: cannot read"));
+}
+
+TEST(ConfigReaderTest, KeysAreInFileOrderForHeadersInlineTablesAndDottedKeys) {
+  // GIVEN named entries in an order that is not alphabetical, written three ways
+  auto r = ConfigReader::ParseString(
+      "[sets.zulu]\nx = 1\n[sets.alpha]\nx = 2\n[sets.mike]\nx = 3\n"
+      "[inline]\nb = { x = 1 }\na = { x = 2 }\n"
+      "[dotted]\nq.x = 1\np.x = 2\n",
+      "order.toml");
+  // WHEN their keys are listed THEN they come in file order (toml++ sorts them)
+  EXPECT_EQ(r.Table("sets").Keys(), (std::vector<std::string>{"zulu", "alpha", "mike"}));
+  EXPECT_EQ(r.Table("inline").Keys(), (std::vector<std::string>{"b", "a"}));
+  EXPECT_EQ(r.Table("dotted").Keys(), (std::vector<std::string>{"q", "p"}));
+}
+
+TEST(ConfigReaderTest, LocateAddsTheValuesFileLineColumnToAValidationError) {
+  // GIVEN a file read without ranges, and a validation error for one of its fields
+  auto r = ConfigReader::ParseString("[gains]\nc_a = 1\ntau_s = -0.5\n", "case.toml");
+  auto g = r.Table("gains");
+  const double tau = g.Number("tau_s", 0.2);
+  g.Number("c_a", 1.0);
+  try {
+    Check("gains", "tau_s", tau, Range::Positive(), "s");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    // WHEN the reader locates it THEN the message gains only the position of the value
+    const ConfigError located = r.Locate(e);
+    EXPECT_EQ(std::string(located.what()), "case.toml:3:9: gains.tau_s = -0.5 s: expected a value > 0 s");
+    EXPECT_EQ(located.info().position, "case.toml:3:9");
+    EXPECT_EQ(located.info().field, "gains.tau_s");
+    EXPECT_EQ(located.WithoutPosition(), e.what());
+  }
+  // AND a field the file does not set is located at the nearest table it has
+  try {
+    Check("gains.roll", "l", -1.0, Range::NonNegative(), "1/s");
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(r.Locate(e).info().position, "case.toml:1:1");
+  }
+  // AND one the file has no table for at the file
+  try {
+    Check("noise", "u1_std_N", -1.0, Range::NonNegative(), "N");
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(r.Locate(e).what()), "case.toml: noise.u1_std_N = -1 N: expected a value >= 0 N");
+  }
+}
+
+TEST(ConfigReaderTest, LocateGivesARadianFieldInTheDegreesTheFileUsed) {
+  // GIVEN an angle given in degrees, validated in radians
+  auto r = ConfigReader::ParseString("limit_deg = 100\n", "case.toml");
+  const double limit = r.Angle("limit", 0.4);
+  try {
+    Check("", "limit_rad", limit, Range::Open(0, std::numbers::pi / 2), "rad");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "limit_rad = 1.7453292519943295 rad: expected a value in (0, pi/2) rad");
+    // WHEN located THEN field, value and range are the file's, in degrees
+    EXPECT_EQ(std::string(r.Locate(e).what()), "case.toml:1:13: limit_deg = 100 deg: expected a value in (0, 90) deg");
+  }
+}
+
+TEST(ConfigReaderTest, LocateFollowsAnAlias) {
+  // GIVEN a default table whose values fill a named entry (a gain set's [attitude] -> roll)
+  auto r = ConfigReader::ParseString("[set.attitude]\ntau_s = -1\n", "case.toml");
+  auto att = r.Table("set").Table("attitude");
+  att.Number("tau_s", 0.2);
+  r.Alias("set.roll.tau_s", "set.attitude.tau_s");
+  try {
+    Check("set.roll", "tau_s", -1.0, Range::Positive(), "s");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    // WHEN located THEN the message names the key the user wrote, at its value
+    EXPECT_EQ(std::string(r.Locate(e).what()), "case.toml:2:9: set.attitude.tau_s = -1 s: expected a value > 0 s");
+  }
 }
 
 }  // namespace
