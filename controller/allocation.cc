@@ -11,17 +11,6 @@ namespace tricert::controller {
 
 namespace {
 
-/// Collects the first invalid field (NaN fails every range).
-struct ConfigChecker {
-  AllocationConfigIssue issue;
-  void Open(const char* field, double v, double lo, double hi, const char* expected) {
-    if (issue.ok() && !(v > lo && v < hi)) issue = {field, v, expected};
-  }
-  void Closed(const char* field, double v, double lo, double hi, const char* expected) {
-    if (issue.ok() && !(v >= lo && v <= hi)) issue = {field, v, expected};
-  }
-};
-
 /// One constraint of the two-variable LP: lo <= p + q s + a Z <= hi, s the scale being
 /// maximised in [0, 1], Z the thrust.
 template <typename T>
@@ -101,40 +90,40 @@ T ClosestFeasibleThrust(const std::array<LpRow<T>, N>& rows, const T& s, const T
 }  // namespace
 
 AllocationConfigIssue CheckAllocationConfig(const AllocationConfig& c) noexcept {
-  constexpr double kBig = 1e12;
   constexpr double kHalfPi = 0.5 * std::numbers::pi;
-  ConfigChecker k;
-  k.Open("front_rotor_spacing_m", c.front_rotor_spacing_m, 0, kBig, "a number in (0, 1e12)");
-  k.Open("front_rotor_offset_m", c.front_rotor_offset_m, 0, kBig, "a number in (0, 1e12)");
-  k.Open("rear_rotor_offset_m", c.rear_rotor_offset_m, 0, kBig, "a number in (0, 1e12)");
-  k.Open("rear_cant_rad", c.rear_cant_rad, -kHalfPi, kHalfPi, "a number in (-pi/2, pi/2)");
-  k.Closed("rear_cant_plane", static_cast<double>(c.rear_cant_plane), 0, 1, "kYZ or kXZ");
-  k.Open("thrust_coeff_N_s2", c.thrust_coeff_N_s2, 0, kBig, "a number in (0, 1e12)");
-  k.Closed("torque_coeff_Nm_s2", c.torque_coeff_Nm_s2, 0, kBig, "a number in [0, 1e12]");
-  k.Open("rotor_max_thrust_N", c.rotor_max_thrust_N, 0, kBig, "a number in (0, 1e12)");
-  k.Closed("tilt_min_rad", c.tilt_min_rad, -kHalfPi, 0, "a number in [-pi/2, 0]");
-  k.Closed("tilt_max_rad", c.tilt_max_rad, kHalfPi, std::numbers::pi, "a number in [pi/2, pi]");
-  k.Closed("tilt_diff_max_rad", c.tilt_diff_max_rad, 0, 0.5 * kHalfPi, "a number in [0, pi/4]");
-  k.Open("elevon_max_rad", c.elevon_max_rad, 0, kHalfPi, "a number in (0, pi/2)");
-  k.Open("air_density_kg_m3", c.air_density_kg_m3, 0, kBig, "a number in (0, 1e12)");
-  k.Open("wing_area_m2", c.wing_area_m2, 0, kBig, "a number in (0, 1e12)");
-  k.Open("wing_span_m", c.wing_span_m, 0, kBig, "a number in (0, 1e12)");
-  k.Open("mean_chord_m", c.mean_chord_m, 0, kBig, "a number in (0, 1e12)");
-  k.Closed("c_ell_delta_a", c.c_ell_delta_a, -kBig, kBig, "a finite number");
-  k.Closed("c_m_delta_e", c.c_m_delta_e, -kBig, kBig, "a finite number");
-  k.Closed("c_n_delta_a", c.c_n_delta_a, -kBig, kBig, "a finite number");
-  k.Closed("blend_airspeed_m_s", c.blend_airspeed_m_s, 0, kBig, "a number in [0, 1e12]");
-  k.Open("transition_airspeed_m_s", c.transition_airspeed_m_s, c.blend_airspeed_m_s, kBig,
-         "a number in (blend_airspeed_m_s, 1e12)");
-  k.Closed("yaw_thrust_band", c.yaw_thrust_band, 0, kBig, "a number in [0, 1e12]");
-  k.Open("front_cos_guard", c.front_cos_guard, 0, 1, "a number in (0, 1)");
-  k.Closed("newton_iterations", static_cast<double>(c.newton_iterations), 1, 50,
-           "an integer in [1, 50]");
-  k.Closed("desaturation_passes", static_cast<double>(c.desaturation_passes), 1, 20,
-           "an integer in [1, 20]");
-  k.Closed("limit_tolerance", c.limit_tolerance, 0, 0.1, "a number in [0, 0.1]");
-  k.Closed("shortfall_tolerance", c.shortfall_tolerance, 0, kBig, "a number in [0, 1e12]");
-  return k.issue;
+  const Range pos = Range::Positive(), nonneg = Range::NonNegative();
+  IssueFinder k;
+  k.Check("front_rotor_spacing_m", c.front_rotor_spacing_m, pos, "m");
+  k.Check("front_rotor_offset_m", c.front_rotor_offset_m, pos, "m");
+  k.Check("rear_rotor_offset_m", c.rear_rotor_offset_m, pos, "m");
+  k.Check("rear_cant_rad", c.rear_cant_rad, Range::Open(-kHalfPi, kHalfPi), "rad");
+  k.Check("rear_cant_plane", static_cast<double>(c.rear_cant_plane), Range::Closed(0, 1), "",
+          "kYZ = 0 or kXZ = 1");
+  k.Check("thrust_coeff_N_s2", c.thrust_coeff_N_s2, pos, "N s^2");
+  k.Check("torque_coeff_Nm_s2", c.torque_coeff_Nm_s2, nonneg, "N m s^2");
+  k.Check("rotor_max_thrust_N", c.rotor_max_thrust_N, pos, "N");
+  // The tilt range contains hover (0) and fixed-wing flight (pi/2).
+  k.Check("tilt_min_rad", c.tilt_min_rad, Range::Closed(-kHalfPi, 0), "rad");
+  k.Check("tilt_max_rad", c.tilt_max_rad, Range::Closed(kHalfPi, std::numbers::pi), "rad");
+  k.Check("tilt_diff_max_rad", c.tilt_diff_max_rad, Range::Closed(0, 0.5 * kHalfPi), "rad");
+  k.Check("elevon_max_rad", c.elevon_max_rad, Range::Open(0, kHalfPi), "rad");
+  k.Check("air_density_kg_m3", c.air_density_kg_m3, pos, "kg/m^3");
+  k.Check("wing_area_m2", c.wing_area_m2, pos, "m^2");
+  k.Check("wing_span_m", c.wing_span_m, pos, "m");
+  k.Check("mean_chord_m", c.mean_chord_m, pos, "m");
+  k.Check("c_ell_delta_a", c.c_ell_delta_a, Range::Any(), "1/rad");
+  k.Check("c_m_delta_e", c.c_m_delta_e, Range::Any(), "1/rad");
+  k.Check("c_n_delta_a", c.c_n_delta_a, Range::Any(), "1/rad");
+  k.Check("blend_airspeed_m_s", c.blend_airspeed_m_s, nonneg, "m/s");
+  k.Check("transition_airspeed_m_s", c.transition_airspeed_m_s, Range::Above(c.blend_airspeed_m_s),
+          "m/s", "blend_airspeed_m_s");
+  k.Check("yaw_thrust_band", c.yaw_thrust_band, nonneg);
+  k.Check("front_cos_guard", c.front_cos_guard, Range::Open(0, 1));
+  k.Check("newton_iterations", static_cast<double>(c.newton_iterations), Range::Closed(1, 50));
+  k.Check("desaturation_passes", static_cast<double>(c.desaturation_passes), Range::Closed(1, 20));
+  k.Check("limit_tolerance", c.limit_tolerance, Range::Closed(0, 0.1));
+  k.Check("shortfall_tolerance", c.shortfall_tolerance, nonneg, "N or N m");
+  return k.issue();
 }
 
 AllocationConfig FromVehicle(const model::VehicleParams& p) {

@@ -87,7 +87,9 @@
 #include <array>
 #include <cstdint>
 #include <numbers>
+#include <string_view>
 
+#include "common/range.h"
 #include "model/vehicle_params.h"
 
 namespace tricert::model {
@@ -163,16 +165,16 @@ struct AllocationConfig {
   double shortfall_tolerance{1e-6};
 };
 
-/// The first invalid field of a config: its name, value and the accepted range; `field`
-/// is nullptr when the config is valid. Noexcept and freestanding, so that the firmware
-/// can check a config too; the host's ValidateOrThrow wraps it.
-struct AllocationConfigIssue {
-  const char* field{nullptr};
-  double value{0.0};
-  const char* expected{""};
-  bool ok() const { return field == nullptr; }
-};
+/// The first invalid field of a config: its name, value, the accepted range and unit
+/// (common/range.h); `field` is nullptr when the config is valid. Noexcept and
+/// freestanding, so that the firmware can check a config too.
+using AllocationConfigIssue = ConfigIssue;
 AllocationConfigIssue CheckAllocationConfig(const AllocationConfig& config) noexcept;
+
+/// Host side (defined in gains.cc): throws tricert::ConfigError for the issue of
+/// CheckAllocationConfig, its field under `where` ("allocation.tilt_diff_max_rad = -0.1 rad:
+/// expected a value in [0, pi/4] rad").
+void ValidateOrThrow(const AllocationConfig& config, std::string_view where);
 
 /// Host side: the config from the vehicle's parameters (geometry, rotors, tilt and elevon
 /// limits, the differential tilt limit, air density, the elevon effectiveness of its

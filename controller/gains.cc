@@ -3,86 +3,87 @@
 #include <numbers>
 #include <string>
 
+#include "common/validate.h"
+#include "controller/allocation.h"
 #include "controller/blf_controller.h"
 #include "controller/pid_controller.h"
 #include "model/control_plant.h"
 
-
-#include "common/config_reader.h"
-#include "common/errors.h"
+// The host-side validations of the controller's config structs (doc 00 "One Validate()
+// per config struct"), written with the one helper of common/validate.h.
 
 namespace tricert::controller {
 
 namespace {
-void Check(double v, const Range& r, std::string_view where, const std::string& field) {
-  if (!r.Contains(v)) {
-    throw ConfigError(std::string(where) + "." + field + " = " + FormatNumber(v) +
-                      ": expected a number in " + r.ToString());
-  }
-}
-void Check3(const std::array<double, 3>& v, const Range& r, std::string_view where,
-            const std::string& field) {
-  for (int i = 0; i < 3; ++i) Check(v[i], r, where, field + "[" + std::to_string(i) + "]");
+constexpr const char* kAxes[3] = {"roll", "pitch", "yaw"};
+constexpr const char* kXyz[3] = {"x", "y", "z"};
+
+void CheckAxes(std::string_view where, const std::string& field, const std::array<double, 3>& v,
+               const Range& r, std::string_view unit, const char* const (&names)[3] = kAxes) {
+  for (int i = 0; i < 3; ++i) Check(where, field + "." + names[i], v[i], r, unit);
 }
 }  // namespace
 
 void ValidateOrThrow(const ChannelGains& g, std::string_view where) {
-  Check(g.c_a, Range::Positive(), where, "c_a");
-  Check(g.c_b, Range::Positive(), where, "c_b");
-  Check(g.l, Range::NonNegative(), where, "l");
-  Check(g.tau_s, Range::Positive(), where, "tau_s");
+  Check(where, "c_a", g.c_a, Range::Positive(), "1/s");
+  Check(where, "c_b", g.c_b, Range::Positive(), "1/s");
+  Check(where, "l", g.l, Range::NonNegative(), "1/s");
+  Check(where, "tau_s", g.tau_s, Range::Positive(), "s");
 }
 
 void ValidateOrThrow(const ControllerConfig& c, std::string_view where) {
   for (int i = 0; i < 6; ++i) {
-    const std::string ch = std::string(where) + ".channel." + model::ChannelName(i);
+    const std::string ch = JoinPath(where, std::string("channel.") + model::ChannelName(i));
     ValidateOrThrow(c.channels[i].gains, ch);
-    Check(c.channels[i].kb, Range::Positive(), ch, "kb");
-    Check(c.channels[i].a, Range::Any(), ch, "a");
-    Check(c.channels[i].barrier_clamp_fraction, Range::Open(0, 1), ch, "barrier_clamp_fraction");
+    Check(ch, "kb", c.channels[i].kb, Range::Positive(), i < model::kRoll ? "m" : "rad");
+    Check(ch, "a", c.channels[i].a, Range::Any(), "1/s");
+    Check(ch, "barrier_clamp_fraction", c.channels[i].barrier_clamp_fraction, Range::Open(0, 1));
   }
-  Check(c.mass_kg, Range::Positive(), where, "mass_kg");
-  Check(c.gravity_m_s2, Range::Positive(), where, "gravity_m_s2");
-  for (int i = 0; i < 3; ++i) {
-    Check(c.inertia_kg_m2[i], Range::Positive(), where, "inertia_kg_m2[" + std::to_string(i) + "]");
-    Check(c.moment_limit_Nm[i], Range::Positive(), where, "moment_limit_Nm[" + std::to_string(i) + "]");
-  }
-  Check(c.attitude_limit_rad, Range::Open(0, std::numbers::pi / 2), where, "attitude_limit_rad");
-  Check(c.command_filter_wn_rad_s, Range::Positive(), where, "command_filter_wn_rad_s");
-  Check(c.command_filter_zeta, Range::Positive(), where, "command_filter_zeta");
-  Check(c.thrust_min_N, Range::NonNegative(), where, "thrust_min_N");
-  Check(c.thrust_max_N, Range::Open(c.thrust_min_N, 1e308), where, "thrust_max_N");
-  Check(c.tilt_cos_guard, Range::LeftOpen(0, 1), where, "tilt_cos_guard");
-  Check(c.thrust_floor_fraction, Range::LeftOpen(0, 1), where, "thrust_floor_fraction");
+  Check(where, "mass_kg", c.mass_kg, Range::Positive(), "kg");
+  Check(where, "gravity_m_s2", c.gravity_m_s2, Range::Positive(), "m/s^2");
+  CheckAxes(where, "inertia_kg_m2", c.inertia_kg_m2, Range::Positive(), "kg m^2", kXyz);
+  CheckAxes(where, "moment_limit_Nm", c.moment_limit_Nm, Range::Positive(), "N m");
+  Check(where, "attitude_limit_rad", c.attitude_limit_rad, Range::Open(0, std::numbers::pi / 2), "rad");
+  Check(where, "command_filter_wn_rad_s", c.command_filter_wn_rad_s, Range::Positive(), "rad/s");
+  Check(where, "command_filter_zeta", c.command_filter_zeta, Range::Positive());
+  Check(where, "thrust_min_N", c.thrust_min_N, Range::NonNegative(), "N");
+  Check(where, "thrust_max_N", c.thrust_max_N, Range::Above(c.thrust_min_N), "N", "thrust_min_N");
+  Check(where, "tilt_cos_guard", c.tilt_cos_guard, Range::LeftOpen(0, 1));
+  Check(where, "thrust_floor_fraction", c.thrust_floor_fraction, Range::LeftOpen(0, 1));
 }
 
 void ValidateOrThrow(const PidGains& p, std::string_view where, double gravity_m_s2) {
   const Range pos = Range::Positive(), nonneg = Range::NonNegative();
-  Check(p.pos_p_xy, pos, where, "pos_p_xy");
-  Check(p.pos_p_z, pos, where, "pos_p_z");
-  Check(p.vel_max_xy_m_s, pos, where, "vel_max_xy_m_s");
-  Check(p.vel_max_up_m_s, pos, where, "vel_max_up_m_s");
-  Check(p.vel_max_down_m_s, pos, where, "vel_max_down_m_s");
-  Check(p.vel_p_xy, pos, where, "vel_p_xy");
-  Check(p.vel_i_xy, nonneg, where, "vel_i_xy");
-  Check(p.vel_d_xy, nonneg, where, "vel_d_xy");
-  Check(p.vel_p_z, pos, where, "vel_p_z");
-  Check(p.vel_i_z, nonneg, where, "vel_i_z");
-  Check(p.vel_d_z, nonneg, where, "vel_d_z");
-  Check(p.vel_d_filter_tau_s, pos, where, "vel_d_filter_tau_s");
-  Check(p.vel_integrator_limit_m_s2, nonneg, where, "vel_integrator_limit_m_s2");
-  Check(p.accel_max_xy_m_s2, pos, where, "accel_max_xy_m_s2");
-  Check(p.accel_max_up_m_s2, pos, where, "accel_max_up_m_s2");
-  Check(p.accel_max_down_m_s2, Range::Open(0.0, gravity_m_s2), where, "accel_max_down_m_s2");
-  Check(p.accel_ff_gain, Range::Closed(0.0, 1.0), where, "accel_ff_gain");
-  Check(p.accel_ff_tau_s, pos, where, "accel_ff_tau_s");
-  Check3(p.att_p, pos, where, "att_p");
-  Check3(p.rate_max_rad_s, pos, where, "rate_max_rad_s");
-  Check3(p.rate_p, pos, where, "rate_p");
-  Check3(p.rate_i, nonneg, where, "rate_i");
-  Check3(p.rate_d, nonneg, where, "rate_d");
-  Check(p.rate_d_filter_tau_s, pos, where, "rate_d_filter_tau_s");
-  Check3(p.rate_integrator_limit_rad_s2, nonneg, where, "rate_integrator_limit_rad_s2");
+  Check(where, "pos_p_xy", p.pos_p_xy, pos, "1/s");
+  Check(where, "pos_p_z", p.pos_p_z, pos, "1/s");
+  Check(where, "vel_max_xy_m_s", p.vel_max_xy_m_s, pos, "m/s");
+  Check(where, "vel_max_up_m_s", p.vel_max_up_m_s, pos, "m/s");
+  Check(where, "vel_max_down_m_s", p.vel_max_down_m_s, pos, "m/s");
+  Check(where, "vel_p_xy", p.vel_p_xy, pos, "1/s");
+  Check(where, "vel_i_xy", p.vel_i_xy, nonneg, "1/s^2");
+  Check(where, "vel_d_xy", p.vel_d_xy, nonneg);
+  Check(where, "vel_p_z", p.vel_p_z, pos, "1/s");
+  Check(where, "vel_i_z", p.vel_i_z, nonneg, "1/s^2");
+  Check(where, "vel_d_z", p.vel_d_z, nonneg);
+  Check(where, "vel_d_filter_tau_s", p.vel_d_filter_tau_s, pos, "s");
+  Check(where, "vel_integrator_limit_m_s2", p.vel_integrator_limit_m_s2, nonneg, "m/s^2");
+  Check(where, "accel_max_xy_m_s2", p.accel_max_xy_m_s2, pos, "m/s^2");
+  Check(where, "accel_max_up_m_s2", p.accel_max_up_m_s2, pos, "m/s^2");
+  Check(where, "accel_max_down_m_s2", p.accel_max_down_m_s2, Range::Open(0.0, gravity_m_s2), "m/s^2",
+        "gravity_m_s2");
+  Check(where, "accel_ff_gain", p.accel_ff_gain, Range::Closed(0.0, 1.0));
+  Check(where, "accel_ff_tau_s", p.accel_ff_tau_s, pos, "s");
+  CheckAxes(where, "att_p", p.att_p, pos, "1/s");
+  CheckAxes(where, "rate_max_rad_s", p.rate_max_rad_s, pos, "rad/s");
+  CheckAxes(where, "rate_p", p.rate_p, pos, "1/s");
+  CheckAxes(where, "rate_i", p.rate_i, nonneg, "1/s^2");
+  CheckAxes(where, "rate_d", p.rate_d, nonneg, "");
+  Check(where, "rate_d_filter_tau_s", p.rate_d_filter_tau_s, pos, "s");
+  CheckAxes(where, "rate_integrator_limit_rad_s2", p.rate_integrator_limit_rad_s2, nonneg, "rad/s^2");
+}
+
+void ValidateOrThrow(const AllocationConfig& config, std::string_view where) {
+  ThrowIfIssue(CheckAllocationConfig(config), where);
 }
 
 GainAnalysis AnalyzeGains(const ChannelGains& g) {

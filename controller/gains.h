@@ -16,8 +16,10 @@ struct ChannelGains {
 };
 
 /// Throws tricert::ConfigError naming `where` (e.g. "gains.IAOBS.roll"), the field, its
-/// value and the accepted range. These are the ranges in which the law is defined; the
-/// paper's stricter conditions are reported by AnalyzeGains, not enforced.
+/// value, the accepted range and the unit ("gains.IAOBS.roll.tau_s = -0.1 s: expected a
+/// value > 0 s"; common/validate.h). These are the ranges in which the law is defined; the
+/// paper's stricter conditions (c_b > 1/2, l > 1, tau < 2) are reported by AnalyzeGains,
+/// not enforced. Host only (gains.cc holds the controller's validations).
 void ValidateOrThrow(const ChannelGains& gains, std::string_view where);
 
 /// The paper's decay rate rho = min(c_a, c_b - 1/2, l - 1, 1/(2 tau) - 1/4) (doc 01 s5)

@@ -4,17 +4,13 @@
 #include <cmath>
 #include <string>
 
-#include "common/config_reader.h"
-#include "common/errors.h"
+#include "common/validate.h"
 #include "controller/transition_config.h"
 
 namespace tricert::controller {
 
 void ValidateOrThrow(const TransitionConfig& config, std::string_view where) {
-  const TransitionConfigIssue issue = CheckTransitionConfig(config);
-  if (issue.ok()) return;
-  throw ConfigError(std::string(where) + "." + issue.field + " = " + FormatNumber(issue.value) +
-                    ": expected " + issue.expected);
+  ThrowIfIssue(CheckTransitionConfig(config), where);
 }
 
 TransitionConfig TransitionAeroFromVehicle(const model::VehicleParams& p, TransitionConfig c) {

@@ -11,7 +11,8 @@
 
 namespace tricert::controller {
 
-/// Throws tricert::ConfigError "<where>.<field> = <value>: expected <range>".
+/// Throws tricert::ConfigError "<where>.<field> = <value> <unit>: expected a value in
+/// <range> <unit>" for the first issue of CheckTransitionConfig (common/validate.h).
 void ValidateOrThrow(const TransitionConfig& config, std::string_view where);
 
 /// `config` with the wing (cl0, cl_alpha, cd_p, oswald_e, the stall blend, S, aspect

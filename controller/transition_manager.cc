@@ -4,64 +4,42 @@
 
 namespace tricert::controller {
 
-namespace {
-
-/// "lo < v < hi" style checks that also reject NaN.
-bool In(double v, double lo, double hi, bool lo_open, bool hi_open) {
-  const bool above = lo_open ? v > lo : v >= lo;
-  const bool below = hi_open ? v < hi : v <= hi;
-  return above && below;
-}
-
-}  // namespace
-
 TransitionConfigIssue CheckTransitionConfig(const TransitionConfig& c) noexcept {
-  constexpr double kInf = 1e308;
   constexpr double kHalfPi = std::numbers::pi / 2;
-  struct Rule {
-    const char* field;
-    double value;
-    double lo, hi;
-    bool lo_open, hi_open;
-    const char* expected;
-  };
-  const Rule rules[] = {
-      {"blend_airspeed_m_s", c.blend_airspeed_m_s, 0, kInf, false, true, "a number in [0, inf)"},
-      {"transition_airspeed_m_s", c.transition_airspeed_m_s, c.blend_airspeed_m_s, kInf, true, true,
-       "a number above blend_airspeed_m_s"},
-      {"fixed_wing_tilt_rad", c.fixed_wing_tilt_rad, 0, kHalfPi, true, false, "an angle in (0, pi/2]"},
-      {"transition_tilt_rad", c.transition_tilt_rad, 0, c.fixed_wing_tilt_rad, true, true,
-       "an angle in (0, fixed_wing_tilt_rad)"},
-      {"fixed_wing_tilt_tolerance_rad", c.fixed_wing_tilt_tolerance_rad, 0, 0.1, true, false,
-       "an angle in (0, 0.1]"},
-      {"tilt_rate_rad_s", c.tilt_rate_rad_s, 0, kInf, true, true, "a number in (0, inf)"},
-      {"tilt_gain_1_s", c.tilt_gain_1_s, 0, kInf, true, true, "a number in (0, inf)"},
-      {"p2_duration_s", c.p2_duration_s, 0, kInf, true, true, "a number in (0, inf)"},
-      {"transition_pitch_rad", c.transition_pitch_rad, -std::numbers::pi / 4, std::numbers::pi / 4, true,
-       true, "an angle in (-pi/4, pi/4)"},
-      {"alpha_min_rad", c.alpha_min_rad, -kHalfPi, kHalfPi, true, true, "an angle in (-pi/2, pi/2)"},
-      {"alpha_max_transition_rad", c.alpha_max_transition_rad, c.alpha_min_rad, kHalfPi, true, true,
-       "an angle above alpha_min_rad"},
-      {"alpha_max_rad", c.alpha_max_rad, c.alpha_max_transition_rad, kHalfPi, false, true,
-       "an angle >= alpha_max_transition_rad"},
-      {"airspeed_gain_1_s", c.airspeed_gain_1_s, 0, kInf, true, true, "a number in (0, inf)"},
-      {"forward_thrust_max_N", c.forward_thrust_max_N, 0, kInf, true, true, "a number in (0, inf)"},
-      {"fixed_wing_cos_guard", c.fixed_wing_cos_guard, 0, 1, true, true, "a number in (0, 1)"},
-      {"front_thrust_share", c.front_thrust_share, 0, 1, true, false, "a number in (0, 1]"},
-      {"cl_alpha", c.cl_alpha, 0, kInf, true, true, "a number in (0, inf)"},
-      {"cd_p", c.cd_p, 0, kInf, false, true, "a number in [0, inf)"},
-      {"oswald_e", c.oswald_e, 0, 1, true, false, "a number in (0, 1]"},
-      {"blend_m_1_rad", c.blend_m_1_rad, 0, kInf, true, true, "a number in (0, inf)"},
-      {"alpha0_rad", c.alpha0_rad, 0, kHalfPi, true, true, "an angle in (0, pi/2)"},
-      {"wing_area_m2", c.wing_area_m2, 0, kInf, true, true, "a number in (0, inf)"},
-      {"aspect_ratio", c.aspect_ratio, 0, kInf, true, true, "a number in (0, inf)"},
-      {"air_density_kg_m3", c.air_density_kg_m3, 0, kInf, true, true, "a number in (0, inf)"},
-      {"cl0", c.cl0, -kInf, kInf, true, true, "a finite number"},
-  };
-  for (const Rule& r : rules) {
-    if (!In(r.value, r.lo, r.hi, r.lo_open, r.hi_open)) return {r.field, r.value, r.expected};
-  }
-  return {};
+  const Range pos = Range::Positive();
+  IssueFinder k;
+  k.Check("blend_airspeed_m_s", c.blend_airspeed_m_s, Range::NonNegative(), "m/s");
+  k.Check("transition_airspeed_m_s", c.transition_airspeed_m_s, Range::Above(c.blend_airspeed_m_s), "m/s",
+          "blend_airspeed_m_s");
+  k.Check("fixed_wing_tilt_rad", c.fixed_wing_tilt_rad, Range::LeftOpen(0, kHalfPi), "rad");
+  k.Check("transition_tilt_rad", c.transition_tilt_rad, Range::Open(0, c.fixed_wing_tilt_rad), "rad",
+          "fixed_wing_tilt_rad");
+  k.Check("fixed_wing_tilt_tolerance_rad", c.fixed_wing_tilt_tolerance_rad, Range::LeftOpen(0, 0.1), "rad");
+  k.Check("tilt_rate_rad_s", c.tilt_rate_rad_s, pos, "rad/s");
+  k.Check("tilt_gain_1_s", c.tilt_gain_1_s, pos, "1/s");
+  k.Check("p2_duration_s", c.p2_duration_s, pos, "s");
+  k.Check("transition_pitch_rad", c.transition_pitch_rad,
+          Range::Open(-std::numbers::pi / 4, std::numbers::pi / 4), "rad");
+  // Negative: the pitch law must be able to ask for less than the zero-alpha lift cl0.
+  k.Check("alpha_min_rad", c.alpha_min_rad, Range::Open(-kHalfPi, 0), "rad");
+  k.Check("alpha_max_transition_rad", c.alpha_max_transition_rad, Range::Open(c.alpha_min_rad, kHalfPi),
+          "rad", "alpha_min_rad");
+  k.Check("alpha_max_rad", c.alpha_max_rad, Range::RightOpen(c.alpha_max_transition_rad, kHalfPi), "rad",
+          "alpha_max_transition_rad");
+  k.Check("airspeed_gain_1_s", c.airspeed_gain_1_s, pos, "1/s");
+  k.Check("forward_thrust_max_N", c.forward_thrust_max_N, pos, "N");
+  k.Check("fixed_wing_cos_guard", c.fixed_wing_cos_guard, Range::Open(0, 1));
+  k.Check("front_thrust_share", c.front_thrust_share, Range::LeftOpen(0, 1));
+  k.Check("cl_alpha", c.cl_alpha, pos, "1/rad");
+  k.Check("cd_p", c.cd_p, Range::NonNegative());
+  k.Check("oswald_e", c.oswald_e, Range::LeftOpen(0, 1));
+  k.Check("blend_m_1_rad", c.blend_m_1_rad, pos, "1/rad");
+  k.Check("alpha0_rad", c.alpha0_rad, Range::Open(0, kHalfPi), "rad");
+  k.Check("wing_area_m2", c.wing_area_m2, pos, "m^2");
+  k.Check("aspect_ratio", c.aspect_ratio, pos);
+  k.Check("air_density_kg_m3", c.air_density_kg_m3, pos, "kg/m^3");
+  k.Check("cl0", c.cl0, Range::Any());
+  return k.issue();
 }
 
 template <typename T>

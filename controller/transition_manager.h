@@ -62,6 +62,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "common/range.h"
 #include "common/scalars.h"
 #include "controller/status.h"
 
@@ -101,6 +102,8 @@ struct TransitionConfig {
   // Longitudinal and lateral guidance.
   /// Pitch held in P1 below the blend airspeed [rad], in (-pi/4, pi/4). Default 3 deg (the
   /// wing at a small positive alpha while the tilted rotors accelerate).
+  /// (alpha_min_rad below: in (-pi/2, 0), so that the pitch law can always command less
+  /// than the zero-alpha lift cl0 > 0 and unload the wing.)
   double transition_pitch_rad{3.0 * std::numbers::pi / 180.0};
   /// Angle-of-attack range of the fixed-wing pitch law [rad]: alpha_min < alpha_max_transition
   /// <= alpha_max < the stall (23.6 deg, model/aerodynamics.h StallAngle). Defaults -5, 8
@@ -138,14 +141,13 @@ struct TransitionConfig {
   double air_density_kg_m3{1.225};  ///< rho [kg/m^3], > 0. ISA sea level
 };
 
-/// The first invalid field: its name, value and the accepted range (field == nullptr when
-/// valid). Noexcept and freestanding; the host's ValidateOrThrow wraps it.
-struct TransitionConfigIssue {
-  const char* field{nullptr};
-  double value{0.0};
-  const char* expected{""};
-  bool ok() const { return field == nullptr; }
-};
+/// The first invalid field: its name, value, the accepted range and unit (common/range.h;
+/// field == nullptr when valid). Noexcept and freestanding; the host's ValidateOrThrow
+/// (controller/transition_config.h) throws it as a ConfigError. The conditions that need
+/// the vehicle or the sample period (alpha below the stall, the tilt rate within the
+/// servo's, k_a dt < 1, the forward thrust within the rotors') are the scenario's
+/// (verify/scenario.h ValidateOrThrow(Scenario)).
+using TransitionConfigIssue = ConfigIssue;
 TransitionConfigIssue CheckTransitionConfig(const TransitionConfig& config) noexcept;
 
 /// The manager's own states (plain scalars, ODE states in continuous mode).

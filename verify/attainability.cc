@@ -230,11 +230,7 @@ AttainableMomentSet::AttainableMomentSet(const controller::AllocationConfig& con
                                          const AttainabilityOptions& options)
     : impl_(std::make_unique<Impl>()) {
   // 1. Inputs.
-  const controller::AllocationConfigIssue issue = controller::CheckAllocationConfig(config);
-  if (!issue.ok()) {
-    throw ConfigError("AttainableMomentSet: allocation config " + std::string(issue.field) +
-                      " = " + FormatNumber(issue.value) + ": expected " + issue.expected);
-  }
+  controller::ValidateOrThrow(config, "allocation");
   const double t_min = config.tilt_min_rad, t_max = config.tilt_max_rad;
   const double ac = op.collective_tilt_rad;
   if (!(ac >= t_min && ac <= t_max)) {

@@ -201,7 +201,11 @@ TEST(AllocationConfigTest, CheckNamesTheFieldTheValueAndTheRange) {
   ASSERT_FALSE(ia.ok());
   EXPECT_STREQ(ia.field, "tilt_diff_max_rad");
   EXPECT_EQ(ia.value, -0.1);
-  EXPECT_STREQ(ia.expected, "a number in [0, pi/4]");
+  EXPECT_EQ(ia.range.lo, 0.0);
+  EXPECT_EQ(ia.range.hi, std::numbers::pi / 4);
+  EXPECT_FALSE(ia.range.lo_open);
+  EXPECT_FALSE(ia.range.hi_open);
+  EXPECT_STREQ(ia.unit, "rad");
 
   AllocationConfig b;
   b.transition_airspeed_m_s = b.blend_airspeed_m_s;

@@ -174,26 +174,26 @@ TEST(BlfControllerTest, ValidateNamesFieldValueAndRange) {
   };
   ControllerConfig c = MakeConfig();
   c.channels[model::kPitch].kb = 0.0;
-  EXPECT_EQ(msg(c), "ctrl.channel.pitch.kb = 0: expected a number in (0, inf)");
+  EXPECT_EQ(msg(c), "ctrl.channel.pitch.kb = 0 rad: expected a value > 0 rad");
   c = MakeConfig();
   c.channels[model::kY].gains.tau_s = -0.1;
-  EXPECT_EQ(msg(c), "ctrl.channel.y.tau_s = -0.1: expected a number in (0, inf)");
+  EXPECT_EQ(msg(c), "ctrl.channel.y.tau_s = -0.1 s: expected a value > 0 s");
   c = MakeConfig();
   c.channels[model::kAltitude].barrier_clamp_fraction = 1.0;
-  EXPECT_EQ(msg(c), "ctrl.channel.altitude.barrier_clamp_fraction = 1: expected a number in (0, 1)");
+  EXPECT_EQ(msg(c), "ctrl.channel.altitude.barrier_clamp_fraction = 1: expected a value in (0, 1)");
   c = MakeConfig();
   c.inertia_kg_m2[2] = -1.0;
-  EXPECT_EQ(msg(c), "ctrl.inertia_kg_m2[2] = -1: expected a number in (0, inf)");
+  EXPECT_EQ(msg(c), "ctrl.inertia_kg_m2.z = -1 kg m^2: expected a value > 0 kg m^2");
   c = MakeConfig();
   c.attitude_limit_rad = 2.0;
-  EXPECT_EQ(msg(c), "ctrl.attitude_limit_rad = 2: expected a number in (0, 1.5707963267948966)");
+  EXPECT_EQ(msg(c), "ctrl.attitude_limit_rad = 2 rad: expected a value in (0, pi/2) rad");
   c = MakeConfig();
   c.thrust_min_N = 100.0;
   c.thrust_max_N = 50.0;
-  EXPECT_EQ(msg(c), "ctrl.thrust_max_N = 50: expected a number in (100, inf)");
+  EXPECT_EQ(msg(c), "ctrl.thrust_max_N = 50 N: expected a value > 100 N (bound: thrust_min_N)");
   c = MakeConfig();
   c.tilt_cos_guard = 0.0;
-  EXPECT_EQ(msg(c), "ctrl.tilt_cos_guard = 0: expected a number in (0, 1]");
+  EXPECT_EQ(msg(c), "ctrl.tilt_cos_guard = 0: expected a value in (0, 1]");
 }
 
 TEST(BlfControllerTest, InitialStateStartsAttitudeFilterAtTheMeasuredAttitude) {

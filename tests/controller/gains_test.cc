@@ -10,6 +10,8 @@
 #include <string>
 
 #include "common/errors.h"
+#include "controller/allocation.h"
+#include "controller/blf_controller.h"
 #include "tests/common/compare.h"
 
 namespace tricert::controller {
@@ -21,6 +23,16 @@ using ::tricert::testing::Tolerance;
 std::string ErrorOf(const ChannelGains& g, std::string_view where) {
   try {
     ValidateOrThrow(g, where);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+template <typename F>
+std::string ErrorText(F&& f) {
+  try {
+    f();
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -96,13 +108,64 @@ TEST(ValidateGainsTest, MessageNamesFieldValueAndRange) {
   // GIVEN one bad field at a time WHEN validated THEN the message names where, the field,
   // the value and the accepted range
   EXPECT_EQ(ErrorOf({7.4, 4.2, 1.3, -0.1}, "gains.IAOBS.roll"),
-            "gains.IAOBS.roll.tau_s = -0.1: expected a number in (0, inf)");
+            "gains.IAOBS.roll.tau_s = -0.1 s: expected a value > 0 s");
   EXPECT_EQ(ErrorOf({0.0, 4.2, 1.3, 0.2}, "gains.BS.pitch"),
-            "gains.BS.pitch.c_a = 0: expected a number in (0, inf)");
-  EXPECT_EQ(ErrorOf({1.0, -2.0, 1.3, 0.2}, "g"), "g.c_b = -2: expected a number in (0, inf)");
-  EXPECT_EQ(ErrorOf({1.0, 2.0, -1.0, 0.2}, "g"), "g.l = -1: expected a number in [0, inf)");
+            "gains.BS.pitch.c_a = 0 1/s: expected a value > 0 1/s");
+  EXPECT_EQ(ErrorOf({1.0, -2.0, 1.3, 0.2}, "g"), "g.c_b = -2 1/s: expected a value > 0 1/s");
+  EXPECT_EQ(ErrorOf({1.0, 2.0, -1.0, 0.2}, "g"), "g.l = -1 1/s: expected a value >= 0 1/s");
   // AND NaN is never accepted
-  EXPECT_EQ(ErrorOf({1.0, 2.0, 1.0, std::nan("")}, "g"), "g.tau_s = nan: expected a number in (0, inf)");
+  EXPECT_EQ(ErrorOf({1.0, 2.0, 1.0, std::nan("")}, "g"), "g.tau_s = nan s: expected a value > 0 s");
+}
+
+TEST(ValidateGainsTest, ErrorCarriesFieldValueRangeAndUnitAsData) {
+  // GIVEN a negative tau_s WHEN validated THEN the ConfigError's info holds each part
+  try {
+    ValidateOrThrow(ChannelGains{7.4, 4.2, 1.3, -0.1}, "gains.IAOBS.roll");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const ConfigErrorInfo& i = e.info();
+    EXPECT_EQ(i.field, "gains.IAOBS.roll.tau_s");
+    ASSERT_TRUE(i.number.has_value());
+    EXPECT_EQ(*i.number, -0.1);
+    ASSERT_TRUE(i.range.has_value());
+    EXPECT_EQ(i.range->lo, 0.0);
+    EXPECT_TRUE(i.range->lo_open);
+    EXPECT_FALSE(std::isfinite(i.range->hi));
+    EXPECT_EQ(i.unit, "s");
+    EXPECT_EQ(i.position, "");  // built in C++: no file position
+  }
+}
+
+TEST(ValidateControllerConfigTest, DefaultsAreValidAndCrossFieldThrustLimitsAreChecked) {
+  // GIVEN the default controller config with positive kb WHEN validated THEN no error
+  ControllerConfig c;
+  for (auto& ch : c.channels) ch.kb = 0.5;
+  EXPECT_NO_THROW(ValidateOrThrow(c, "controller"));
+  // WHEN thrust_max is not above thrust_min THEN the error names the bound's field
+  ControllerConfig t = c;
+  t.thrust_min_N = 50.0;
+  t.thrust_max_N = 40.0;
+  EXPECT_EQ(ErrorText([&] { ValidateOrThrow(t, "controller"); }),
+            "controller.thrust_max_N = 40 N: expected a value > 50 N (bound: thrust_min_N)");
+  // AND an angle prints its range in multiples of pi
+  ControllerConfig a = c;
+  a.attitude_limit_rad = 2.0;
+  EXPECT_EQ(ErrorText([&] { ValidateOrThrow(a, "controller"); }),
+            "controller.attitude_limit_rad = 2 rad: expected a value in (0, pi/2) rad");
+  // AND a moment limit is named by its axis
+  ControllerConfig m = c;
+  m.moment_limit_Nm[2] = 0.0;
+  EXPECT_EQ(ErrorText([&] { ValidateOrThrow(m, "controller"); }),
+            "controller.moment_limit_Nm.yaw = 0 N m: expected a value > 0 N m");
+}
+
+TEST(ValidateAllocationConfigTest, HostValidationThrowsTheFreestandingIssue) {
+  // GIVEN the allocation defaults THEN valid; a negative tilt_diff_max THEN a ConfigError
+  EXPECT_NO_THROW(ValidateOrThrow(AllocationConfig{}, "allocation"));
+  AllocationConfig a;
+  a.tilt_diff_max_rad = -0.1;
+  EXPECT_EQ(ErrorText([&] { ValidateOrThrow(a, "allocation"); }),
+            "allocation.tilt_diff_max_rad = -0.1 rad: expected a value in [0, pi/4] rad");
 }
 
 }  // namespace

@@ -273,25 +273,25 @@ TEST(PidControllerTest, ValidateNamesFieldValueAndRange) {
   };
   PidGains g;
   g.vel_p_xy = 0.0;
-  EXPECT_EQ(msg(g), "pid.vel_p_xy = 0: expected a number in (0, inf)");
+  EXPECT_EQ(msg(g), "pid.vel_p_xy = 0 1/s: expected a value > 0 1/s");
   g = PidGains{};
   g.vel_i_z = -1.0;
-  EXPECT_EQ(msg(g), "pid.vel_i_z = -1: expected a number in [0, inf)");
+  EXPECT_EQ(msg(g), "pid.vel_i_z = -1 1/s^2: expected a value >= 0 1/s^2");
   g = PidGains{};
   g.rate_p[2] = -3.0;
-  EXPECT_EQ(msg(g), "pid.rate_p[2] = -3: expected a number in (0, inf)");
+  EXPECT_EQ(msg(g), "pid.rate_p.yaw = -3 1/s: expected a value > 0 1/s");
   g = PidGains{};
   g.accel_ff_gain = 1.5;
-  EXPECT_EQ(msg(g), "pid.accel_ff_gain = 1.5: expected a number in [0, 1]");
+  EXPECT_EQ(msg(g), "pid.accel_ff_gain = 1.5: expected a value in [0, 1]");
   g = PidGains{};
   g.accel_max_down_m_s2 = 9.8;
-  EXPECT_EQ(msg(g), "pid.accel_max_down_m_s2 = 9.8: expected a number in (0, 9.8)");
+  EXPECT_EQ(msg(g), "pid.accel_max_down_m_s2 = 9.8 m/s^2: expected a value in (0, 9.8) m/s^2 (bound: gravity_m_s2)");
   g = PidGains{};
   g.rate_d_filter_tau_s = 0.0;
-  EXPECT_EQ(msg(g), "pid.rate_d_filter_tau_s = 0: expected a number in (0, inf)");
+  EXPECT_EQ(msg(g), "pid.rate_d_filter_tau_s = 0 s: expected a value > 0 s");
   g = PidGains{};
   g.rate_integrator_limit_rad_s2[1] = -0.5;
-  EXPECT_EQ(msg(g), "pid.rate_integrator_limit_rad_s2[1] = -0.5: expected a number in [0, inf)");
+  EXPECT_EQ(msg(g), "pid.rate_integrator_limit_rad_s2.pitch = -0.5 rad/s^2: expected a value >= 0 rad/s^2");
 }
 
 TEST(PidControllerTest, PositionErrorsGiveTheRightSigns) {

@@ -173,11 +173,11 @@ TEST(TransitionManagerTest, ValidationNamesFieldValueAndRange) {
   EXPECT_STREQ(issue.field, "transition_airspeed_m_s");
   // THEN the host error names where, the field, the value and the expected range
   try {
-    ValidateOrThrow(c, "scenario.toml: transition");
+    ValidateOrThrow(c, "transition");
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "scenario.toml: transition.transition_airspeed_m_s = 10: expected a number above blend_airspeed_m_s");
+              "transition.transition_airspeed_m_s = 10 m/s: expected a value > 10 m/s (bound: blend_airspeed_m_s)");
   }
   // AND each of these is refused with its own field name
   struct Bad {
@@ -190,6 +190,9 @@ TEST(TransitionManagerTest, ValidationNamesFieldValueAndRange) {
       {"alpha_max_rad", [](TransitionConfig* k) { k->alpha_max_rad = k->alpha_max_transition_rad - 0.01; }},
       {"p2_duration_s", [](TransitionConfig* k) { k->p2_duration_s = std::nan(""); }},
       {"front_thrust_share", [](TransitionConfig* k) { k->front_thrust_share = 1.5; }},
+      // alpha_min is a lower clamp below the zero-alpha lift: negative (the scenario reader
+      // and this check used to disagree, (-pi/2, 0) against (-pi/2, pi/2)).
+      {"alpha_min_rad", [](TransitionConfig* k) { k->alpha_min_rad = 0.05; }},
   };
   for (const Bad& b : bad) {
     TransitionConfig k = Shipped();

@@ -506,7 +506,7 @@ TEST(AttainableMomentSetTest, BadInputsNameTheFieldValueAndRange) {
     const AttainableMomentSet set(bad, {0.0, 88.0, 0.0});
     ADD_FAILURE() << "no exception";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("rotor_max_thrust_N = -5: expected a number in (0, 1e12)"));
+    EXPECT_THAT(e.what(), HasSubstr("allocation.rotor_max_thrust_N = -5 N: expected a value > 0 N"));
   }
 }
 
