@@ -20,6 +20,12 @@ std::array<CounterRng, N> Streams(std::uint64_t seed, std::uint64_t base) {
 }  // namespace
 
 namespace {
+/// A scenario built in C++ (a Monte-Carlo dispersion) gets the checks a file gets.
+const Scenario& Validated(const Scenario& s) {
+  ValidateOrThrow(s);
+  return s;
+}
+
 std::unique_ptr<HostController> MakeController(const Scenario& s, const std::string& name) {
   if (s.IsPid(name)) {
     if (s.transition) {
@@ -43,7 +49,7 @@ std::unique_ptr<HostController> MakeController(const Scenario& s, const std::str
 }  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& s, const std::string& controller, std::uint64_t seed)
-    : scenario_(s),
+    : scenario_(Validated(s)),
       plant_(MakeHostPlant(s)),
       controller_(MakeController(s, controller)),
       meas_rng_(Streams<12>(seed, kMeasurementStream)),

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "controller/blf_controller.h"
@@ -156,6 +157,30 @@ struct Scenario {
   /// Number of channels the plant flies (3 position-only, 6 cascade).
   int NumChannels() const { return plant == model::PlantKind::kCascade ? 6 : 3; }
 };
+
+/// The one validation of each part (doc 00 "One Validate() per config struct"): throws
+/// tricert::ConfigError naming the field under `where`, its value, the accepted range and
+/// the unit (common/validate.h). Cross-field conditions live with the struct that owns
+/// both fields.
+void ValidateOrThrow(const IntegrationConfig& integration, std::string_view where);
+void ValidateOrThrow(const ReferenceConfig& reference, std::string_view where);
+/// The manager's config (controller::ValidateOrThrow) and cruise_airspeed_min < max.
+void ValidateOrThrow(const TransitionSettings& transition, std::string_view where);
+void ValidateOrThrow(const DisturbanceConfig& disturbance, std::string_view where);
+void ValidateOrThrow(const NoiseConfig& noise, std::string_view where);
+/// Every channel's gains, named "<where>.<channel>.<field>".
+void ValidateOrThrow(const GainSet& gains, std::string_view where);
+/// The whole scenario: every part above, the vehicle, the tilt schedule, the barrier, the
+/// initial state, the [pid] gains, the controller of each gain set, and the conditions
+/// across them: |e1(0)| < kb, default_gains naming a set, the reference type, the plant and
+/// the [transition] table together, the transition's limits against the vehicle's
+/// (tilt rate, stall, forward thrust) and the sample period (k_a dt < 1), the cruise
+/// airspeed in its band, and the forward-Euler and restart conditions on sample_period_s.
+/// Field paths are those of the scenario file ("gains.IAOBS.roll.tau_s",
+/// "transition.alpha_min_rad"), so that LoadScenario only adds the file:line:column.
+/// A scenario built in C++ (a Monte-Carlo dispersion) is checked the same way: ClosedLoop
+/// (and so Simulate) calls this before it flies.
+void ValidateOrThrow(const Scenario& scenario);
 
 /// Loads and validates a scenario file. Throws tricert::ConfigError.
 Scenario LoadScenario(const std::filesystem::path& path);

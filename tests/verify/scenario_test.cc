@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <regex>
 #include <sstream>
@@ -21,6 +22,8 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "common/range.h"
+#include "verify/simulate.h"
 #include "model/control_plant.h"
 #include "tests/common/compare.h"
 #include "tests/common/files.h"
@@ -213,11 +216,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadEdit{"toml_syntax", "name = \"paper_case1\"\n", "name = \"paper_case1\n", "",
                 {"TOML syntax error"}},
         BadEdit{"wrong_type", "duration_s = 12.0", "duration_s = \"twelve\"", "\"twelve\"",
-                {"scenario.duration_s = \"twelve\"", "expected a number in (0, 3600]", "got string"}},
+                {"scenario.duration_s = \"twelve\"", "expected a number, got string"}},
+        // The range is Validate()'s, located by the reader at the value.
+        BadEdit{"duration_out_of_range", "duration_s = 12.0", "duration_s = 7200.0", "7200.0",
+                {"scenario.duration_s = 7200 s: expected a value in (0, 3600] s"}},
+        // An angle given in degrees is reported in degrees, at its value.
+        BadEdit{"yaw_in_degrees", "yaw_deg = 0.0", "yaw_deg = 200.0", "200.0",
+                {"reference.yaw_deg = 200 deg: expected a value in [-180, 180] deg"}},
         BadEdit{"negative_tau", "tau_s = 0.2265 }", "tau_s = -0.5 }", "-0.5",
-                {"gains.IAOBS.attitude.tau_s = -0.5: expected a number in (0, inf)"}},
+                {"gains.IAOBS.attitude.tau_s = -0.5 s: expected a value > 0 s"}},
         BadEdit{"kb_zero", "altitude_m = 0.5", "altitude_m = 0", "0",
-                {"barrier.altitude_m = 0: expected a number in (0, inf)"}},
+                {"barrier.altitude_m = 0 m: expected a value > 0 m"}},
         // 9.0 m against h_d = 10 m: |e1(0)| = 1 m >= kb = 0.5 m.
         BadEdit{"initial_outside_barrier", "h_m = 9.7", "h_m = 9.0", "9.0",
                 {"initial.h_m = 9", "altitude channel", "|e1(0)| = 1 m", "kb = 0.5 m"}},
@@ -238,14 +247,10 @@ TEST(ScenarioTest, UnknownFieldErrorListsTheAcceptedFields) {
   // WHEN it is loaded
   const std::string msg = LoadError(text, "bad_unknown_field.toml");
   ASSERT_FALSE(msg.empty());
-  // THEN the message says which fields the table accepts (the "accepted range" of a name)
-  if (msg.find("c_a,") == std::string::npos && msg.find("\"c_a\"") == std::string::npos) {
-    GTEST_SKIP() << "bug (minor): common/config_reader.cc ConfigReader::Finish() says only "
-                    "\"expected one of the documented fields of [gains.IAOBS.attitude]\" and "
-                    "does not list them (c_a, c_b, l, tau_s), although read_ holds them: "
-                 << msg;
-  }
-  for (const char* f : {"c_a", "c_b", "l", "tau_s"}) EXPECT_TRUE(Contains(msg, f));
+  // THEN the message says which fields the table accepts (the "accepted range" of a name):
+  // ConfigReader::Finish() lists the keys the table's reader asked for (fixed in 779c342;
+  // this was a GTEST_SKIP documenting the bug)
+  EXPECT_TRUE(Contains(msg, "expected one of the fields of [gains.IAOBS.attitude]: c_a, c_b, l, tau_s")) << msg;
 }
 
 TEST(ScenarioTest, UnknownDefaultGainSetNamesFieldLineAndKnownSets) {
@@ -266,12 +271,10 @@ TEST(ScenarioTest, UnknownDefaultGainSetNamesFieldLineAndKnownSets) {
   // ... and, like every other field error, names the line:column and the dotted field
   const std::string where = "bad_default_gains.toml:" + std::to_string(place.line) + ":" +
                             std::to_string(place.column) + ": ";
-  if (msg.find(where) == std::string::npos || msg.find("scenario.default_gains") == std::string::npos) {
-    GTEST_SKIP() << "bug: verify/scenario.cc:292 checks default_gains through Scenario::Gains "
-                    "(scenario.cc:58), whose message has neither the line:column nor the field "
-                    "scenario.default_gains (scenarios/README.md promises both); expected a "
-                    "prefix \"" << where << "scenario.default_gains = \\\"IAOBSX\\\"\", got: " << msg;
-  }
+  // (ValidateOrThrow(Scenario) checks it; the reader adds the value's position. This was a
+  // GTEST_SKIP: the check went through Scenario::Gains, without line:column or field.)
+  EXPECT_TRUE(Contains(msg, where + "scenario.default_gains = \"IAOBSX\": expected one of the "
+                              "[gains.NAME] tables: IAOBS, BS")) << msg;
 }
 
 TEST(ScenarioTest, DefaultGainSetIsTheFirstInTheFile) {
@@ -281,13 +284,8 @@ TEST(ScenarioTest, DefaultGainSetIsTheFirstInTheFile) {
   ASSERT_TRUE(EditOnce(&text, "default_gains = \"IAOBS\"\n", "\n", &place));
   // WHEN it is loaded
   const Scenario s = LoadScenarioFromString(text, "no_default_gains.toml");
-  // THEN the default is the first set of the file, [gains.IAOBS]
-  if (s.default_gains == "BS") {
-    GTEST_SKIP() << "bug: common/config_reader.cc ConfigReader::Keys() is documented (config_reader.h) "
-                    "to return the keys \"in file order\" but returns toml++'s sorted order, so "
-                    "verify/scenario.cc:291 picks the alphabetically first set \"BS\" instead of the "
-                    "file's first \"IAOBS\" when default_gains is absent";
-  }
+  // THEN the default is the first set of the file, [gains.IAOBS], not the alphabetically
+  // first "BS" (ConfigReader::Keys() returns the file order; this was a GTEST_SKIP)
   EXPECT_EQ(s.default_gains, "IAOBS");
   ASSERT_EQ(s.gain_sets.size(), 2u);
   EXPECT_EQ(s.gain_sets[0].name, "IAOBS");
@@ -304,6 +302,150 @@ TEST(ScenarioTest, SamplePeriodTooLongForTheForwardEulerObserverIsRefused) {
   EXPECT_TRUE(Contains(msg, "case2_10hz.toml"));
   EXPECT_TRUE(Contains(msg, "gains.IAOBS.altitude"));
   EXPECT_TRUE(Contains(msg, "l * sample_period_s < 1"));
+}
+
+// ---------------------------------------------------------------------------------------
+// The one validation: ValidateOrThrow(Scenario) and its parts, for scenarios built in C++.
+
+/// The ConfigError of f (its info), or a failure.
+template <typename F>
+::testing::AssertionResult ThrowsConfigError(F&& f, ConfigErrorInfo* info) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    *info = e.info();
+    return ::testing::AssertionSuccess();
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << "another exception: " << e.what();
+  }
+  return ::testing::AssertionFailure() << "nothing was thrown";
+}
+
+TEST(ScenarioValidateTest, EveryShippedScenarioIsValid) {
+  // GIVEN every scenario file the project ships WHEN loaded and validated again in C++ THEN
+  // no error (LoadScenario validated them once; the C++ call must agree)
+  for (const char* f : {"paper_case1", "paper_case2", "paper_case2_variance", "paper_case1_full",
+                        "paper_case1_full_hover", "hover_certify", "transition"}) {
+    SCOPED_TRACE(f);
+    const Scenario s = LoadScenario(kSourceDir + "/scenarios/" + f + ".toml");
+    EXPECT_NO_THROW(ValidateOrThrow(s));
+  }
+}
+
+TEST(ScenarioValidateTest, ACrossFieldErrorInAScenarioBuiltInCxxIsRejected) {
+  // GIVEN Case 1 changed in C++ as a Monte-Carlo dispersion would: the initial altitude
+  // moved outside the altitude barrier (|e1(0)| = 0.6 m >= kb = 0.5 m)
+  Scenario s = LoadScenario(kCase1);
+  s.initial[0] = s.reference.altitude_m - 0.6;
+  // WHEN validated THEN the error names the field, the value and the condition, without a
+  // file position (the scenario did not come from a file)
+  ConfigErrorInfo i;
+  ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(s); }, &i));
+  EXPECT_EQ(i.field, "initial.h_m");
+  EXPECT_EQ(i.value, "9.4 m");  // a condition in words carries its unit in the value
+  EXPECT_TRUE(Contains(i.expected, "|e1(0)| < kb = 0.5 m")) << i.expected;
+  EXPECT_EQ(i.position, "");
+  // AND the simulator refuses to fly it (ClosedLoop validates what it is given)
+  EXPECT_THROW(Simulate(s, RunOptions{}), ConfigError);
+}
+
+TEST(ScenarioValidateTest, DefaultGainsMustNameASetInCxxToo) {
+  // GIVEN Case 1 with default_gains set in C++ to a set it does not have
+  Scenario s = LoadScenario(kCase1);
+  s.default_gains = "NOPE";
+  // WHEN validated THEN the error names scenario.default_gains and lists the sets
+  ConfigErrorInfo i;
+  ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(s); }, &i));
+  EXPECT_EQ(i.field, "scenario.default_gains");
+  EXPECT_EQ(i.value, "\"NOPE\"");
+  EXPECT_EQ(i.expected, "one of the [gains.NAME] tables: IAOBS, BS");
+}
+
+TEST(ScenarioValidateTest, EachPartRejectsABadValueWithFieldValueRangeAndUnit) {
+  // GIVEN one bad field in each config struct of a scenario WHEN it is validated THEN the
+  // error's info has the dotted field, the value, the accepted range and the unit
+  struct Case {
+    const char* field;
+    double value;
+    Range range;
+    const char* unit;
+    std::function<void(Scenario*)> edit;
+  };
+  const double half_pi = kPi / 2;
+  const std::vector<Case> cases = {
+      {"scenario.duration_s", -1.0, Range::LeftOpen(0, 3600), "s", [](Scenario* s) { s->duration_s = -1.0; }},
+      {"integration.rtol", 2.0, Range::Open(0, 1), "", [](Scenario* s) { s->integration.rtol = 2.0; }},
+      {"vehicle.mass_kg", 0.0, Range::Positive(), "kg", [](Scenario* s) { s->vehicle.mass_kg = 0.0; }},
+      {"vehicle.tilt_min_rad", 0.2, Range::Closed(-half_pi, 0), "rad",
+       [](Scenario* s) { s->vehicle.tilt_min_rad = 0.2; }},
+      {"tilt.end_rad", 2.0, Range::Closed(0, half_pi), "rad", [](Scenario* s) { s->tilt.end_rad = 2.0; }},
+      {"reference.period_s", 0.0, Range::Positive(), "s", [](Scenario* s) { s->reference.period_s = 0.0; }},
+      {"barrier.roll_rad", 2.0, Range::Open(0, half_pi), "rad", [](Scenario* s) { s->kb[model::kRoll] = 2.0; }},
+      {"gains.BS.pitch.l", -1.0, Range::NonNegative(), "1/s",
+       [](Scenario* s) { s->gain_sets[1].channel[model::kPitch].l = -1.0; }},
+      {"noise.position_std_m", -0.1, Range::NonNegative(), "m", [](Scenario* s) { s->noise.position_std_m = -0.1; }},
+      {"disturbance.roll[0].w_rad_s", -1.0, Range::NonNegative(), "rad/s",
+       [](Scenario* s) { s->disturbance.terms[model::kRoll].push_back({0.1, 0.0, -1.0}); }},
+      {"controller.command_filter_zeta", 0.0, Range::Positive(), "",
+       [](Scenario* s) { s->controller.command_filter_zeta = 0.0; }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    Scenario s = LoadScenario(kCase1);
+    c.edit(&s);
+    ConfigErrorInfo i;
+    ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(s); }, &i));
+    EXPECT_EQ(i.field, c.field);
+    ASSERT_TRUE(i.number.has_value());
+    EXPECT_EQ(*i.number, c.value);
+    ASSERT_TRUE(i.range.has_value());
+    EXPECT_EQ(i.range->lo, c.range.lo);
+    EXPECT_EQ(i.range->hi, c.range.hi);
+    EXPECT_EQ(i.range->lo_open, c.range.lo_open);
+    EXPECT_EQ(i.range->hi_open, c.range.hi_open);
+    EXPECT_EQ(i.unit, c.unit);
+  }
+}
+
+TEST(ScenarioValidateTest, TransitionLimitsAgainstTheVehicleAreTheScenariosChecks) {
+  // GIVEN the transition scenario with a tilt rate above the servo's limit, set in C++
+  Scenario s = LoadScenario(kSourceDir + "/scenarios/transition.toml");
+  ASSERT_TRUE(s.transition.has_value());
+  s.transition->config.tilt_rate_rad_s = s.vehicle.tilt_rate_limit_rad_s + 1.0;
+  // WHEN validated THEN the bound is the vehicle's field, named
+  try {
+    ValidateOrThrow(s);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "transition.tilt_rate_rad_s = 11.5 rad/s: expected a value in (0, 10.5] rad/s "
+              "(bound: vehicle.tilt_rate_limit_rad_s)");
+  }
+  // AND the alpha_min range is the negative one in C++ as in a file (it used to be
+  // (-pi/2, 0) in the reader and (-pi/2, pi/2) in the manager's check)
+  Scenario a = LoadScenario(kSourceDir + "/scenarios/transition.toml");
+  a.transition->config.alpha_min_rad = 0.05;
+  ConfigErrorInfo i;
+  ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(a); }, &i));
+  EXPECT_EQ(i.field, "transition.alpha_min_rad");
+  EXPECT_EQ(i.expected, "a value in (-pi/2, 0) rad");
+}
+
+TEST(ScenarioValidateTest, ACrossFieldErrorFromAFileIsLocatedAtTheFieldItNames) {
+  // GIVEN Case 1 with a sample period that does not divide the duration
+  std::string text = ReadText(kCase1);
+  Place place;
+  ASSERT_TRUE(EditOnce(&text, "sample_period_s = 0.01", "sample_period_s = 0.007", &place, "0.007"));
+  // WHEN loaded THEN the error is at scenario.duration_s's value (the field it names), with
+  // the condition in words
+  const std::string msg = LoadError(text, "bad_period.toml");
+  std::string text0 = ReadText(kCase1);
+  Place duration;
+  ASSERT_TRUE(EditOnce(&text0, "duration_s = 12.0", "duration_s = 12.0", &duration, "12.0"));
+  EXPECT_TRUE(Contains(msg, "bad_period.toml:" + std::to_string(duration.line) + ":" +
+                                std::to_string(duration.column) +
+                                ": scenario.duration_s = 12 s: expected a multiple of "
+                                "integration.sample_period_s = 0.007 s")) << msg;
 }
 
 }  // namespace
