@@ -1,9 +1,15 @@
 #include "verify/compare.h"
 
+#include "common/validate.h"
+
 namespace tricert::verify {
 
 Comparison CompareControllers(const Scenario& scenario, const RunOptions& base,
                               std::vector<std::string> controllers, double window_start_s) {
+  // User input (tricert compare --from): refused before flying, as bad input, not later as
+  // an internal error of the metrics ("no sample in the window").
+  Check("compare", "window_start_s", window_start_s, Range::Below(scenario.duration_s), "s",
+        "scenario.duration_s");
   if (controllers.empty()) controllers = scenario.ControllerNames();
   MetricsOptions mo;
   mo.num_channels = scenario.NumChannels();

@@ -327,6 +327,20 @@ TEST(CliTest, UnknownGainSetExitsTwo) {
   }
 }
 
+TEST(CliTest, AMetricsWindowAfterTheFlightIsBadInputNotAnInternalError) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1 (12 s) WHEN compared from t = 100 s (no sample in that window; this used to
+  // fly every controller and then exit 3 "internal error" on ComputeMetrics'
+  // std::invalid_argument)
+  const CliRun r = Tricert({"compare", kCase1, "--from", "100", "--out", (dir / "cmp").string()}, dir);
+  // THEN exit 2 with the library's message, and nothing is written
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("tricert: error: compare.window_start_s = 100 s: expected a value < 12 s"),
+            std::string::npos) << Describe(r);
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << Describe(r);
+  EXPECT_FALSE(fs::exists(dir / "cmp"));
+}
+
 TEST(CliTest, BarrierViolationExitsOne) {
   const fs::path dir = FreshDir();
   // GIVEN Case 1 with 50 N of total thrust against 88 N of weight: the vehicle must sink
