@@ -224,6 +224,7 @@ CheckedFlight CheckFlight(const sim::Scenario& scenario, const sim::RunOptions& 
   if (check.integration_budget) f.budget = CheckIntegrationBudget(scenario, o, r, check.compare_modes);
   interrupted();
   if (check.attainability && !r.samples.empty()) f.attainability = CheckFlightAttainability(scenario, r);
+  interrupted();
 
   f.requirements = BarrierRequirements(scenario, r, f.budget ? &*f.budget : nullptr);
   if (!scenario.IsPid(r.gains)) AddLyapunovAndGains(scenario, f, &f.requirements);

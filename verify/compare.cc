@@ -1,20 +1,21 @@
 #include "verify/compare.h"
 
-#include <cmath>
-
-#include "common/config_reader.h"
-#include "common/errors.h"
+#include "common/validate.h"
 
 namespace tricert::verify {
+
+void ValidateCompareWindow(const sim::Scenario& scenario, double window_start_s) {
+  // User input (tricert compare --from): refused before flying, as bad input, not later as
+  // an internal error of the metrics ("no sample in the window").
+  Check("compare", "window_start_s", window_start_s, Range::Below(scenario.duration_s), "s",
+        "scenario.duration_s");
+}
 
 Comparison CompareControllers(const sim::Scenario& scenario, const sim::RunOptions& base,
                               std::vector<std::string> controllers, double window_start_s,
                               const CheckOptions& check) {
+  ValidateCompareWindow(scenario, window_start_s);
   if (controllers.empty()) controllers = scenario.ControllerNames();
-  if (std::isnan(window_start_s) || window_start_s >= scenario.duration_s) {
-    throw ConfigError("--from = " + FormatNumber(window_start_s) + " s: expected a time before the flight's end (" +
-                      FormatNumber(scenario.duration_s) + " s)");
-  }
   MetricsOptions mo;
   mo.num_channels = scenario.NumChannels();
   mo.window_start_s = window_start_s;

@@ -24,6 +24,9 @@ struct Comparison {
 /// seed; its gains field is ignored), each checked with `check`. Metrics use the scenario's
 /// actuator limits and start at `window_start_s` (default: the whole flight). Throws
 /// ConfigError for a window that starts after the flight's end (checked before flying).
+/// Throws ConfigError unless the metrics window starts before the flight's end (finite).
+void ValidateCompareWindow(const sim::Scenario& scenario, double window_start_s);
+
 Comparison CompareControllers(const sim::Scenario& scenario, const sim::RunOptions& base,
                               std::vector<std::string> controllers = {},
                               double window_start_s = -1e308, const CheckOptions& check = {});

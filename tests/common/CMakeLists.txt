@@ -4,3 +4,4 @@ tricert_add_test(common_config_reader_test SOURCES config_reader_test.cc LIBS tr
 tricert_add_test(common_scalars_test SOURCES scalars_test.cc LIBS tricert_common)
 tricert_add_test(common_atomic_file_test SOURCES atomic_file_test.cc LIBS tricert_common)
 tricert_add_test(common_output_folder_test SOURCES output_folder_test.cc LIBS tricert_common)
+tricert_add_test(common_validate_test SOURCES validate_test.cc LIBS tricert_common)

@@ -92,6 +92,7 @@ int Compare(const std::string& file, const std::string& mode, std::optional<std:
   opt.mode = ParseMode(mode);
   opt.seed = seed;
   opt.cancel = &InterruptFlag();
+  verify::ValidateCompareWindow(s, window_start_s);  // bad input before any folder is made
   const std::filesystem::path dir(out);
   std::vector<std::unique_ptr<OutputFolder>> folders;  // every controller's folder taken before flying
   for (const auto& name : s.ControllerNames()) folders.push_back(std::make_unique<OutputFolder>(PathUnder(dir, name)));
