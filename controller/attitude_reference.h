@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "common/scalars.h"
+#include "model/rotation.h"
 
 namespace tricert::controller {
 
@@ -35,14 +36,10 @@ bool AttitudeFromThrustDirection(const T& ux, const T& uy, const T& yaw, const T
 /// The thrust direction of doc 01 s4 for an attitude (thrust along -z_b, in NED):
 ///   ux = -(cos(phi) sin(theta) cos(psi) + sin(phi) sin(psi)),
 ///   uy = -(cos(phi) sin(theta) sin(psi) - sin(phi) cos(psi)).
+/// (model::ThrustDirection: the one body-to-NED rotation, model/rotation.h.)
 template <typename T>
 void ThrustDirectionOf(const T& phi, const T& theta, const T& psi, T* ux, T* uy) noexcept {
-  using std::cos;
-  using std::sin;
-  const T cphi = cos(phi), sphi = sin(phi), sth = sin(theta);
-  const T cpsi = cos(psi), spsi = sin(psi);
-  *ux = -(cphi * sth * cpsi + sphi * spsi);
-  *uy = -(cphi * sth * spsi - sphi * cpsi);
+  model::ThrustDirection(phi, theta, psi, ux, uy);
 }
 
 }  // namespace tricert::controller

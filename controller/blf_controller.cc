@@ -5,6 +5,7 @@
 
 #include "common/scalars.h"
 #include "controller/attitude_reference.h"
+#include "model/rotation.h"
 
 namespace tricert::controller {
 
@@ -156,18 +157,12 @@ template <typename T>
 void BlfController<T>::SetAppliedInput(const Measurement<T>& y, const std::array<T, 3>& f,
                                        const std::array<T, 3>& moment_Nm,
                                        ControllerOutput<T>* out) const noexcept {
-  using std::cos;
-  using std::sin;
   if (ideal_attitude_) return;
-  const T cphi = cos(y[6]), sphi = sin(y[6]), cth = cos(y[8]), sth = sin(y[8]);
-  const T cpsi = cos(y[10]), spsi = sin(y[10]);
-  // NED force = R f, R = Rz(psi) Ry(theta) Rx(phi) (doc 01 s1).
-  const T fn = cth * cpsi * f[0] + (sphi * sth * cpsi - cphi * spsi) * f[1] + (cphi * sth * cpsi + sphi * spsi) * f[2];
-  const T fe = cth * spsi * f[0] + (sphi * sth * spsi + cphi * cpsi) * f[1] + (cphi * sth * spsi - sphi * cpsi) * f[2];
-  const T fd = -sth * f[0] + sphi * cth * f[1] + cphi * cth * f[2];
-  out->v_applied[0] = -fd / m_ - g_;  // h = -down
-  out->v_applied[1] = fn / m_;
-  out->v_applied[2] = fe / m_;
+  // NED force = R f (doc 01 s1).
+  const std::array<T, 3> f_ned = model::ToNed(model::BodyToNed(y[6], y[8], y[10]), f);
+  out->v_applied[0] = -f_ned[2] / m_ - g_;  // h = -down
+  out->v_applied[1] = f_ned[0] / m_;
+  out->v_applied[2] = f_ned[1] / m_;
   for (int i = 0; i < 3; ++i) out->v_applied[3 + i] = moment_Nm[i] / j_[i];
 }
 

@@ -193,16 +193,11 @@ AirData<T> TransitionManager<T>::CalcAirData(const T& phi, const T& theta, const
                                              const T& x_dot, const T& y_dot,
                                              const std::array<T, 3>& wind) const noexcept {
   using std::atan2;
-  using std::cos;
-  using std::sin;
   using std::sqrt;
   AirData<T> a;
-  const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
   const T vn = x_dot - wind[0], ve = y_dot - wind[1], vd = T(-h_dot) - wind[2];
-  // v_body = R^T v_ned, R = Rz(psi) Ry(theta) Rx(phi) (doc 01 s1; model::BodyToNed).
-  a.v_body = {ct * cp * vn + ct * sp * ve - st * vd,
-              (sf * st * cp - cf * sp) * vn + (sf * st * sp + cf * cp) * ve + sf * ct * vd,
-              (cf * st * cp + sf * sp) * vn + (cf * st * sp - sf * cp) * ve + cf * ct * vd};
+  // v_body = R^T v_ned (doc 01 s1).
+  a.v_body = model::ToBody(model::BodyToNed(phi, theta, psi), {vn, ve, vd});
   const T& u = a.v_body[0];
   const T& w = a.v_body[2];
   a.airspeed_m_s = sqrt(u * u + a.v_body[1] * a.v_body[1] + w * w);
@@ -228,11 +223,7 @@ KnownAeroForce<T> TransitionManager<T>::CalcKnownAero(const AirData<T>& air, con
   const T ca = cos(air.alpha_rad), sa = sin(air.alpha_rad);
   // B&M eq. 4.19: C_X = -C_D cos(a) + C_L sin(a), C_Z = -C_D sin(a) - C_L cos(a).
   f.body_N = {f.lift_N * sa - f.drag_N * ca, T(0), T(-f.lift_N * ca - f.drag_N * sa)};
-  const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi), sp = sin(psi);
-  const T& bx = f.body_N[0];
-  const T& bz = f.body_N[2];
-  f.ned_N = {ct * cp * bx + (cf * st * cp + sf * sp) * bz, ct * sp * bx + (cf * st * sp - sf * cp) * bz,
-             -st * bx + cf * ct * bz};
+  f.ned_N = model::ToNed(model::BodyToNed(phi, theta, psi), f.body_N);
   return f;
 }
 

@@ -64,6 +64,7 @@
 
 #include "common/scalars.h"
 #include "controller/status.h"
+#include "model/rotation.h"
 
 namespace tricert::controller {
 

@@ -30,14 +30,6 @@ bool TiltSchedule::IsBreakpoint(double t, double tol) const {
   return std::abs(t - t_start_s) <= tol || std::abs(t - t_end_s) <= tol;
 }
 
-void ThrustDirection(double phi, double theta, double psi, double* ux, double* uy) {
-  const double cphi = std::cos(phi), sphi = std::sin(phi);
-  const double sth = std::sin(theta);
-  const double cpsi = std::cos(psi), spsi = std::sin(psi);
-  *ux = -(cphi * sth * cpsi + sphi * spsi);
-  *uy = -(cphi * sth * spsi - sphi * cpsi);
-}
-
 ControlPlant::ControlPlant(const VehicleParams& params, const TiltSchedule& tilt,
                            PlantKind kind)
     : params_(params), tilt_(tilt), kind_(kind) {}

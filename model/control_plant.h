@@ -6,6 +6,7 @@
 #include <array>
 #include <string>
 
+#include "model/rotation.h"
 #include "model/vehicle_params.h"
 
 namespace tricert::model {
@@ -60,8 +61,7 @@ struct PlantInput {
   double forward_thrust_N{0.0};     ///< front rotors' force along +x_b in fixed-wing mode [N]
 };
 
-/// ux, uy of doc 01 s4 from the attitude (thrust along -z_b, expressed in NED).
-void ThrustDirection(double phi, double theta, double psi, double* ux, double* uy);
+// ux, uy of doc 01 s4 from the attitude: ThrustDirection in model/rotation.h.
 
 class ControlPlant {
  public:

@@ -16,18 +16,6 @@ Vec3 Cross(const Vec3& a, const Vec3& b) noexcept {
 void AddTo(Vec3* acc, const Vec3& v, double scale = 1.0) noexcept {
   for (int i = 0; i < 3; ++i) (*acc)[i] += scale * v[i];
 }
-/// R v.
-Vec3 Rotate(const std::array<Vec3, 3>& r, const Vec3& v) noexcept {
-  Vec3 out{};
-  for (int i = 0; i < 3; ++i) out[i] = r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2];
-  return out;
-}
-/// R^T v.
-Vec3 RotateBack(const std::array<Vec3, 3>& r, const Vec3& v) noexcept {
-  Vec3 out{};
-  for (int i = 0; i < 3; ++i) out[i] = r[0][i] * v[0] + r[1][i] * v[1] + r[2][i] * v[2];
-  return out;
-}
 
 /// First-order servo with range and rate limits (doc01 s3).
 double ServoRate(double position, double command, double lo, double hi, double tau,
@@ -80,15 +68,6 @@ Wrench CalcActuatorWrench(const VehicleParams& p, const ActuatorCommand& act,
   return w;
 }
 
-std::array<Vec3, 3> BodyToNed(double phi, double theta, double psi) noexcept {
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
-  return {{{ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp},
-           {ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp},
-           {-st, sf * ct, cf * ct}}};
-}
-
 FullPlant::FullPlant(const VehicleParams& params, const FullPlantOptions& options)
     : params_(params), options_(options), rotor_max_speed_rad_s_(params.RotorMaxSpeed()) {}
 
@@ -122,7 +101,7 @@ ActuatorCommand FullPlant::EffectiveActuators(const FullState& x,
 
 Vec3 FullPlant::AirspeedBody(const FullState& x, const Vec3& wind_ned) const noexcept {
   const auto r = BodyToNed(x[fs::kPhi], x[fs::kTheta], x[fs::kPsi]);
-  const Vec3 wind_b = RotateBack(r, wind_ned);
+  const Vec3 wind_b = ToBody(r, wind_ned);
   return {x[fs::kU] - wind_b[0], x[fs::kV] - wind_b[1], x[fs::kW] - wind_b[2]};
 }
 
@@ -137,16 +116,16 @@ WrenchBreakdown FullPlant::Forces(const FullState& x, const ActuatorCommand& act
   const Vec3 omega{x[fs::kP], x[fs::kQ], x[fs::kR]};
   const Vec3 vb{x[fs::kU], x[fs::kV], x[fs::kW]};
   if (options_.aerodynamics) {
-    const Vec3 wind_b = RotateBack(r, ext.wind_ned_m_s);
+    const Vec3 wind_b = ToBody(r, ext.wind_ned_m_s);
     const Vec3 air{vb[0] - wind_b[0], vb[1] - wind_b[1], vb[2] - wind_b[2]};
     const AeroOutput a = CalcAerodynamics(params_.aero, params_.AeroRef(), air, omega,
                                           act.elevon_rad[0], act.elevon_rad[1]);
     b.aero = {a.force_body_N, a.moment_body_Nm};
   }
   if (options_.linear_damping) {
-    const Vec3 v_ned = Rotate(r, vb);
+    const Vec3 v_ned = ToNed(r, vb);
     const auto& g = params_.drag_translational_kg_s;
-    b.damping.force_N = RotateBack(r, {-g[0] * v_ned[0], -g[1] * v_ned[1], -g[2] * v_ned[2]});
+    b.damping.force_N = ToBody(r, {-g[0] * v_ned[0], -g[1] * v_ned[1], -g[2] * v_ned[2]});
     const auto& gr = params_.damping_rotational_Nms;
     b.damping.moment_Nm = {-gr[0] * omega[0], -gr[1] * omega[1], -gr[2] * omega[2]};
   }
@@ -229,13 +208,12 @@ void FullPlant::CalcDerivative(const FullState& x, const ActuatorCommand& u,
   f[fs::kQ] = g5 * p * r - g6 * (p * p - r * r) + moment[1] / j.jy;
   f[fs::kR] = g7 * p * q - g1 * q * r + g4 * moment[0] + g8 * moment[2];
 
-  const double sf = std::sin(phi), cf = std::cos(phi);
-  const double ct = std::cos(theta), tt = std::tan(theta);
-  f[fs::kPhi] = p + sf * tt * q + cf * tt * r;
-  f[fs::kTheta] = cf * q - sf * r;
-  f[fs::kPsi] = (sf * q + cf * r) / ct;
+  const Vec3 euler_dot = EulerRatesFromBodyRates(phi, theta, {p, q, r});
+  f[fs::kPhi] = euler_dot[0];
+  f[fs::kTheta] = euler_dot[1];
+  f[fs::kPsi] = euler_dot[2];
 
-  const Vec3 pos_dot = Rotate(r_bn, {uu, vv, ww});
+  const Vec3 pos_dot = ToNed(r_bn, {uu, vv, ww});
   f[fs::kNorth] = pos_dot[0];
   f[fs::kEast] = pos_dot[1];
   f[fs::kDown] = pos_dot[2];
@@ -244,10 +222,8 @@ void FullPlant::CalcDerivative(const FullState& x, const ActuatorCommand& u,
 PlantState ToControlState(const FullState& x) noexcept {
   const double phi = x[fs::kPhi], theta = x[fs::kTheta], psi = x[fs::kPsi];
   const auto r = BodyToNed(phi, theta, psi);
-  const Vec3 pos_dot = Rotate(r, {x[fs::kU], x[fs::kV], x[fs::kW]});
-  const double p = x[fs::kP], q = x[fs::kQ], rr = x[fs::kR];
-  const double sf = std::sin(phi), cf = std::cos(phi);
-  const double ct = std::cos(theta), tt = std::tan(theta);
+  const Vec3 pos_dot = ToNed(r, {x[fs::kU], x[fs::kV], x[fs::kW]});
+  const Vec3 euler_dot = EulerRatesFromBodyRates(phi, theta, {x[fs::kP], x[fs::kQ], x[fs::kR]});
   PlantState s{};
   s[0] = -x[fs::kDown];
   s[1] = -pos_dot[2];
@@ -256,11 +232,11 @@ PlantState ToControlState(const FullState& x) noexcept {
   s[4] = x[fs::kEast];
   s[5] = pos_dot[1];
   s[6] = phi;
-  s[7] = p + sf * tt * q + cf * tt * rr;
+  s[7] = euler_dot[0];
   s[8] = theta;
-  s[9] = cf * q - sf * rr;
+  s[9] = euler_dot[1];
   s[10] = psi;
-  s[11] = (sf * q + cf * rr) / ct;
+  s[11] = euler_dot[2];
   return s;
 }
 

@@ -14,6 +14,7 @@
 
 #include "model/aerodynamics.h"
 #include "model/control_plant.h"
+#include "model/rotation.h"
 #include "model/vehicle_params.h"
 
 namespace tricert::model {
@@ -104,9 +105,6 @@ Wrench CalcRotorWrench(const VehicleParams& p, const ActuatorCommand& actuators)
 /// @param omega_body_rad_s   body rates [rad/s] (the aerodynamic damping terms)
 Wrench CalcActuatorWrench(const VehicleParams& p, const ActuatorCommand& actuators,
                           const Vec3& airspeed_body_m_s, const Vec3& omega_body_rad_s) noexcept;
-
-/// Body-to-NED rotation R = Rz(psi) Ry(theta) Rx(phi), row-major R[i][j].
-std::array<Vec3, 3> BodyToNed(double phi, double theta, double psi) noexcept;
 
 class FullPlant {
  public:

@@ -71,13 +71,13 @@ class FullVehicle final : public HostPlant {
     x[kDown] = -c[0];
     // Body velocity from the NED velocity (x', y', -h'); body rates from the Euler rates
     // (omega = E(phi, theta) * euler_rates).
-    const auto r = model::BodyToNed(c[6], c[8], c[10]);
-    const std::array<double, 3> v_ned{c[3], c[5], -c[1]};
-    for (int i = 0; i < 3; ++i) x[kU + i] = r[0][i] * v_ned[0] + r[1][i] * v_ned[1] + r[2][i] * v_ned[2];
-    const double sphi = std::sin(c[6]), cphi = std::cos(c[6]), sth = std::sin(c[8]), cth = std::cos(c[8]);
-    x[kP] = c[7] - sth * c[11];
-    x[kQ] = cphi * c[9] + sphi * cth * c[11];
-    x[kR] = -sphi * c[9] + cphi * cth * c[11];
+    const auto v_body = model::ToBody(model::BodyToNed(c[6], c[8], c[10]), {c[3], c[5], -c[1]});
+    const auto pqr = model::BodyRatesFromEulerRates(c[6], c[8], {c[7], c[9], c[11]});
+    for (int i = 0; i < 3; ++i) {
+      x[kU + i] = v_body[i];
+      x[kP + i] = pqr[i];
+    }
+    const double cphi = std::cos(c[6]), cth = std::cos(c[8]);
     // Actuators where the allocation puts them for hover thrust at the initial attitude.
     model::PlantInput hover;
     hover.u1_N = s_.vehicle.mass_kg * s_.vehicle.gravity_m_s2 / std::max(0.5, cphi * cth);
@@ -140,11 +140,8 @@ class FullVehicle final : public HostPlant {
     const auto r = model::BodyToNed(xs[model::full_state::kPhi], xs[model::full_state::kTheta],
                                     xs[model::full_state::kPsi]);
     const double m = s_.vehicle.mass_kg;
-    const std::array<double, 3> f_ned{m * d[model::kX], m * d[model::kY], -m * d[model::kAltitude]};
-    for (int i = 0; i < 3; ++i) {
-      ext.force_body_N[i] = r[0][i] * f_ned[0] + r[1][i] * f_ned[1] + r[2][i] * f_ned[2];
-      ext.moment_body_Nm[i] = s_.vehicle.inertia_rotor_mode_kg_m2[i] * d[model::kRoll + i];
-    }
+    ext.force_body_N = model::ToBody(r, {m * d[model::kX], m * d[model::kY], -m * d[model::kAltitude]});
+    for (int i = 0; i < 3; ++i) ext.moment_body_Nm[i] = s_.vehicle.inertia_rotor_mode_kg_m2[i] * d[model::kRoll + i];
     model::FullState dx;
     plant_.CalcDerivative(xs, u.actuators, ext, &dx);
     std::memcpy(xdot, dx.data(), sizeof(dx));
