@@ -83,12 +83,9 @@ TransitionManager<T>::TransitionManager(const TransitionConfig& c)
       f_max_(Cast<T>(c.forward_thrust_max_N)),
       cos_guard_(Cast<T>(c.fixed_wing_cos_guard)),
       share_(Cast<T>(c.front_thrust_share)),
-      cl0_(Cast<T>(c.cl0)),
-      cl_alpha_(Cast<T>(c.cl_alpha)),
-      cd_p_(Cast<T>(c.cd_p)),
-      induced_(Cast<T>(1.0 / (std::numbers::pi * c.oswald_e * c.aspect_ratio))),
-      blend_m_(Cast<T>(c.blend_m_1_rad)),
-      alpha0_(Cast<T>(c.alpha0_rad)),
+      polar_(model::CastAeroPolar<T>({.cl0 = c.cl0, .cl_alpha = c.cl_alpha, .cd_p = c.cd_p, .oswald_e = c.oswald_e,
+                                      .aspect_ratio = c.aspect_ratio, .blend_m_1_rad = c.blend_m_1_rad,
+                                      .alpha0_rad = c.alpha0_rad})),
       wing_area_(Cast<T>(c.wing_area_m2)),
       half_rho_(Cast<T>(0.5 * c.air_density_kg_m3)),
       snap_(Cast<T>(1e-3)),
@@ -166,26 +163,12 @@ bool TransitionManager<T>::FixedWingGuard(const T& tilt) const noexcept {
 
 template <typename T>
 T TransitionManager<T>::LiftCoefficient(const T& alpha) const noexcept {
-  using std::exp;
-  using std::sin;
-  using std::cos;
-  // sigma of B&M eq. 4.10 as 1 - s(-M (alpha - alpha0)) s(M (alpha + alpha0)), s logistic
-  // with its argument clamped (no overflow in float).
-  const auto logistic = [](const T& x) { return T(1) / (T(1) + exp(-Clamp(x, T(-60), T(60)))); };
-  const T sigma = T(1) - logistic(T(-blend_m_ * (alpha - alpha0_))) * logistic(T(blend_m_ * (alpha + alpha0_)));
-  const T sa = sin(alpha);
-  return (T(1) - sigma) * (cl0_ + cl_alpha_ * alpha) + sigma * T(2) * sa * Abs(sa) * cos(alpha);
+  return model::CalcLiftDrag(polar_, alpha).cl;
 }
 
 template <typename T>
 T TransitionManager<T>::DragCoefficient(const T& alpha) const noexcept {
-  using std::exp;
-  using std::sin;
-  const auto logistic = [](const T& x) { return T(1) / (T(1) + exp(-Clamp(x, T(-60), T(60)))); };
-  const T sigma = T(1) - logistic(T(-blend_m_ * (alpha - alpha0_))) * logistic(T(blend_m_ * (alpha + alpha0_)));
-  const T cl_lin = cl0_ + cl_alpha_ * alpha;
-  const T sa = Abs(T(sin(alpha)));
-  return (T(1) - sigma) * (cd_p_ + cl_lin * cl_lin * induced_) + sigma * (cd_p_ + T(2) * sa * sa * sa);
+  return model::CalcLiftDrag(polar_, alpha).cd;
 }
 
 template <typename T>
@@ -218,8 +201,9 @@ KnownAeroForce<T> TransitionManager<T>::CalcKnownAero(const AirData<T>& air, con
   KnownAeroForce<T> f;
   if (!known_aero_) return f;
   const T qs = air.q_pa * wing_area_;
-  f.lift_N = qs * LiftCoefficient(air.alpha_rad);
-  f.drag_N = qs * DragCoefficient(air.alpha_rad);
+  const model::LiftDrag<T> k = model::CalcLiftDrag(polar_, air.alpha_rad);
+  f.lift_N = qs * k.cl;
+  f.drag_N = qs * k.cd;
   const T ca = cos(air.alpha_rad), sa = sin(air.alpha_rad);
   // B&M eq. 4.19: C_X = -C_D cos(a) + C_L sin(a), C_Z = -C_D sin(a) - C_L cos(a).
   f.body_N = {f.lift_N * sa - f.drag_N * ca, T(0), T(-f.lift_N * ca - f.drag_N * sa)};
@@ -262,7 +246,7 @@ T TransitionManager<T>::FixedWingPitch(const T& up_required, const T& forward_th
   const T qs = Max(T(air.q_pa * wing_area_), Cast<T>(1e-3));
   const T lift = (up_required - sin(theta) * forward_thrust - rotor_up) / Max(T(cos(phi)), T(0.5));
   const T cap = alpha_max_tr_ + TiltProgress(tilt) * (alpha_max_ - alpha_max_tr_);
-  const T alpha = Clamp(T((lift / qs - cl0_) / cl_alpha_), alpha_min_, cap);
+  const T alpha = Clamp(T((lift / qs - polar_.cl0) / polar_.cl_alpha), alpha_min_, cap);
   return alpha + air.gamma_rad;
 }
 

@@ -64,6 +64,7 @@
 
 #include "common/scalars.h"
 #include "controller/status.h"
+#include "model/aero_polar.h"
 #include "model/rotation.h"
 
 namespace tricert::controller {
@@ -206,7 +207,8 @@ class TransitionManager {
   /// True when the allocation's fixed-wing guard takes this commanded tilt.
   bool FixedWingGuard(const T& tilt_rad) const noexcept;
 
-  /// C_L(alpha), C_D(alpha) of model/aerodynamics.h (B&M eqs. 4.9-4.11, post-stall blend).
+  /// C_L(alpha), C_D(alpha): the plant's polar, model/aero_polar.h (B&M eqs. 4.9-4.11,
+  /// post-stall blend), with this config's coefficients.
   T LiftCoefficient(const T& alpha_rad) const noexcept;
   T DragCoefficient(const T& alpha_rad) const noexcept;
   /// Air data of a measurement (phi, theta, psi, NED velocity with h' = -down') and a wind
@@ -246,7 +248,8 @@ class TransitionManager {
  private:
   T v_blend_, inv_blend_span_, v_trans_, a_tr_, a_fw_, a_tol_, rate_, k_tilt_, p2_rate_;
   T theta_tr_, alpha_min_, alpha_max_tr_, alpha_max_, k_v_, f_max_, cos_guard_, share_;
-  T cl0_, cl_alpha_, cd_p_, induced_, blend_m_, alpha0_, wing_area_, half_rho_, snap_;
+  model::AeroPolar<T> polar_;  // the wing C_L, C_D of model/aero_polar.h
+  T wing_area_, half_rho_, snap_;
   bool known_aero_;
 };
 

@@ -4,29 +4,26 @@
 #include <cmath>
 #include <numbers>
 
+#include "model/aero_polar.h"
+
 namespace tricert::model {
 
 namespace {
-
-/// The logistic 1 / (1 + exp(-x)), with the argument clamped so exp cannot overflow.
-double Logistic(double x) noexcept { return 1.0 / (1.0 + std::exp(-std::clamp(x, -700.0, 700.0))); }
 
 /// C_L, C_D and the static C_m at one alpha, sharing one evaluation of the blend.
 struct Coefficients {
   double cl, cd, cm;
 };
+AeroPolar<double> PolarOf(const AeroCoefficients& c, double aspect_ratio) noexcept {
+  return CastAeroPolar<double>({.cl0 = c.cl0, .cl_alpha = c.cl_alpha, .cd_p = c.cd_p, .oswald_e = c.oswald_e,
+                                .aspect_ratio = aspect_ratio, .blend_m_1_rad = c.blend_m_1_rad,
+                                .alpha0_rad = c.alpha0_rad});
+}
 Coefficients CalcCoefficients(const AeroCoefficients& c, double alpha, double aspect_ratio) noexcept {
-  const double sigma = StallBlend(c, alpha);
-  const double sa = std::sin(alpha), ca = std::cos(alpha);
-  // Flat-plate normal force 2 sin(alpha)|sin(alpha)|: the post-stall limit of the lift
-  // and drag of B&M eq. 4.9 (C_L = C_N cos(alpha), C_D = cd_p + C_N sin(alpha)).
-  const double cn_plate = 2.0 * sa * std::abs(sa);
-  const double cl_lin = c.cl0 + c.cl_alpha * alpha;
-  const double cd_attached =
-      c.cd_p + cl_lin * cl_lin / (std::numbers::pi * c.oswald_e * aspect_ratio);
-  return {(1.0 - sigma) * cl_lin + sigma * cn_plate * ca,
-          (1.0 - sigma) * cd_attached + sigma * (c.cd_p + cn_plate * sa),
-          (1.0 - sigma) * (c.cm0 + c.cm_alpha * alpha) + sigma * c.cm_flat_plate * cn_plate};
+  // C_L and C_D of the one polar (model/aero_polar.h); the pitching moment blends into the
+  // flat plate's normal force the same way.
+  const LiftDrag<double> k = CalcLiftDrag(PolarOf(c, aspect_ratio), alpha);
+  return {k.cl, k.cd, (1.0 - k.sigma) * (c.cm0 + c.cm_alpha * alpha) + k.sigma * c.cm_flat_plate * k.cn_plate};
 }
 
 }  // namespace
@@ -39,10 +36,7 @@ AeroCoefficients AeroCoefficients::BeardMcLainAerosonde() {
 }
 
 double StallBlend(const AeroCoefficients& c, double alpha) noexcept {
-  // eq. 4.10: (1 + a + b) / ((1 + a)(1 + b)) = 1 - [a/(1+a)] [b/(1+b)] with
-  // a = exp(-M (alpha - alpha0)), b = exp(M (alpha + alpha0)).
-  const double m = c.blend_m_1_rad;
-  return 1.0 - Logistic(-m * (alpha - c.alpha0_rad)) * Logistic(m * (alpha + c.alpha0_rad));
+  return CalcStallBlend(PolarOf(c, 1.0), alpha);
 }
 
 double LiftCoefficient(const AeroCoefficients& c, double alpha) noexcept {

@@ -117,6 +117,9 @@ struct AeroOutput {
   double beta_rad{0};      ///< asin(v_r / Va), in [-pi/2, pi/2]; 0 at Va = 0
 };
 
+/// StallBlend, LiftCoefficient and DragCoefficient evaluate the one polar of
+/// model/aero_polar.h (shared with the transition manager's known lift).
+///
 /// sigma(alpha) of B&M eq. 4.10, in [0, 1]: 0 in attached flow, 1 beyond stall. Written as
 /// 1 - s(-M (alpha - alpha0)) s(M (alpha + alpha0)) with the logistic s, which equals
 /// eq. 4.10 and cannot overflow.

@@ -146,13 +146,12 @@ TEST(TransitionManagerTest, LiftAndDragAreThePlantsAerodynamics) {
   // GIVEN the shipped wing
   const model::VehicleParams p;
   const TransitionManager<double> m(Shipped());
-  // THEN C_L and C_D equal model/aerodynamics.h's over attached flow, the stall and beyond
+  // THEN C_L and C_D equal model/aerodynamics.h's over attached flow, the stall and beyond,
+  // to the bit: both evaluate the one polar of model/aero_polar.h
   for (double a_deg = -60; a_deg <= 90; a_deg += 2.5) {
     const double a = a_deg * kDeg;
-    EXPECT_TRUE(CompareNear(m.LiftCoefficient(a), model::LiftCoefficient(p.aero, a), 1e-12, 1e-14)) << a_deg;
-    EXPECT_TRUE(CompareNear(m.DragCoefficient(a), model::DragCoefficient(p.aero, a, p.AeroRef().AspectRatio()), 1e-12,
-                            1e-14))
-        << a_deg;
+    EXPECT_EQ(m.LiftCoefficient(a), model::LiftCoefficient(p.aero, a)) << a_deg;
+    EXPECT_EQ(m.DragCoefficient(a), model::DragCoefficient(p.aero, a, p.AeroRef().AspectRatio())) << a_deg;
   }
 }
 
