@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "verify/lyapunov.h"
+
 namespace tricert::verify {
 namespace {
 
@@ -103,9 +105,8 @@ double PaperM(double xi, double r_d) { return xi * xi / 2.0 + r_d * r_d / 4.0; }
 double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar) {
   const auto [e1, e2, dt, ef] = x;
   const double kb = p.kb;
-  const double s = std::numbers::pi * e1 * e1 / (2.0 * kb * kb);
-  const double c = std::cos(s);
-  const double v = kb * kb / std::numbers::pi * std::tan(s) + 0.5 * (e2 * e2 + dt * dt + ef * ef);
+  const double c = std::cos(TangentBlfArgument(e1, kb));
+  const double v = TangentBlfLyapunov(e1, e2, dt, ef, kb);
   const double vdot = -p.gains.c_a * e1 * e1 / (c * c) - p.gains.c_b * e2 * e2 + e2 * dt + e2 * ef +
                       dt * dd - p.gains.l * dt * dt - ef * ef / p.gains.tau_s - ef * ar;
   return vdot + p.rho * v - p.m;
@@ -114,7 +115,7 @@ double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd
 double DecayMarginPoint(const DecayProblem& p, const DecayPoint& x) {
   const auto [e1, e2, dt, ef] = x;
   const double kb = p.kb;
-  const double s = std::numbers::pi * e1 * e1 / (2.0 * kb * kb);
+  const double s = TangentBlfArgument(e1, kb);
   const double c = std::cos(s);
   const double barrier =
       (-p.gains.c_a * e1 * e1 + p.rho * (kb * kb / std::numbers::pi) * std::sin(s) * c) / (c * c);

@@ -6,9 +6,14 @@
 
 namespace tricert::verify {
 
+double TangentBlfArgument(double e1, double kb) { return std::numbers::pi * e1 * e1 / (2.0 * kb * kb); }
+
+double TangentBlfBarrier(double e1, double kb) {
+  return kb * kb / std::numbers::pi * std::tan(TangentBlfArgument(e1, kb));
+}
+
 double TangentBlfLyapunov(double e1, double e2, double dtilde, double ef, double kb) {
-  const double s = std::numbers::pi * e1 * e1 / (2.0 * kb * kb);
-  return kb * kb / std::numbers::pi * std::tan(s) + 0.5 * (e2 * e2 + dtilde * dtilde + ef * ef);
+  return TangentBlfBarrier(e1, kb) + 0.5 * (e2 * e2 + dtilde * dtilde + ef * ef);
 }
 
 double TangentBlfErrorBound(double B, double kb) {

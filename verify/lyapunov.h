@@ -5,7 +5,15 @@
 
 namespace tricert::verify {
 
-/// V = (kb^2/pi) tan(pi e1^2 / (2 kb^2)) + e2^2/2 + dtilde^2/2 + ef^2/2, for |e1| < kb.
+/// s = pi e1^2 / (2 kb^2), the argument of the tangent barrier; s < pi/2 for |e1| < kb.
+double TangentBlfArgument(double e1, double kb);
+
+/// The barrier term of V, (kb^2/pi) tan(s), s = TangentBlfArgument(e1, kb).
+double TangentBlfBarrier(double e1, double kb);
+
+/// V = (kb^2/pi) tan(pi e1^2 / (2 kb^2)) + e2^2/2 + dtilde^2/2 + ef^2/2, for |e1| < kb:
+/// the one V of the envelope monitor (verify/envelope.h) and the decay proof
+/// (verify/interval_proof.h; its interval enclosure uses the rewritten form of doc 02 s2).
 double TangentBlfLyapunov(double e1, double e2, double dtilde, double ef, double kb);
 
 /// The bound on |e1| implied by V <= B for the tangent BLF:

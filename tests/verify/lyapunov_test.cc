@@ -90,6 +90,35 @@ TEST(LyapunovTest, TangentBoundIsStrictlyBelowKbForHugeB) {
   }
 }
 
+TEST(LyapunovTest, VAndItsPiecesAgainstHandValues) {
+  // GIVEN kb = 0.5 and e1 at the points where tan(s) is known in closed form:
+  // s = pi e1^2 / (2 kb^2) = pi/8, pi/4, pi/3 for e1^2 = kb^2/4, kb^2/2, 2 kb^2/3
+  const double kb = 0.5, pi = std::numbers::pi;
+  const double kb2_pi = kb * kb / pi;  // 0.0795774715459476...
+  struct Case {
+    double e1, s, barrier;
+  };
+  const Case cases[] = {
+      {kb / 2, pi / 8, kb2_pi * (std::sqrt(2.0) - 1.0)},    // tan(pi/8) = sqrt(2) - 1
+      {kb / std::sqrt(2.0), pi / 4, kb2_pi},                // tan(pi/4) = 1
+      {kb * std::sqrt(2.0 / 3.0), pi / 3, kb2_pi * std::sqrt(3.0)},  // tan(pi/3) = sqrt(3)
+  };
+  for (const Case& c : cases) {
+    // WHEN the argument, the barrier term and V are evaluated
+    // THEN they are the hand values, V adding (e2^2 + dtilde^2 + ef^2)/2 = 0.845 for
+    // (0.3, -0.4, 1.2), and the barrier term alone at e2 = dtilde = ef = 0; V is even in e1
+    EXPECT_TRUE(CompareNear(TangentBlfArgument(c.e1, kb), c.s, Tol::Rel(8), 0.0)) << c.e1;
+    EXPECT_TRUE(CompareNear(TangentBlfBarrier(c.e1, kb), c.barrier, Tol::Rel(16), 0.0)) << c.e1;
+    EXPECT_EQ(TangentBlfLyapunov(c.e1, 0.0, 0.0, 0.0, kb), TangentBlfBarrier(c.e1, kb)) << c.e1;
+    EXPECT_TRUE(CompareNear(TangentBlfLyapunov(c.e1, 0.3, -0.4, 1.2, kb), c.barrier + 0.845, Tol::Rel(16), 0.0))
+        << c.e1;
+    EXPECT_EQ(TangentBlfLyapunov(-c.e1, 0.3, -0.4, 1.2, kb), TangentBlfLyapunov(c.e1, 0.3, -0.4, 1.2, kb));
+  }
+  // ... 0 at the origin, and for small e1 the quadratic e1^2/2 (tan s ~ s)
+  EXPECT_EQ(TangentBlfLyapunov(0.0, 0.0, 0.0, 0.0, kb), 0.0);
+  EXPECT_TRUE(CompareNear(TangentBlfBarrier(1e-4, kb), 0.5e-8, 1e-6, 0.0));
+}
+
 TEST(LyapunovTest, PapersLogarithmicBoundDiffersFromTheTangentOne) {
   // GIVEN kb = 0.5, B = 0.1 (values from mpmath at 30 digits):
   //   tangent kb sqrt((2/pi) atan(pi B/kb^2)) = 0.378183203494878
