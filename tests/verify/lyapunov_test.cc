@@ -76,17 +76,22 @@ TEST(LyapunovTest, TangentBoundStaysBelowKbAndGrowsWithB) {
 }
 
 TEST(LyapunovTest, TangentBoundIsStrictlyBelowKbForHugeB) {
-  // GIVEN a huge (finite) envelope B, e.g. from an initial error within 1e-15 kb of kb
-  const double kb = 0.5;
-  // WHEN the bound is taken THEN it is still strictly below kb (header: "< kb", B >= 0)
-  for (double b : {1e15, 1e20, 1e300}) {
-    const double bound = TangentBlfErrorBound(b, kb);
-    if (!(bound < kb)) {
-      GTEST_SKIP() << "bug (minor): verify/lyapunov.cc TangentBlfErrorBound(" << b << ", 0.5) returns "
-                   << "exactly kb = 0.5 (from B ~ 5e14 kb^2 on, 1 - (2/pi) atan(pi B/kb^2) < 2^-53 "
-                      "rounds away), contradicting the documented strict \"< kb\"; a caller that "
-                      "certifies with bound < kb gets false. Fix: min(result, nextafter(kb, 0))";
+  // GIVEN a huge envelope B, e.g. from an initial error within 1e-15 kb of kb: from
+  // B ~ 5e14 kb^2 on, 1 - (2/pi) atan(pi B / kb^2) is below 2^-53 and kb sqrt(...) rounds
+  // to kb itself (the bug fixed in 779c342: the bound returned exactly kb, contradicting the
+  // documented strict "< kb", so a caller certifying with bound < kb got false)
+  for (double kb : {0.5, 0.35, 1.0, 1e-3}) {
+    for (double b : {1e15, 1e20, 1e300, std::numeric_limits<double>::infinity()}) {
+      // WHEN the bound is taken THEN it is strictly below kb; where the exact bound is
+      // within rounding of kb (B >= 1e20 kb^2: 1 - bound/kb ~ 1e-21), the largest double below
+      const double bound = TangentBlfErrorBound(b * kb * kb, kb);
+      EXPECT_LT(bound, kb) << "B " << b << " kb^2, kb " << kb;
+      if (b >= 1e20) {
+        EXPECT_EQ(bound, std::nextafter(kb, 0.0)) << "B " << b << " kb^2, kb " << kb;
+      }
     }
+    // ... and just below the rounding threshold it is still the exact (smaller) bound
+    EXPECT_LT(TangentBlfErrorBound(1e12 * kb * kb, kb), std::nextafter(kb, 0.0)) << "kb " << kb;
   }
 }
 
