@@ -76,18 +76,52 @@ TEST(LyapunovTest, TangentBoundStaysBelowKbAndGrowsWithB) {
 }
 
 TEST(LyapunovTest, TangentBoundIsStrictlyBelowKbForHugeB) {
-  // GIVEN a huge (finite) envelope B, e.g. from an initial error within 1e-15 kb of kb
-  const double kb = 0.5;
-  // WHEN the bound is taken THEN it is still strictly below kb (header: "< kb", B >= 0)
-  for (double b : {1e15, 1e20, 1e300}) {
-    const double bound = TangentBlfErrorBound(b, kb);
-    if (!(bound < kb)) {
-      GTEST_SKIP() << "bug (minor): verify/lyapunov.cc TangentBlfErrorBound(" << b << ", 0.5) returns "
-                   << "exactly kb = 0.5 (from B ~ 5e14 kb^2 on, 1 - (2/pi) atan(pi B/kb^2) < 2^-53 "
-                      "rounds away), contradicting the documented strict \"< kb\"; a caller that "
-                      "certifies with bound < kb gets false. Fix: min(result, nextafter(kb, 0))";
+  // GIVEN a huge envelope B, e.g. from an initial error within 1e-15 kb of kb: from
+  // B ~ 5e14 kb^2 on, 1 - (2/pi) atan(pi B / kb^2) is below 2^-53 and kb sqrt(...) rounds
+  // to kb itself (the bug fixed in 779c342: the bound returned exactly kb, contradicting the
+  // documented strict "< kb", so a caller certifying with bound < kb got false)
+  for (double kb : {0.5, 0.35, 1.0, 1e-3}) {
+    for (double b : {1e15, 1e20, 1e300, std::numeric_limits<double>::infinity()}) {
+      // WHEN the bound is taken THEN it is strictly below kb; where the exact bound is
+      // within rounding of kb (B >= 1e20 kb^2: 1 - bound/kb ~ 1e-21), the largest double below
+      const double bound = TangentBlfErrorBound(b * kb * kb, kb);
+      EXPECT_LT(bound, kb) << "B " << b << " kb^2, kb " << kb;
+      if (b >= 1e20) {
+        EXPECT_EQ(bound, std::nextafter(kb, 0.0)) << "B " << b << " kb^2, kb " << kb;
+      }
     }
+    // ... and just below the rounding threshold it is still the exact (smaller) bound
+    EXPECT_LT(TangentBlfErrorBound(1e12 * kb * kb, kb), std::nextafter(kb, 0.0)) << "kb " << kb;
   }
+}
+
+TEST(LyapunovTest, VAndItsPiecesAgainstHandValues) {
+  // GIVEN kb = 0.5 and e1 at the points where tan(s) is known in closed form:
+  // s = pi e1^2 / (2 kb^2) = pi/8, pi/4, pi/3 for e1^2 = kb^2/4, kb^2/2, 2 kb^2/3
+  const double kb = 0.5, pi = std::numbers::pi;
+  const double kb2_pi = kb * kb / pi;  // 0.0795774715459476...
+  struct Case {
+    double e1, s, barrier;
+  };
+  const Case cases[] = {
+      {kb / 2, pi / 8, kb2_pi * (std::sqrt(2.0) - 1.0)},    // tan(pi/8) = sqrt(2) - 1
+      {kb / std::sqrt(2.0), pi / 4, kb2_pi},                // tan(pi/4) = 1
+      {kb * std::sqrt(2.0 / 3.0), pi / 3, kb2_pi * std::sqrt(3.0)},  // tan(pi/3) = sqrt(3)
+  };
+  for (const Case& c : cases) {
+    // WHEN the argument, the barrier term and V are evaluated
+    // THEN they are the hand values, V adding (e2^2 + dtilde^2 + ef^2)/2 = 0.845 for
+    // (0.3, -0.4, 1.2), and the barrier term alone at e2 = dtilde = ef = 0; V is even in e1
+    EXPECT_TRUE(CompareNear(TangentBlfArgument(c.e1, kb), c.s, Tol::Rel(8), 0.0)) << c.e1;
+    EXPECT_TRUE(CompareNear(TangentBlfBarrier(c.e1, kb), c.barrier, Tol::Rel(16), 0.0)) << c.e1;
+    EXPECT_EQ(TangentBlfLyapunov(c.e1, 0.0, 0.0, 0.0, kb), TangentBlfBarrier(c.e1, kb)) << c.e1;
+    EXPECT_TRUE(CompareNear(TangentBlfLyapunov(c.e1, 0.3, -0.4, 1.2, kb), c.barrier + 0.845, Tol::Rel(16), 0.0))
+        << c.e1;
+    EXPECT_EQ(TangentBlfLyapunov(-c.e1, 0.3, -0.4, 1.2, kb), TangentBlfLyapunov(c.e1, 0.3, -0.4, 1.2, kb));
+  }
+  // ... 0 at the origin, and for small e1 the quadratic e1^2/2 (tan s ~ s)
+  EXPECT_EQ(TangentBlfLyapunov(0.0, 0.0, 0.0, 0.0, kb), 0.0);
+  EXPECT_TRUE(CompareNear(TangentBlfBarrier(1e-4, kb), 0.5e-8, 1e-6, 0.0));
 }
 
 TEST(LyapunovTest, PapersLogarithmicBoundDiffersFromTheTangentOne) {
