@@ -13,6 +13,11 @@ endif()
 option(TRICERT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TRICERT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TRICERT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The controller also instantiated and tested on the interval and MPFR types (common/scalars.h;
+# Boost.Interval, Boost.Multiprecision, MPFR). Test builds only: the flight list is double, float.
+include(CMakeDependentOption)
+cmake_dependent_option(TRICERT_EXTENDED_SCALARS "Controller scalar list with interval and MPFR (tests)" ON
+                       "TRICERT_BUILD_TESTS" OFF)
 
 # Floating-point contraction is pinned everywhere (doc 05: the firmware comparison needs it).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)

@@ -24,6 +24,10 @@ enum StatusBit : std::uint32_t {
   kTiltGuard = 1u << 5,
   /// The thrust was below the floor that makes ux = m v_x / u1 meaningful: the floor was used.
   kThrustFloor = 1u << 6,
+  /// A comparison of the step's scalar could not be decided (interval scalars: the
+  /// intervals overlapped; common/scalars.h): the branch taken is a guess and the output is
+  /// not an enclosure. Never set for double or float.
+  kUndecidedComparison = 1u << 7,
   /// Transition manager (controller/transition_manager.h): the phase of the step. None of
   /// the three: hover (multicopter). P1: tilted to the transition tilt, accelerating;
   /// P2: airspeed passed the transition airspeed, tilting to fixed-wing; fixed-wing: the

@@ -1,5 +1,8 @@
 # GoogleTest suites of common/ (doc 00: one test file per source file).
 tricert_add_test(common_rng_test SOURCES rng_test.cc LIBS tricert_common)
 tricert_add_test(common_config_reader_test SOURCES config_reader_test.cc LIBS tricert_common GTest::gmock)
-tricert_add_test(common_scalars_test SOURCES scalars_test.cc LIBS tricert_common)
 tricert_add_test(common_atomic_file_test SOURCES atomic_file_test.cc LIBS tricert_common)
+# The scalar helpers and the interval type over the extended list (interval, MPFR).
+tricert_add_test(common_scalars_test SOURCES scalars_test.cc LIBS tricert_common tricert_extended_scalars)
+tricert_add_test(common_interval_test SOURCES interval_test.cc LIBS tricert_interval PkgConfig::TricertMpfr)
+set_source_files_properties(interval_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)

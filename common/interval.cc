@@ -1,10 +1,10 @@
-#include "verify/interval.h"
+#include "common/interval.h"
 
 #include <mpfr.h>
 
 #include <cfenv>
 
-namespace tricert::verify {
+namespace tricert {
 namespace {
 
 using MpfrFn = int (*)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t);
@@ -35,5 +35,25 @@ double MpfrCos(double x, RoundDir dir) { return Directed(mpfr_cos, x, dir); }
 double MpfrSin(double x, RoundDir dir) { return Directed(mpfr_sin, x, dir); }
 double MpfrTan(double x, RoundDir dir) { return Directed(mpfr_tan, x, dir); }
 double MpfrAtan(double x, RoundDir dir) { return Directed(mpfr_atan, x, dir); }
+double MpfrAsin(double x, RoundDir dir) { return Directed(mpfr_asin, x, dir); }
+double MpfrExp(double x, RoundDir dir) { return Directed(mpfr_exp, x, dir); }
 
-}  // namespace tricert::verify
+Interval atan2(const Interval& y, const Interval& x) {
+  namespace bn = boost::numeric;
+  const Interval pi = bn::interval_lib::pi<Interval>();
+  const Interval half_pi = bn::interval_lib::pi_half<Interval>();
+  const Interval whole = bn::hull(-pi, pi);
+  if (bn::empty(y) || bn::empty(x)) return Interval::empty();
+  if (0.0 < x.lower()) return bn::atan(y / x);  // right half-plane: atan of the quotient
+  if (0.0 < y.lower()) return half_pi - bn::atan(x / y);    // upper half-plane
+  if (y.upper() < 0.0) return -half_pi - bn::atan(x / y);   // lower half-plane
+  return whole;  // y contains 0 and x reaches 0 or below: the branch cut (where -0 and +0
+                // give -pi and pi) or the origin
+}
+
+bool& IntervalUndecidedFlag() noexcept {
+  thread_local bool flag = false;
+  return flag;
+}
+
+}  // namespace tricert

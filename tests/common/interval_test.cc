@@ -1,15 +1,18 @@
-// Enclosure tests of verify/interval.h against MPFR at 200 bits (doc 02 s2).
+// Enclosure tests of common/interval.h against MPFR at 200 bits (doc 02 s2): the one
+// interval type of the decay proof (verify/interval.h) and of the controller scalar list.
 
-#include "verify/interval.h"
+#include "common/interval.h"
 
 #include <gtest/gtest.h>
 #include <mpfr.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <vector>
 
-namespace tricert::verify {
+namespace tricert {
 namespace {
 
 namespace il = boost::numeric::interval_lib;
@@ -60,7 +63,33 @@ const Fn kFns[] = {
     {"sin", mpfr_sin, [](const Interval& x) { return boost::numeric::sin(x); }, MpfrSin},
     {"tan", mpfr_tan, [](const Interval& x) { return boost::numeric::tan(x); }, MpfrTan},
     {"atan", mpfr_atan, [](const Interval& x) { return boost::numeric::atan(x); }, MpfrAtan},
+    {"exp", mpfr_exp, [](const Interval& x) { return boost::numeric::exp(x); }, MpfrExp},
 };
+
+TEST(IntervalTest, AsinEnclosesOnItsDomain) {
+  // GIVEN 10,000 seeded points in [-1, 1] and 2000 intervals of width up to 0.5 in it
+  std::mt19937_64 gen(6);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::uniform_real_distribution<double> width(0.0, 0.5);
+  int failures = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const double x = uni(gen);
+    // WHEN the directed bounds and the point interval's asin are taken THEN both enclose
+    // the 200-bit value and the bounds are one ulp apart
+    const double lo = MpfrAsin(x, RoundDir::kDown), hi = MpfrAsin(x, RoundDir::kUp);
+    if (!Contains(mpfr_asin, x, lo, hi) || std::nextafter(lo, INFINITY) < hi) ++failures;
+    const Interval r = boost::numeric::asin(Interval(x));
+    if (!Contains(mpfr_asin, x, r.lower(), r.upper())) ++failures;
+  }
+  for (int i = 0; i < 2000; ++i) {
+    const double a = uni(gen), b = std::min(1.0, a + width(gen));
+    const Interval r = boost::numeric::asin(Interval(a, b));
+    for (double x : {a, 0.5 * (a + b), b}) {
+      if (!Contains(mpfr_asin, x, r.lower(), r.upper())) ++failures;
+    }
+  }
+  EXPECT_EQ(failures, 0);
+}
 
 TEST(IntervalTest, DirectedBoundsEncloseAndAreOneUlpApart) {
   const std::vector<double> xs = RandomPoints(1);
@@ -161,4 +190,4 @@ TEST(IntervalTest, ArithmeticIsDirected) {
 }
 
 }  // namespace
-}  // namespace tricert::verify
+}  // namespace tricert
