@@ -224,16 +224,18 @@ ControlAllocator<T>::ControlAllocator(const AllocationConfig& c) {
   tol_angle_ = Cast<T>(c.limit_tolerance * (c.tilt_max_rad - c.tilt_min_rad) +
                        64.0 * eps * std::numbers::pi);
   tol_shortfall_ = Cast<T>(std::fmax(c.shortfall_tolerance, 64.0 * eps * 3.0 * t_max));
-  det_min_ = Cast<T>(std::fmax(1e-9, 16.0 * eps) * t_max);
-  converged_residual_ = Cast<T>(std::fmax(1e-9, 1024.0 * eps) * 3.0 * t_max);
+  // Guards that do not fit every type (a Q format) come from its traits (common/scalars.h).
+  using Traits = ScalarTraits<T>;
+  det_min_ = Cast<T>(std::fmax(Traits::kGuardFloor, 16.0 * eps) * t_max);
+  converged_residual_ = Cast<T>(std::fmax(Traits::kGuardFloor, 1024.0 * eps) * 3.0 * t_max);
   angle_weight_ = Cast<T>(t_max / std::fmax(c.tilt_diff_max_rad, 1e-3));
-  tiny_ = Cast<T>(1e-12);
+  tiny_ = Cast<T>(Traits::kTiny);
   cap_thrust_ = Cast<T>(100.0 * 3.0 * t_max);
   cap_moment_ = Cast<T>(100.0 * 3.0 * t_max * (c.front_rotor_spacing_m + l2 + l3));
   cap_airspeed_ = Cast<T>(340.0);
-  finite_limit_ = Cast<T>(1e30);
+  finite_limit_ = Cast<T>(Traits::kInputLimit);
   newton_delta_cap_ = Cast<T>(std::numbers::pi / 3.0);
-  auth_min_ = Cast<T>(1e-9);
+  auth_min_ = Cast<T>(Traits::kGuardFloor);
   newton_iterations_ = c.newton_iterations;
   passes_ = c.desaturation_passes;
 }
@@ -522,6 +524,7 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
   using std::sqrt;
   AllocationOutput<T> out;
   std::uint32_t status = kAllocationOk;
+  const UndecidedScope<T> undecided;
 
   // 1. Inputs: non-finite -> 0, airspeed >= 0, a_c into the tilt range, demand capped.
   const auto finite = [&](const T& v) { return IsLess(Abs(v), finite_limit_); };
@@ -698,6 +701,7 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
     status |= kRollPitchReduced;
   }
   if (IsLess(tol_shortfall_, Abs(out.shortfall[3]))) status |= kYawReduced;
+  if (undecided.Raised()) status |= kAllocationUndecided;
   out.status = status;
   return out;
 }

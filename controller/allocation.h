@@ -193,6 +193,9 @@ enum AllocationStatusBit : std::uint32_t {
   kFixedWingGuard = 1u << 8,         ///< cos(a_c) < front_cos_guard: rotors at zero
   kCollectiveTiltClamped = 1u << 9,  ///< a_c was outside [tilt_min, tilt_max]
   kInputInvalid = 1u << 10,          ///< a non-finite input was replaced by 0
+  /// A comparison could not be decided (interval scalars, common/scalars.h): a branch was
+  /// guessed and the outputs are not an enclosure. Never set for double or float.
+  kAllocationUndecided = 1u << 11,
 };
 
 template <typename T>

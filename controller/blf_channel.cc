@@ -31,6 +31,7 @@ template <typename T>
 ChannelOutput<T> BlfChannel<T>::CalcOutput(const ChannelInput<T>& in,
                                            const ChannelState<T>& state) const noexcept {
   using std::cos;
+  const UndecidedScope<T> undecided;
   ChannelOutput<T> out;
   out.e1 = in.x1 - in.r;
   out.alpha = in.r_dot - c_a_ * out.e1;
@@ -47,6 +48,7 @@ ChannelOutput<T> BlfChannel<T>::CalcOutput(const ChannelInput<T>& in,
   const T c = cos(barrier_scale_ * e1b * e1b);
   out.barrier = e1b / (c * c);
   out.v = -a_ * in.x2 - out.dhat + out.xc_dot - c_b_ * out.e2 - out.barrier;
+  if (undecided.Raised()) out.status |= kUndecidedComparison;
   return out;
 }
 

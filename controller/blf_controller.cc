@@ -48,6 +48,7 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
   using std::cos;
   using std::sin;
   using std::sqrt;
+  const UndecidedScope<T> undecided;
   ControllerOutput<T> out;
   // Position channels (altitude, x, y): v = the input terms of doc 01 s4.
   for (int i = 0; i < 3; ++i) {
@@ -77,6 +78,7 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
     out.v_applied[1] = out.u1_N * out.ux / m_;
     out.v_applied[2] = out.u1_N * out.uy / m_;
     for (const auto& ch : out.channel) out.status |= ch.status;
+    if (undecided.Raised()) out.status |= kUndecidedComparison;
     return out;
   }
 
@@ -118,6 +120,7 @@ ControllerOutput<T> BlfController<T>::CalcOutput(const Measurement<T>& y, const 
   out.v_applied[1] = out.u1_N * ux_meas / m_;
   out.v_applied[2] = out.u1_N * uy_meas / m_;
   for (const auto& ch : out.channel) out.status |= ch.status;
+  if (undecided.Raised()) out.status |= kUndecidedComparison;
   return out;
 }
 

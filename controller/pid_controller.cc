@@ -85,6 +85,7 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
   using std::cos;
   using std::sin;
   using std::sqrt;
+  const UndecidedScope<T> undecided;
   ControllerOutput<T> out;
 
   // 1. Position P with the velocity set-point limits.
@@ -200,6 +201,7 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
     if (moment_sat) out.status |= kMomentSaturated;
   }
   for (const auto& ch : out.channel) out.status |= ch.status;
+  if (undecided.Raised()) out.status |= kUndecidedComparison;
   return out;
 }
 

@@ -33,6 +33,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
                                                         const TransitionControllerState<T>& state) const noexcept {
   using std::cos;
   using std::sqrt;
+  const UndecidedScope<T> undecided;
   ControllerOutput<T> out;
   const bool requested = IsLess(T(0), ref.airspeed_m_s);
   const TransitionState<T>& ms = state.manager;
@@ -119,6 +120,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
     if (i == 1 && requested) continue;  // released: its bits say nothing about this flight
     out.status |= out.channel[i].status;
   }
+  if (undecided.Raised()) out.status |= kUndecidedComparison;
   return out;
 }
 
@@ -140,7 +142,10 @@ template <typename T>
 ControllerOutput<T> TransitionController<T>::Step(const T& dt, const Measurement<T>& y, const Reference<T>& ref,
                                                   TransitionControllerState<T>* state) const noexcept {
   ControllerOutput<T> out = CalcOutput(y, ref, *state);
+  // The manager's advance branches on T too (its snap to the tilt target).
+  const UndecidedScope<T> undecided;
   Advance(dt, out, state);
+  if (undecided.Raised()) out.status |= kUndecidedComparison;
   return out;
 }
 
