@@ -131,6 +131,9 @@ class BlfController : private VehicleTerms<T> {
       VehicleTerms<T>::ideal_attitude_;
 
  public:
+  using Scalar = T;                   ///< (controller/controller_concept.h)
+  using State = ControllerState<T>;
+
   /// @pre ValidateOrThrow(config) passed.
   explicit BlfController(const ControllerConfig& config);
 

@@ -234,6 +234,13 @@ ControllerOutput<T> PidController<T>::Step(const T& dt, const Measurement<T>& y,
                                            const Reference<T>& ref,
                                            PidState<T>* state) const noexcept {
   const ControllerOutput<T> out = CalcOutput(y, ref, *state);
+  Advance(dt, out, state);
+  return out;
+}
+
+template <typename T>
+void PidController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
+                               PidState<T>* state) const noexcept {
   const PidState<T> d = CalcStateDerivative(out, *state);
   for (int i = 0; i < 3; ++i) {
     state->vel_integral[i] += dt * d.vel_integral[i];
@@ -242,7 +249,6 @@ ControllerOutput<T> PidController<T>::Step(const T& dt, const Measurement<T>& y,
     state->rate_integral[i] += dt * d.rate_integral[i];
     state->rate_filter[i] += dt * d.rate_filter[i];
   }
-  return out;
 }
 
 TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class PidController)

@@ -170,6 +170,9 @@ class PidController : private VehicleTerms<T> {
       VehicleTerms<T>::ideal_attitude_;
 
  public:
+  using Scalar = T;  ///< (controller/controller_concept.h)
+  using State = PidState<T>;
+
   /// @param gains    the PID gains; @pre ValidateOrThrow(gains) passed.
   /// @param vehicle  the vehicle side and the limits (the channel gains and the command
   ///                 filter are not used); @pre ValidateOrThrow(vehicle) passed.
@@ -188,8 +191,11 @@ class PidController : private VehicleTerms<T> {
 
   /// Sampled form: CalcOutput at this sample, then the states advanced by dt [s] (forward
   /// Euler, as the firmware does). The output is held until the next sample.
+  /// Step = CalcOutput, then Advance.
   ControllerOutput<T> Step(const T& dt, const Measurement<T>& y, const Reference<T>& ref,
                            PidState<T>* state) const noexcept;
+  /// The states advanced by dt (forward Euler of CalcStateDerivative) for an output.
+  void Advance(const T& dt, const ControllerOutput<T>& out, PidState<T>* state) const noexcept;
 
   int num_active_channels() const { return ideal_attitude_ ? 3 : 6; }
 

@@ -36,6 +36,9 @@ class TransitionController : private VehicleTerms<T> {
       VehicleTerms<T>::thrust_floor_, VehicleTerms<T>::j_, VehicleTerms<T>::moment_limit_;
 
  public:
+  using Scalar = T;  ///< (controller/controller_concept.h)
+  using State = TransitionControllerState<T>;
+
   /// @pre ValidateOrThrow(config) and ValidateOrThrow(transition) passed; config is not the
   /// position-only (ideal-attitude) one.
   TransitionController(const ControllerConfig& config, const TransitionConfig& transition);
