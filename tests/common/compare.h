@@ -6,9 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <type_traits>
+
+#include "common/scalars.h"
+#include "tests/common/scalar_types.h"
 
 namespace tricert::testing {
 
@@ -27,11 +32,40 @@ inline ::testing::AssertionResult CompareNear(double actual, double expected, do
   return ::testing::AssertionFailure() << os.str();
 }
 
-/// Tolerances of a scalar type, derived from its epsilon (Eigen's test_precision<T>).
+/// The same for any other scalar of the list (tests/common/scalar_types.h): every value
+/// `actual` stands for (both ends of an interval) is within the tolerance of `expected`.
+template <typename T>
+  requires(!std::is_arithmetic_v<T>)
+::testing::AssertionResult CompareNear(const T& actual, double expected, double rel_tol,
+                                       double abs_tol) {
+  const double lo = LowerBound(actual), hi = UpperBound(actual);
+  const double diff = std::max(std::abs(lo - expected), std::abs(hi - expected));
+  const double allowed = abs_tol + rel_tol * std::abs(expected);
+  if (std::isfinite(lo) && std::isfinite(hi) && std::isfinite(expected) && diff <= allowed) {
+    return ::testing::AssertionSuccess();
+  }
+  std::ostringstream os;
+  os.precision(17);
+  os << "actual [" << lo << ", " << hi << "] vs expected " << expected << ": difference "
+     << diff << " exceeds " << allowed << " (rel " << rel_tol << ", abs " << abs_tol << ")";
+  return ::testing::AssertionFailure() << os.str();
+}
+
+/// Tolerances of a scalar type, derived from its epsilon (Eigen's test_precision<T>;
+/// Epsilon<T>() of common/scalars.h, so every scalar of the list has one).
 /// `ops` is the number of rounding steps the compared quantity went through.
 template <typename T>
 struct Tolerance {
-  static double Rel(double ops) { return ops * static_cast<double>(std::numeric_limits<T>::epsilon()); }
+  /// ops epsilons of T.
+  static double Rel(double ops) { return ops * Epsilon<T>(); }
+  /// ops epsilons of the coarser of T and double: against the double reference a type
+  /// finer than double (MPFR) differs by the reference's own rounding. Twice that for an
+  /// interval: each of its ends lies up to its width from the exact value, and the width
+  /// of a point computation is, to first order, twice its rounding error.
+  static double VsDouble(double ops) {
+    return (ScalarTraits<T>::kCanBeUndecided ? 2.0 : 1.0) * ops *
+           std::max(Epsilon<T>(), Epsilon<double>());
+  }
 };
 
 }  // namespace tricert::testing

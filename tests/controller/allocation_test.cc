@@ -28,6 +28,7 @@
 #include "common/scalars.h"
 #include "model/vehicle_params.h"
 #include "tests/common/compare.h"
+#include "tests/common/scalar_types.h"
 
 #include "tests/common/allocation_counter.h"
 
@@ -744,8 +745,7 @@ TEST(AllocationGuardTest, TheStepAllocatesNothing) {
 
 template <typename T>
 class AllocationAllScalarsTest : public ::testing::Test {};
-using AllScalars = ::testing::Types<double, float>;
-TYPED_TEST_SUITE(AllocationAllScalarsTest, AllScalars);
+TYPED_TEST_SUITE(AllocationAllScalarsTest, ::tricert::testing::FlightScalars);
 
 TYPED_TEST(AllocationAllScalarsTest, RandomDemandsStayWithinTheLimits) {
   using T = TypeParam;
@@ -770,8 +770,7 @@ TYPED_TEST(AllocationAllScalarsTest, RandomDemandsStayWithinTheLimits) {
 
 template <typename T>
 class AllocationFloatTest : public ::testing::Test {};
-using FloatScalars = ::testing::Types<float>;
-TYPED_TEST_SUITE(AllocationFloatTest, FloatScalars);
+TYPED_TEST_SUITE(AllocationFloatTest, ::tricert::testing::ReducedPrecisionScalars);
 
 TYPED_TEST(AllocationFloatTest, MatchesTheDoubleReference) {
   using T = TypeParam;
@@ -821,6 +820,79 @@ TYPED_TEST(AllocationFloatTest, MatchesTheDoubleReference) {
   }
   std::printf("[ measured ] float vs double: worst %.3g N (tol %.3g), %.3g rad (tol %.3g)\n",
               worst_n, tol_n, worst_rad, tol_rad);
+}
+
+// ---- Every scalar of the list (double, float, interval, MPFR) vs the double reference ----
+
+template <typename T>
+class AllocationEveryScalarTest : public ::testing::Test {};
+TYPED_TEST_SUITE(AllocationEveryScalarTest, ::tricert::testing::ControllerScalars);
+
+TYPED_TEST(AllocationEveryScalarTest, FeasibleDemandsMatchTheDoubleReference) {
+  using T = TypeParam;
+  // GIVEN feasible demands (no limit binds) at a_c = 0, 30 and 60 deg, with and without
+  // airspeed; their values are exact in every type of the list
+  const AllocationConfig c;
+  const ControlAllocator<double> ref(c);
+  const ControlAllocator<T> alloc(c);
+  struct Case {
+    double z, mx, my, mz, tilt_deg, va;
+  };
+  const Case cases[] = {{88.25, 0, 0, 0, 0, 0},  {120, 8, -6, -4, 0, 0},  {60, -9, 9, 0.25, 0, 0},
+                        {88.25, 3, 2, -2, 30, 0}, {70, -5, 4, 0, 60, 0},   {88.25, 3, 2, 0, 0, 15}};
+  for (const Case& k : cases) {
+    // WHEN allocated in T and in double
+    const auto out = alloc.Allocate(Demand<T>(k.z, k.mx, k.my, k.mz, k.tilt_deg, k.va));
+    const auto exp = ref.Allocate(Demand<double>(k.z, k.mx, k.my, k.mz, k.tilt_deg, k.va));
+    if constexpr (::tricert::testing::kIsInterval<T>) {
+      // THEN (interval) the step returns and says that its result is not an enclosure:
+      // naive interval evaluation of the fixed Newton and regula-falsi iterations widens a
+      // point demand by about a factor 2 per iteration (measured: thrusts +-50..100 N after
+      // the solve), until the limit checks overlap and cannot be decided. The other bits
+      // are then guesses; the outputs stay finite (clamped to their limits). (A tight
+      // interval allocation needs an interval Newton operator: not done.)
+      EXPECT_NE(out.status & kAllocationUndecided, 0u) << k.z;
+      for (const T& w : out.rotor_speed_rad_s) {
+        EXPECT_TRUE(std::isfinite(::tricert::testing::LowerBound(w)) &&
+                    std::isfinite(::tricert::testing::UpperBound(w)));
+      }
+      continue;
+    }
+    // THEN the same status, and the outputs and the achieved wrench within 64 epsilons of
+    // the coarser type of the scale they live on (AllocationFloatTest: the solve stops at
+    // round-off)
+    EXPECT_EQ(out.status, exp.status) << k.z << " " << k.mx << " " << k.tilt_deg;
+    const double w_max = ref.rotor_max_speed_rad_s();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(CompareNear(out.rotor_speed_rad_s[i], exp.rotor_speed_rad_s[i], 0.0,
+                              Tolerance<T>::VsDouble(64) * w_max))
+          << k.z << " rotor " << i;
+    }
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_TRUE(CompareNear(out.tilt_rad[i], exp.tilt_rad[i], 0.0, Tolerance<T>::VsDouble(64))) << k.z;
+      EXPECT_TRUE(CompareNear(out.elevon_rad[i], exp.elevon_rad[i], 0.0, Tolerance<T>::VsDouble(64))) << k.z;
+    }
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_TRUE(CompareNear(out.achieved[i], exp.achieved[i], 0.0, Tolerance<T>::VsDouble(64) * kScaleN))
+          << k.z << " " << i;
+    }
+  }
+}
+
+TYPED_TEST(AllocationEveryScalarTest, HugeAndTinyInputsUseTheTypesGuards) {
+  using T = TypeParam;
+  // GIVEN demands at and beyond the type's input limit (ScalarTraits<T>::kInputLimit)
+  const AllocationConfig c;
+  const ControlAllocator<T> alloc(c);
+  const double limit = ScalarTraits<T>::kInputLimit;
+  // WHEN allocated THEN a demand at the limit counts as invalid (replaced by 0: zero
+  // thrust, rotors at zero), one just below it is capped and is not
+  const auto out = alloc.Allocate(Demand<T>(limit, 0, 0, 0));
+  EXPECT_NE(out.status & kInputInvalid, 0u);
+  EXPECT_TRUE(CompareNear(out.achieved[0], 0.0, 0.0, Tolerance<T>::VsDouble(64) * kScaleN));
+  const auto big = alloc.Allocate(Demand<T>(limit / 2, 0, 0, 0));
+  EXPECT_EQ(big.status & kInputInvalid, 0u);
+  EXPECT_NE(big.status & kThrustReduced, 0u);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "common/scalars.h"
 #include "controller/status.h"
 #include "tests/common/compare.h"
+#include "tests/common/scalar_types.h"
 
 namespace tricert::controller {
 namespace {
@@ -359,8 +360,7 @@ TEST(BlfChannelTest, ClampFractionIsConfigurable) {
 
 template <typename T>
 class BlfChannelScalarTest : public ::testing::Test {};
-using ControllerScalars = ::testing::Types<float /*, Fixed<16>, ... as they arrive */>;
-TYPED_TEST_SUITE(BlfChannelScalarTest, ControllerScalars);
+TYPED_TEST_SUITE(BlfChannelScalarTest, ::tricert::testing::ReducedPrecisionScalars);
 
 TYPED_TEST(BlfChannelScalarTest, MatchesDoubleReference) {
   using T = TypeParam;
@@ -421,6 +421,64 @@ TYPED_TEST(BlfChannelScalarTest, MatchesDoubleReference) {
   }
   std::cout << "[ measured ] float vs double v: worst relative error " << worst_rel
             << " (eps_float = " << Epsilon<T>() << "), worst error / bound " << worst_ratio << "\n";
+}
+
+// ---- Every scalar of the list (double, float, interval, MPFR) vs the double reference ----
+
+template <typename T>
+class BlfChannelEveryScalarTest : public ::testing::Test {};
+TYPED_TEST_SUITE(BlfChannelEveryScalarTest, ::tricert::testing::ControllerScalars);
+
+TYPED_TEST(BlfChannelEveryScalarTest, MatchesDoubleReferenceWithinTheTypesTolerance) {
+  using T = TypeParam;
+  using ::tricert::testing::FromDouble;
+  using ::tricert::testing::ToDouble;
+  // GIVEN the shipped roll gains and 1000 seeded states with |e1| <= 0.9 kb, each value
+  // drawn as a T and given to both channels as the same number
+  ChannelConfig cfg;
+  cfg.gains = {7.4261, 4.2764, 1.3285, 0.2265};
+  cfg.kb = 0.35;
+  cfg.a = -0.1 / 2.1653;
+  const BlfChannel<T> ch_t(cfg);
+  const BlfChannel<double> ch_d(cfg);
+  const CounterRng rng(8, 2);
+  for (std::uint64_t k = 0; k < 1000; ++k) {
+    auto draw = [&](std::uint64_t j, double lo, double hi) {
+      return FromDouble<T>(lo + (hi - lo) * rng.Uniform(k * 2 + j / 4, j % 4));
+    };
+    const T r = draw(0, -1.0, 1.0);
+    const T x1 = FromDouble<T>(ToDouble(r) + (-0.9 + 1.8 * rng.Uniform(k * 2, 1)) * (1 - 1e-6) * cfg.kb);
+    const T x2 = draw(2, -2.0, 2.0), r_dot = draw(3, -1.0, 1.0);
+    const double alpha = ToDouble(r_dot) - cfg.gains.c_a * (ToDouble(x1) - ToDouble(r));
+    const T xc = FromDouble<T>(alpha + (-0.5 + rng.Uniform(k * 2 + 1, 0)));
+    const T p = FromDouble<T>(-2.0 + 4.0 * rng.Uniform(k * 2 + 1, 1) - cfg.gains.l * ToDouble(x2));
+    // WHEN both evaluate the law
+    const auto out_t = ch_t.CalcOutput({x1, x2, r, r_dot}, {xc, p});
+    const ChannelInput<double> in_d{ToDouble(x1), ToDouble(x2), ToDouble(r), ToDouble(r_dot)};
+    const auto out_d = ch_d.CalcOutput(in_d, {ToDouble(xc), ToDouble(p)});
+    // THEN both decided every branch alike (an interval too: the inputs are points)
+    ASSERT_EQ(out_t.status, out_d.status) << "k=" << k;
+    ASSERT_EQ(out_t.status, kStatusOk) << "k=" << k;
+    // AND v and the barrier term agree within the first-order bound of MatchesDoubleReference
+    // above, u (11 S + (11 + 10 s tan s) |B|), with u from the coarser of T and double
+    // (Tolerance::VsDouble: 2u, and twice that for an interval's ends)
+    const double e1 = out_d.e1, s = std::numbers::pi * e1 * e1 / (2 * cfg.kb * cfg.kb);
+    const double S = std::abs(cfg.a * ToDouble(x2)) + std::abs(ToDouble(p)) +
+                     std::abs(cfg.gains.l * ToDouble(x2)) +
+                     (std::abs(out_d.alpha) + std::abs(ToDouble(xc))) / cfg.gains.tau_s +
+                     cfg.gains.c_b * (std::abs(ToDouble(x2)) + std::abs(ToDouble(r_dot)) +
+                                      cfg.gains.c_a * std::abs(e1));
+    const double cond_b = 11 + 10 * s * std::tan(s);
+    const double tol = Tolerance<T>::VsDouble(1) * (11 * S + cond_b * std::abs(out_d.barrier));
+    EXPECT_TRUE(CompareNear(out_t.v, out_d.v, 0.0, tol)) << "k=" << k;
+    EXPECT_TRUE(CompareNear(out_t.barrier, out_d.barrier, Tolerance<T>::VsDouble(7 + 10 * s * std::tan(s)), 0.0))
+        << "k=" << k;
+    // AND the state derivative with the input as applied (v itself) likewise
+    const auto d_t = ch_t.CalcStateDerivative({x1, x2, r, r_dot}, out_t, out_t.v);
+    const auto d_d = ch_d.CalcStateDerivative(in_d, out_d, out_d.v);
+    EXPECT_TRUE(CompareNear(d_t.p, d_d.p, 0.0, cfg.gains.l * (tol + Tolerance<T>::VsDouble(4) * (std::abs(out_d.v) + S))))
+        << "k=" << k;
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
 #include <string>
@@ -20,6 +21,7 @@
 #include "controller/status.h"
 #include "model/control_plant.h"
 #include "tests/common/compare.h"
+#include "tests/common/scalar_types.h"
 
 namespace tricert::controller {
 namespace {
@@ -90,8 +92,7 @@ static_assert(kStepIsNoexcept<float>);
 
 template <typename T>
 class BlfControllerAllScalarsTest : public ::testing::Test {};
-using AllScalars = ::testing::Types<double, float>;
-TYPED_TEST_SUITE(BlfControllerAllScalarsTest, AllScalars);
+TYPED_TEST_SUITE(BlfControllerAllScalarsTest, ::tricert::testing::FlightScalars);
 
 TYPED_TEST(BlfControllerAllScalarsTest, HoverAtReferenceGivesWeightAndNoMoments) {
   using T = TypeParam;
@@ -542,8 +543,7 @@ double ChannelVBound(const ChannelConfig& c, const ChannelInput<double>& in,
 
 template <typename T>
 class BlfControllerScalarTest : public ::testing::Test {};
-using ControllerScalars = ::testing::Types<float /*, Fixed<16>, ... as they arrive */>;
-TYPED_TEST_SUITE(BlfControllerScalarTest, ControllerScalars);
+TYPED_TEST_SUITE(BlfControllerScalarTest, ::tricert::testing::ReducedPrecisionScalars);
 
 TYPED_TEST(BlfControllerScalarTest, MatchesDoubleReference) {
   using T = TypeParam;
@@ -693,6 +693,241 @@ TEST(BlfControllerAppliedInputTest, AchievedWrenchReplacesTheObserversKnownInput
   EXPECT_TRUE(CompareNear(side.v_applied[2] - out.v_applied[2], 12.0 * east_per_fy / m, 1e-12, 1e-12));
   EXPECT_TRUE(CompareNear(side.v_applied[3] - out.v_applied[3], -1.0 / MakeConfig().inertia_kg_m2[0], 1e-12, 1e-12));
 }
+
+// ---- Every scalar of the list (double, float, interval, MPFR) vs the double reference ----
+
+/// A flight state: measurement, reference and controller state.
+template <typename U>
+struct Flight {
+  Measurement<U> y{};
+  Reference<U> ref{};
+  ControllerState<U> st{};
+};
+
+/// Seeded random flight k in the range of BlfControllerScalarTest (position errors up to
+/// 0.6 kb, attitude errors up to 0.9 kb, filter states within 0.2 of alpha, |dhat| <= 1: no
+/// thrust limit or floor), every value drawn in double and rounded to T, held as U: U = T
+/// for the controller under test, U = double for the reference, the same numbers.
+template <typename U, typename T>
+Flight<U> DrawFlight(const ControllerConfig& cfg, std::uint64_t k) {
+  using ::tricert::testing::FromDouble;
+  using ::tricert::testing::ToDouble;
+  const CounterRng rng(79, 5);
+  std::uint64_t n = 0;
+  auto uni = [&](double lo, double hi) {
+    const double v = lo + (hi - lo) * rng.Uniform(16 * k + n / 4, n % 4);
+    ++n;
+    return v;
+  };
+  auto q = [](double v) { return ToDouble(FromDouble<T>(v)); };  // the value T holds
+  double y[12], pos[3], pos_dot[3];
+  const double yaw = q(uni(-3, 3));
+  for (int i = 0; i < 3; ++i) {
+    pos[i] = q(i == 0 ? uni(5, 15) : uni(-5, 5));
+    pos_dot[i] = q(uni(-1, 1));
+    y[2 * i] = q(pos[i] + uni(-0.6, 0.6) * cfg.channels[i].kb);
+    y[2 * i + 1] = q(uni(-0.5, 0.5));
+  }
+  double fq[3], fqd[3];
+  for (int i = 0; i < 3; ++i) {
+    fq[i] = q(i == 2 ? yaw + uni(-0.2, 0.2) : uni(-0.3, 0.3));
+    fqd[i] = q(uni(-1, 1));
+    y[6 + 2 * i] = q(fq[i] + uni(-0.9, 0.9) * (1 - 1e-6) * cfg.channels[3 + i].kb);
+    y[7 + 2 * i] = q(uni(-1, 1));
+  }
+  Flight<U> f;
+  for (int i = 0; i < 12; ++i) f.y[i] = FromDouble<U>(y[i]);
+  f.ref.yaw = FromDouble<U>(yaw);
+  for (int i = 0; i < 3; ++i) {
+    f.ref.pos[i] = FromDouble<U>(pos[i]);
+    f.ref.pos_dot[i] = FromDouble<U>(pos_dot[i]);
+    f.st.attitude_filter[i] = {FromDouble<U>(fq[i]), FromDouble<U>(fqd[i])};
+  }
+  for (int i = 0; i < 6; ++i) {
+    const int m = i < 3 ? 2 * i : 6 + 2 * (i - 3);
+    const double r = i < 3 ? pos[i] : fq[i - 3], r_dot = i < 3 ? pos_dot[i] : fqd[i - 3];
+    const double alpha = r_dot - cfg.channels[i].gains.c_a * (y[m] - r);
+    f.st.channel[i].xc = FromDouble<U>(q(alpha + uni(-0.2, 0.2)));
+    f.st.channel[i].p = FromDouble<U>(q(uni(-1, 1) - cfg.channels[i].gains.l * y[m + 1]));
+  }
+  return f;
+}
+
+/// Calls check(name, value_T, value_double) for every output field the plant and the
+/// observers use, and every state the step advanced.
+template <typename T, typename Check>
+void ForEachStepField(const ControllerOutput<T>& ot, const ControllerState<T>& st,
+                      const ControllerOutput<double>& od, const ControllerState<double>& sd,
+                      Check check) {
+  check("u1", ot.u1_N, od.u1_N);
+  check("ux", ot.ux, od.ux);
+  check("uy", ot.uy, od.uy);
+  for (int i = 0; i < 3; ++i) {
+    check("moment", ot.moment_Nm[i], od.moment_Nm[i]);
+    check("attitude_cmd", ot.attitude_cmd[i], od.attitude_cmd[i]);
+    check("filter q", st.attitude_filter[i].q, sd.attitude_filter[i].q);
+    check("filter q'", st.attitude_filter[i].q_dot, sd.attitude_filter[i].q_dot);
+  }
+  for (int i = 0; i < 6; ++i) {
+    check("v", ot.channel[i].v, od.channel[i].v);
+    check("v_applied", ot.v_applied[i], od.v_applied[i]);
+    check("xc", st.channel[i].xc, sd.channel[i].xc);
+    check("p", st.channel[i].p, sd.channel[i].p);
+  }
+}
+
+template <typename T>
+class BlfControllerEveryScalarTest : public ::testing::Test {};
+TYPED_TEST_SUITE(BlfControllerEveryScalarTest, ::tricert::testing::ControllerScalars);
+
+TYPED_TEST(BlfControllerEveryScalarTest, StepMatchesDoubleReferenceWithinTheTypesTolerance) {
+  using T = TypeParam;
+  // GIVEN the shipped configuration and 300 seeded flights, the same numbers in T and double
+  const ControllerConfig cfg = MakeConfig();
+  const BlfController<T> ctrl_t(cfg);
+  const BlfController<double> ctrl_d(cfg);
+  const T dt = T(0.01);
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    Flight<T> ft = DrawFlight<T, T>(cfg, k);
+    Flight<double> fd = DrawFlight<double, T>(cfg, k);
+    // WHEN both take one sampled step
+    const auto ot = ctrl_t.Step(dt, ft.y, ft.ref, &ft.st);
+    const auto od = ctrl_d.Step(0.01, fd.y, fd.ref, &fd.st);
+    // THEN every branch went the same way (no comparison was undecided)...
+    ASSERT_EQ(ot.status, od.status) << "k=" << k;
+    // ...and every field agrees within 2048 epsilons of the coarser type, relative to
+    // 1 + |value| (the worst first-order bound of BlfControllerScalarTest, ~1100 unit
+    // roundoffs of the terms of v times the thrust's m / cos, is below that at this range)
+    ForEachStepField(ot, ft.st, od, fd.st, [&](const char* name, const T& a, double b) {
+      EXPECT_TRUE(CompareNear(a, b, 0.0, Tolerance<T>::VsDouble(2048) * (1 + std::abs(b))))
+          << "k=" << k << " " << name;
+    });
+  }
+}
+
+#if defined(TRICERT_EXTENDED_SCALARS)
+
+// ---- A step on an interval box encloses the double step at every point of the box ----
+
+/// The box of half-width r around every measurement and controller state of f (the
+/// reference a point).
+Flight<Interval> Box(const Flight<double>& f, double r) {
+  Flight<Interval> b;
+  for (int i = 0; i < 12; ++i) b.y[i] = Interval(f.y[i] - r, f.y[i] + r);
+  b.ref.yaw = Interval(f.ref.yaw);
+  for (int i = 0; i < 3; ++i) {
+    b.ref.pos[i] = Interval(f.ref.pos[i]);
+    b.ref.pos_dot[i] = Interval(f.ref.pos_dot[i]);
+    b.st.attitude_filter[i] = {Interval(f.st.attitude_filter[i].q - r, f.st.attitude_filter[i].q + r),
+                               Interval(f.st.attitude_filter[i].q_dot - r, f.st.attitude_filter[i].q_dot + r)};
+  }
+  for (int i = 0; i < 6; ++i) {
+    b.st.channel[i] = {Interval(f.st.channel[i].xc - r, f.st.channel[i].xc + r),
+                       Interval(f.st.channel[i].p - r, f.st.channel[i].p + r)};
+  }
+  return b;
+}
+
+/// Point j of the box: every boxed value moved by r (2 U - 1), U seeded.
+Flight<double> PointIn(const Flight<double>& f, double r, std::uint64_t j) {
+  const CounterRng rng(80, 1);
+  std::uint64_t n = 0;
+  auto at = [&](double c) {
+    const double v = c + r * (2 * rng.Uniform(16 * j + n / 4, n % 4) - 1);
+    ++n;
+    return std::clamp(v, c - r, c + r);  // (the box's ends are the rounded c -+ r)
+  };
+  Flight<double> p = f;
+  for (double& v : p.y) v = at(v);
+  for (auto& a : p.st.attitude_filter) a = {at(a.q), at(a.q_dot)};
+  for (auto& c : p.st.channel) c = {at(c.xc), at(c.p)};
+  return p;
+}
+
+/// The double value lies in the enclosure, up to the double's own rounding (64 ulps of it:
+/// the enclosure is of the exact value; a value constant over the box is a point).
+::testing::AssertionResult Encloses(const Interval& box, double v) {
+  const double slack = 64 * Epsilon<double>() * (1 + std::abs(v));
+  if (box.lower() - slack <= v && v <= box.upper() + slack) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << std::setprecision(17) << v << " not in [" << box.lower()
+                                       << ", " << box.upper() << "]";
+}
+
+TEST(BlfControllerIntervalTest, StepOnABoxEnclosesTheDoubleStepAtAThousandPoints) {
+  // GIVEN a seeded flight whose step is well inside every limit (status 0 in double), and
+  // the box of half-width 1e-4 (m, m/s, rad, rad/s) around its measurement and states
+  const ControllerConfig cfg = MakeConfig();
+  const BlfController<Interval> ctrl_i(cfg);
+  const BlfController<double> ctrl_d(cfg);
+  std::uint64_t k = 0;
+  for (;; ++k) {
+    Flight<double> f = DrawFlight<double, double>(cfg, k);
+    if (ctrl_d.CalcOutput(f.y, f.ref, f.st).status == kStatusOk) break;
+  }
+  const Flight<double> centre = DrawFlight<double, double>(cfg, k);
+  const double r = 1e-4;
+  Flight<Interval> box = Box(centre, r);
+  ScalarTraits<Interval>::SetUndecided(false);
+  // WHEN the interval controller steps the box
+  const ControllerOutput<Interval> ob = ctrl_i.Step(Interval(0.01), box.y, box.ref, &box.st);
+  // THEN it decided every comparison over the whole box
+  ASSERT_EQ(ob.status, kStatusOk) << "k=" << k;
+  EXPECT_FALSE(ScalarTraits<Interval>::Undecided());
+  // AND at 1000 seeded points of the box the double step's every field lies in the
+  // enclosure, with the same status
+  double widest = 0;
+  for (std::uint64_t j = 0; j < 1000; ++j) {
+    Flight<double> p = PointIn(centre, r, j);
+    const ControllerOutput<double> od = ctrl_d.Step(0.01, p.y, p.ref, &p.st);
+    ASSERT_EQ(od.status, ob.status) << "j=" << j;
+    ForEachStepField(ob, box.st, od, p.st, [&](const char* name, const Interval& a, double b) {
+      EXPECT_TRUE(Encloses(a, b)) << "j=" << j << " " << name;
+      widest = std::max(widest, a.upper() - a.lower());
+    });
+  }
+  // AND the enclosure is useful, not [-inf, inf] (measured widest: see the output)
+  EXPECT_LT(widest, 1.0);
+  std::cout << "[ measured ] widest enclosure over a 1e-4 box: " << widest << "\n";
+}
+
+TEST(BlfControllerIntervalTest, UndecidedBoxSetsTheStatusBitAndDoesNotCrash) {
+  // GIVEN hover at the reference, except the altitude error at the barrier clamp (0.95 kb)
+  // and a box of +-0.01 m around it: the clamp holds at some points of the box, not others
+  const ControllerConfig cfg = MakeConfig();
+  const double kb = cfg.channels[0].kb;
+  Measurement<double> y = HoverMeasurement<double>();
+  const Reference<double> ref = HoverReference<double>();
+  y[0] = 10.0 + 0.95 * kb;
+  const BlfController<double> ctrl_d(cfg);
+  const ControllerState<double> sd = ctrl_d.InitialState(y, ref);
+  Measurement<Interval> yb;
+  for (int i = 0; i < 12; ++i) yb[i] = Interval(y[i]);
+  yb[0] = Interval(y[0] - 0.01, y[0] + 0.01);
+  Reference<Interval> rb;
+  rb.pos = {Interval(10), Interval(0), Interval(0)};
+  const BlfController<Interval> ctrl_i(cfg);
+  ControllerState<Interval> sb = ctrl_i.InitialState(yb, rb);
+  ScalarTraits<Interval>::SetUndecided(false);
+  // WHEN the interval controller steps the box (noexcept: an undecided comparison must
+  // neither throw nor terminate)
+  const ControllerOutput<Interval> ob = ctrl_i.Step(Interval(0.01), yb, rb, &sb);
+  // THEN the step returned, with the undecided bit and the clamp bit it may have needed
+  EXPECT_NE(ob.status & kUndecidedComparison, 0u);
+  EXPECT_NE(ob.status & kBarrierClamped, 0u);
+  // AND the sticky flag stays raised for the caller
+  EXPECT_TRUE(ScalarTraits<Interval>::Undecided());
+  ScalarTraits<Interval>::SetUndecided(false);
+  // AND the double step really decides differently on the two sides of the clamp
+  Measurement<double> lo = y, hi = y;
+  lo[0] -= 0.005;
+  hi[0] += 0.005;
+  EXPECT_EQ(ctrl_d.CalcOutput(lo, ref, sd).status & kBarrierClamped, 0u);
+  EXPECT_NE(ctrl_d.CalcOutput(hi, ref, sd).status & kBarrierClamped, 0u);
+  // AND the double and float steps never set the bit
+  EXPECT_EQ(ctrl_d.CalcOutput(hi, ref, sd).status & kUndecidedComparison, 0u);
+}
+
+#endif  // TRICERT_EXTENDED_SCALARS
 
 }  // namespace
 }  // namespace tricert::controller

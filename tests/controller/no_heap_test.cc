@@ -10,6 +10,7 @@
 #include "controller/blf_controller.h"
 
 #include "tests/common/allocation_counter.h"
+#include "tests/common/scalar_types.h"
 
 using tricert::testing::g_allocations;
 
@@ -18,8 +19,8 @@ namespace {
 
 template <typename T>
 class NoHeapTest : public ::testing::Test {};
-using Scalars = ::testing::Types<double, float>;
-TYPED_TEST_SUITE(NoHeapTest, Scalars);
+// The flight types: the MPFR type of the extended list allocates by design (host only).
+TYPED_TEST_SUITE(NoHeapTest, ::tricert::testing::FlightScalars);
 
 TYPED_TEST(NoHeapTest, StepAndContinuousFormAllocateNothing) {
   using T = TypeParam;

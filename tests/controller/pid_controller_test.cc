@@ -29,6 +29,7 @@
 #include "controller/status.h"
 #include "model/control_plant.h"
 #include "tests/common/compare.h"
+#include "tests/common/scalar_types.h"
 
 // The step allocates nothing (doc 00): this program counts the global operator new, as
 // tests/controller/no_heap_test.cc does for the BLF controller.
@@ -112,8 +113,7 @@ constexpr std::uint32_t kSwitches = std::uint32_t{kPidIntegratorHeld} | std::uin
 
 template <typename T>
 class PidControllerAllScalarsTest : public ::testing::Test {};
-using AllScalars = ::testing::Types<double, float>;
-TYPED_TEST_SUITE(PidControllerAllScalarsTest, AllScalars);
+TYPED_TEST_SUITE(PidControllerAllScalarsTest, ::tricert::testing::FlightScalars);
 
 TYPED_TEST(PidControllerAllScalarsTest, HoverAtReferenceGivesWeightAndNoMoments) {
   using T = TypeParam;
@@ -179,8 +179,13 @@ TYPED_TEST(PidControllerAllScalarsTest, StepIsCalcOutputPlusForwardEuler) {
   }
 }
 
-TYPED_TEST(PidControllerAllScalarsTest, MatchesTheDoubleReference) {
+template <typename T>
+class PidControllerEveryScalarTest : public ::testing::Test {};
+TYPED_TEST_SUITE(PidControllerEveryScalarTest, ::tricert::testing::ControllerScalars);
+
+TYPED_TEST(PidControllerEveryScalarTest, MatchesTheDoubleReference) {
   using T = TypeParam;
+  using ::tricert::testing::FromDouble;
   // GIVEN 100 seeded random states, references and controller states (unsaturated range)
   const PidController<T> ctrl_t(PidGains{}, MakeVehicle());
   const PidController<double> ctrl_d(PidGains{}, MakeVehicle());
@@ -198,17 +203,17 @@ TYPED_TEST(PidControllerAllScalarsTest, MatchesTheDoubleReference) {
       sd.rate_integral[i] = u(k, 19 + i, 0.5);
     }
     Measurement<T> yt{};
-    for (int i = 0; i < 12; ++i) yt[i] = static_cast<T>(yd[i]);
+    for (int i = 0; i < 12; ++i) yt[i] = FromDouble<T>(yd[i]);
     Reference<T> rt;
     for (int i = 0; i < 3; ++i) {
-      rt.pos[i] = static_cast<T>(rd.pos[i]);
-      rt.pos_dot[i] = static_cast<T>(rd.pos_dot[i]);
+      rt.pos[i] = FromDouble<T>(rd.pos[i]);
+      rt.pos_dot[i] = FromDouble<T>(rd.pos_dot[i]);
     }
-    rt.yaw = static_cast<T>(rd.yaw);
+    rt.yaw = FromDouble<T>(rd.yaw);
     PidState<T> st = ctrl_t.InitialState(yt, rt);
     for (int i = 0; i < 3; ++i) {
-      st.vel_integral[i] = static_cast<T>(sd.vel_integral[i]);
-      st.rate_integral[i] = static_cast<T>(sd.rate_integral[i]);
+      st.vel_integral[i] = FromDouble<T>(sd.vel_integral[i]);
+      st.rate_integral[i] = FromDouble<T>(sd.rate_integral[i]);
     }
     // WHEN both compute the output
     const auto ot = ctrl_t.CalcOutput(yt, rt, st);
@@ -217,12 +222,27 @@ TYPED_TEST(PidControllerAllScalarsTest, MatchesTheDoubleReference) {
     // moment is J (rate_p att_p) ~ 2.5 * 100 = 250 times an input of size ~1 (so 1000 eps
     // absolute); the thrust ~ 88 N, 200 eps of it. (Skipped where a limit or a hold flips
     // between the two: the comparison is then not a rounding question.)
+    // (Tolerances in epsilons of the coarser of T and double: MPFR differs from the
+    // reference by the reference's rounding; an interval's ends each by up to its width.)
+    // No comparison is undecided at a point.
+    EXPECT_EQ(ot.status & kUndecidedComparison, 0u) << k;
     if ((ot.status | od.status) & kSwitches) continue;
-    EXPECT_TRUE(CompareNear(static_cast<double>(ot.u1_N), od.u1_N, Tolerance<T>::Rel(200), 0.0)) << k;
+    EXPECT_TRUE(CompareNear(ot.u1_N, od.u1_N, Tolerance<T>::VsDouble(200), 0.0)) << k;
     for (int i = 0; i < 3; ++i) {
-      EXPECT_TRUE(CompareNear(static_cast<double>(ot.moment_Nm[i]), od.moment_Nm[i], 0.0,
-                              Tolerance<T>::Rel(1000)))
+      EXPECT_TRUE(CompareNear(ot.moment_Nm[i], od.moment_Nm[i], 0.0, Tolerance<T>::VsDouble(1000)))
           << k << " axis " << i;
+      EXPECT_TRUE(CompareNear(ot.attitude_cmd[i], od.attitude_cmd[i], 0.0, Tolerance<T>::VsDouble(100)))
+          << k << " axis " << i;
+    }
+    // AND the sampled advance of the integrators and filters (Step = CalcOutput + Advance)
+    PidState<T> st1 = st;
+    PidState<double> sd1 = sd;
+    ctrl_t.Advance(FromDouble<T>(0.01), ot, &st1);
+    ctrl_d.Advance(0.01, od, &sd1);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(CompareNear(st1.vel_integral[i], sd1.vel_integral[i], 0.0, Tolerance<T>::VsDouble(100))) << k;
+      EXPECT_TRUE(CompareNear(st1.rate_integral[i], sd1.rate_integral[i], 0.0, Tolerance<T>::VsDouble(100))) << k;
+      EXPECT_TRUE(CompareNear(st1.rate_filter[i], sd1.rate_filter[i], 0.0, Tolerance<T>::VsDouble(100))) << k;
     }
   }
 }

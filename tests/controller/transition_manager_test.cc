@@ -9,11 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
 
 #include "common/errors.h"
+#include "common/rng.h"
 #include "controller/allocation.h"
 #include "controller/transition_config.h"
 #include "controller/transition_controller.h"
@@ -21,6 +23,7 @@
 #include "model/vehicle_params.h"
 #include "tests/common/allocation_counter.h"
 #include "tests/common/compare.h"
+#include "tests/common/scalar_types.h"
 
 namespace tricert::controller {
 namespace {
@@ -34,8 +37,7 @@ TransitionConfig Shipped() { return TransitionAeroFromVehicle(model::VehiclePara
 
 template <typename T>
 class TransitionManagerTest : public ::testing::Test {};
-using ControllerScalars = ::testing::Types<double, float>;
-TYPED_TEST_SUITE(TransitionManagerTest, ControllerScalars);
+TYPED_TEST_SUITE(TransitionManagerTest, ::tricert::testing::FlightScalars);
 
 TYPED_TEST(TransitionManagerTest, BlendFactorEndpoints) {
   using T = TypeParam;
@@ -202,7 +204,7 @@ TEST(TransitionManagerTest, ValidationNamesFieldValueAndRange) {
 
 template <typename T>
 class TransitionControllerTest : public ::testing::Test {};
-TYPED_TEST_SUITE(TransitionControllerTest, ControllerScalars);
+TYPED_TEST_SUITE(TransitionControllerTest, ::tricert::testing::FlightScalars);
 
 ControllerConfig ShippedController() {
   ControllerConfig c;
@@ -272,6 +274,58 @@ TEST(TransitionAllocationTest, FixedWingGuardGivesTheForwardThrustAndTheYaw) {
   EXPECT_GT(t0, t1);  // positive yaw (nose right): the left rotor pushes harder
   for (int i = 1; i < 4; ++i) EXPECT_TRUE(CompareNear(out.shortfall[i], 0.0, 0, 1e-9)) << i;
   EXPECT_EQ(out.status & (kYawReduced | kRollPitchReduced), 0u);
+}
+
+// ---- Every scalar of the list (double, float, interval, MPFR) vs the double reference ----
+
+template <typename T>
+class TransitionManagerEveryScalarTest : public ::testing::Test {};
+TYPED_TEST_SUITE(TransitionManagerEveryScalarTest, ::tricert::testing::ControllerScalars);
+
+TYPED_TEST(TransitionManagerEveryScalarTest, AirDataAeroAndGuidanceMatchTheDoubleReference) {
+  using T = TypeParam;
+  using ::tricert::testing::FromDouble;
+  using ::tricert::testing::ToDouble;
+  // GIVEN the shipped manager and 500 seeded wing-borne states: attitude within 0.3 rad,
+  // NED velocity 8..25 m/s north with +-3 m/s east and down, a wind estimate within 2 m/s
+  // (so alpha and gamma come from atan2, C_L and C_D from exp, the airspeed from sqrt)
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m_t(c);
+  const TransitionManager<double> m_d(c);
+  const CounterRng rng(31, 7);
+  for (std::uint64_t k = 0; k < 500; ++k) {
+    auto draw = [&](int j, double lo, double hi) {
+      return FromDouble<T>(lo + (hi - lo) * rng.Uniform(4 * k + j / 4, j % 4));
+    };
+    const T phi = draw(0, -0.3, 0.3), theta = draw(1, -0.3, 0.3), psi = draw(2, -3, 3);
+    const T vn = draw(3, 8, 25), ve = draw(4, -3, 3), h_dot = draw(5, -3, 3);
+    const std::array<T, 3> wind{draw(6, -2, 2), draw(7, -2, 2), draw(8, -1, 1)};
+    const T tilt = draw(9, 0, 1.5), v_cmd = draw(10, 10, 25);
+    const double phid = ToDouble(phi), thetad = ToDouble(theta), psid = ToDouble(psi);
+    const std::array<double, 3> windd{ToDouble(wind[0]), ToDouble(wind[1]), ToDouble(wind[2])};
+    // WHEN the air data, the known aerodynamic force and the guidance laws are computed
+    const AirData<T> a_t = m_t.CalcAirData(phi, theta, psi, h_dot, vn, ve, wind);
+    const AirData<double> a_d =
+        m_d.CalcAirData(phid, thetad, psid, ToDouble(h_dot), ToDouble(vn), ToDouble(ve), windd);
+    const KnownAeroForce<T> f_t = m_t.CalcKnownAero(a_t, phi, theta, psi);
+    const KnownAeroForce<double> f_d = m_d.CalcKnownAero(a_d, phid, thetad, psid);
+    const T fwd_t = m_t.ForwardThrust(v_cmd, a_t, f_t, T(9), T(9.8));
+    const double fwd_d = m_d.ForwardThrust(ToDouble(v_cmd), a_d, f_d, 9.0, 9.8);
+    const T pitch_t = m_t.FixedWingPitch(T(88.2), fwd_t, a_t, phi, theta, tilt);
+    const double pitch_d = m_d.FixedWingPitch(88.2, fwd_d, a_d, phid, thetad, ToDouble(tilt));
+    // THEN they agree within epsilons of the coarser type (rotations: a few roundings of
+    // terms up to 30 m/s; alpha = atan2 of them; the force ~ q S C ~ 100 N through exp and
+    // the post-stall blend; the guidance clamps decide alike away from their limits)
+    const double tv = Tolerance<T>::VsDouble(64) * 30;
+    EXPECT_TRUE(CompareNear(a_t.airspeed_m_s, a_d.airspeed_m_s, 0.0, tv)) << k;
+    EXPECT_TRUE(CompareNear(a_t.alpha_rad, a_d.alpha_rad, 0.0, Tolerance<T>::VsDouble(64) * 3)) << k;
+    EXPECT_TRUE(CompareNear(a_t.gamma_rad, a_d.gamma_rad, 0.0, Tolerance<T>::VsDouble(64) * 3)) << k;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(CompareNear(f_t.ned_N[i], f_d.ned_N[i], 0.0, Tolerance<T>::VsDouble(1024) * 200)) << k;
+    }
+    EXPECT_TRUE(CompareNear(fwd_t, fwd_d, 0.0, Tolerance<T>::VsDouble(1024) * 200)) << k;
+    EXPECT_TRUE(CompareNear(pitch_t, pitch_d, 0.0, Tolerance<T>::VsDouble(1024) * 3)) << k;
+  }
 }
 
 }  // namespace
