@@ -14,6 +14,11 @@ option(TRICERT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(TRICERT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TRICERT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TRICERT_FUZZ "Build the libFuzzer targets (clang; every library with the fuzzer's coverage and ASan + UBSan)" OFF)
+# The controller also instantiated and tested on the interval and MPFR types (common/scalars.h;
+# Boost.Interval, Boost.Multiprecision, MPFR). Test builds only: the flight list is double, float.
+include(CMakeDependentOption)
+cmake_dependent_option(TRICERT_EXTENDED_SCALARS "Controller scalar list with interval and MPFR (tests)" ON
+                       "TRICERT_BUILD_TESTS" OFF)
 
 # Floating-point contraction is pinned everywhere (doc 05: the firmware comparison needs it).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)

@@ -85,6 +85,7 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
   using std::cos;
   using std::sin;
   using std::sqrt;
+  const UndecidedScope<T> undecided;
   ControllerOutput<T> out;
 
   // 1. Position P with the velocity set-point limits.
@@ -200,6 +201,7 @@ ControllerOutput<T> PidController<T>::CalcOutput(const Measurement<T>& y, const 
     if (moment_sat) out.status |= kMomentSaturated;
   }
   for (const auto& ch : out.channel) out.status |= ch.status;
+  if (undecided.Raised()) out.status |= kUndecidedComparison;
   return out;
 }
 
@@ -232,6 +234,13 @@ ControllerOutput<T> PidController<T>::Step(const T& dt, const Measurement<T>& y,
                                            const Reference<T>& ref,
                                            PidState<T>* state) const noexcept {
   const ControllerOutput<T> out = CalcOutput(y, ref, *state);
+  Advance(dt, out, state);
+  return out;
+}
+
+template <typename T>
+void PidController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
+                               PidState<T>* state) const noexcept {
   const PidState<T> d = CalcStateDerivative(out, *state);
   for (int i = 0; i < 3; ++i) {
     state->vel_integral[i] += dt * d.vel_integral[i];
@@ -240,7 +249,6 @@ ControllerOutput<T> PidController<T>::Step(const T& dt, const Measurement<T>& y,
     state->rate_integral[i] += dt * d.rate_integral[i];
     state->rate_filter[i] += dt * d.rate_filter[i];
   }
-  return out;
 }
 
 TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(class PidController)

@@ -30,8 +30,9 @@ enum StatusBit : std::uint32_t {
   kTiltGuard = 1u << 5,
   /// The thrust was below the floor that makes ux = m v_x / u1 meaningful: the floor was used.
   kThrustFloor = 1u << 6,
-  /// An interval scalar could not decide a comparison of the step (common/scalars.h): the
-  /// branch taken is one of the possible ones, so the output is not an enclosure.
+  /// A comparison of the step's scalar could not be decided (interval scalars: the
+  /// intervals overlapped; common/scalars.h): the branch taken is a guess and the output is
+  /// not an enclosure. Never set for double or float.
   kUndecidedComparison = 1u << 7,
   /// Transition manager (controller/transition_manager.h): the phase of the step. None of
   /// the three: hover (multicopter). P1: tilted to the transition tilt, accelerating;
@@ -62,6 +63,9 @@ enum AllocationStatusBit : std::uint32_t {
   kFixedWingGuard = 1u << 8,         ///< cos(a_c) < front_cos_guard: rotors at zero
   kCollectiveTiltClamped = 1u << 9,  ///< a_c was outside [tilt_min, tilt_max]
   kInputInvalid = 1u << 10,          ///< a non-finite input was replaced by 0
+  /// A comparison could not be decided (interval scalars, common/scalars.h): a branch was
+  /// guessed and the outputs are not an enclosure. Never set for double or float.
+  kAllocationUndecided = 1u << 11,
 };
 
 /// The allocation fell short of a demand (any shortfall bit).
@@ -85,7 +89,7 @@ static_assert(NoOverlap({kBarrierClamped, kBarrierCrossed, kAttitudeRefSaturated
               "controller status flags overlap");
 static_assert(NoOverlap({kRotorAtMax, kRotorAtZero, kTiltDiffAtLimit, kElevonAtLimit, kThrustReduced,
                          kThrustRaised, kYawReduced, kRollPitchReduced, kFixedWingGuard,
-                         kCollectiveTiltClamped, kInputInvalid}),
+                         kCollectiveTiltClamped, kInputInvalid, kAllocationUndecided}),
               "allocation status flags overlap");
 
 }  // namespace tricert::controller

@@ -12,9 +12,9 @@ target_link_libraries(tricert_attainability PUBLIC tricert_controller tricert_mo
 # verify/: the verdict, the barrier monitor, the requirements, Lyapunov envelopes, interval
 # proofs and certificates, the error budget, metrics, comparison, and CheckFlight.
 add_library(tricert_verify verdict.cc barrier.cc lyapunov.cc envelope.cc budget.cc certificate.cc metrics.cc
-            compare.cc interval.cc interval_proof.cc flight_attainability.cc check_flight.cc prove.cc)
-target_link_libraries(tricert_verify PUBLIC tricert_sim tricert_attainability tricert_controller tricert_model
+            compare.cc interval_proof.cc flight_attainability.cc check_flight.cc prove.cc)
+target_link_libraries(tricert_verify PUBLIC tricert_sim tricert_attainability tricert_interval tricert_controller tricert_model
                       tricert_common
                       PRIVATE PkgConfig::TricertMpfr)
 # Directed rounding must not be optimised away in the interval code (doc 02 s2).
-set_source_files_properties(interval.cc interval_proof.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
+set_source_files_properties(interval_proof.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
