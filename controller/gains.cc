@@ -27,7 +27,8 @@ void CheckAxes(std::string_view where, const std::string& field, const std::arra
 void ValidateOrThrow(const ChannelGains& g, std::string_view where) {
   Check(where, "c_a", g.c_a, Range::Positive(), "1/s");
   Check(where, "c_b", g.c_b, Range::Positive(), "1/s");
-  Check(where, "l", g.l, Range::NonNegative(), "1/s");
+  // l > 0: with l = 0 there is no observer (dtilde' = d'; doc 08 "observer gain, > 0").
+  Check(where, "l", g.l, Range::Positive(), "1/s");
   Check(where, "tau_s", g.tau_s, Range::Positive(), "s");
 }
 

@@ -295,7 +295,9 @@ void Install(N_Vector v) {
 /// captured error message.
 class SundialsBase : public Integrator {
  protected:
-  SundialsBase(OdeRhs& rhs, int n, const double* y0, bool fast_kernels) : rhs_(rhs), n_(n) {
+  SundialsBase(OdeRhs& rhs, int n, const double* y0, const IntegratorOptions& opt)
+      : rhs_(rhs), n_(n), deadline_(opt.deadline) {
+    const bool fast_kernels = opt.optimized_vector_kernels;
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw SimulationError("SUNContext_Create failed");
     y_ = N_VNew_Serial(n, ctx_);
     if (y_ == nullptr) throw SimulationError("N_VNew_Serial failed");
@@ -311,6 +313,10 @@ class SundialsBase : public Integrator {
     auto* me = static_cast<SundialsBase*>(self);
     // NV_DATA_S, not N_VGetArrayPointer: every vector here is serial (clones of y_), and the
     // generic call goes through two unoptimised library functions (2% of an ERK flight).
+    if (me->deadline_ && (++me->calls_ & 255u) == 0 && std::chrono::steady_clock::now() > *me->deadline_) {
+      me->deadline_hit_ = true;
+      return -1;  // unrecoverable: the integrator stops and reports it
+    }
     (me->rhs_)(t, NV_DATA_S(y), NV_DATA_S(ydot));
     return 0;
   }
@@ -323,6 +329,7 @@ class SundialsBase : public Integrator {
   [[noreturn]] void Fail(const char* what, int flag, double t) const {
     std::ostringstream os;
     os << what << " failed at t = " << t << " s with flag " << flag;
+    if (deadline_hit_) os << ": the wall-clock limit of the flight (integration.max_wall_s) was reached";
     if (!last_error_.empty()) os << ": " << last_error_;
     throw SimulationError(os.str());
   }
@@ -332,6 +339,9 @@ class SundialsBase : public Integrator {
 
   OdeRhs& rhs_;
   int n_;
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
+  unsigned calls_{0};
+  bool deadline_hit_{false};
   SUNContext ctx_{nullptr};
   N_Vector y_{nullptr};
   std::string last_error_;
@@ -342,7 +352,7 @@ class Cvode final : public SundialsBase {
  public:
   Cvode(OdeRhs& rhs, int n, double t0, const double* y0, const std::string& method,
         const IntegratorOptions& opt)
-      : SundialsBase(rhs, n, y0, opt.optimized_vector_kernels), method_(method) {
+      : SundialsBase(rhs, n, y0, opt), method_(method) {
     const bool bdf = method == "bdf";
     if (!bdf && method != "adams") throw SimulationError("unknown CVODE method \"" + method + "\": expected \"bdf\" or \"adams\"");
     mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx_);
@@ -420,7 +430,7 @@ class ArkodeErk final : public SundialsBase {
  public:
   ArkodeErk(OdeRhs& rhs, int n, double t0, const double* y0, const std::string& table,
             const IntegratorOptions& opt)
-      : SundialsBase(rhs, n, y0, opt.optimized_vector_kernels), table_(table) {
+      : SundialsBase(rhs, n, y0, opt), table_(table) {
     const ARKODE_ERKTableID id = TableId(table);
     mem_ = ERKStepCreate(&Rhs, t0, y_, ctx_);
     if (mem_ == nullptr) throw SimulationError("ERKStepCreate failed");

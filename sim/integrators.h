@@ -5,7 +5,9 @@
 /// explicit Runge-Kutta (ERKStep) for the sampled-data mode, which restarts at every
 /// sample instant. A failure throws SimulationError with SUNDIALS' own message and the time.
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace tricert::sim {
@@ -31,6 +33,9 @@ struct IntegratorOptions {
   double rtol{1e-8};
   double atol{1e-10};
   long max_steps{100000};  ///< per AdvanceTo call
+  /// Wall-clock deadline: past it the right-hand side reports a failure (checked every 256
+  /// evaluations), so that no integration runs unbounded (IntegrationConfig::max_wall_s).
+  std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Use the project's serial vector kernels (integrators.cc) instead of the library's:
   /// same arithmetic in the same order, so bit-identical results, 2-4x faster flights with
   /// Debian's unoptimised libsundials. Off only to test that identity.

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <numbers>
 #include <utility>
 
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "common/output_folder.h"
 #include "common/validate.h"
 #include "controller/allocation.h"
 #include "controller/gains.h"
@@ -147,15 +149,43 @@ controller::ChannelGains ReadGains(ConfigReader& t, controller::ChannelGains g) 
   return g;
 }
 
-GainSet ReadGainSet(ConfigReader& t, const std::string& name) {
+/// A table that gives every gain (c_a, c_b, l, tau_s): no hidden defaults.
+controller::ChannelGains ReadCompleteGains(ConfigReader& t) {
+  // Unknown keys first (a misspelt key is reported as such, not as the one it misses).
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  controller::ChannelGains g;
+  g.c_a = t.Number("c_a", none);
+  g.c_b = t.Number("c_b", none);
+  g.l = t.Number("l", none);
+  g.tau_s = t.Number("tau_s", none);
+  t.Finish();
+  for (const char* k : kGainKeys) {
+    if (!t.Has(k)) (void)t.Number(k);  // the reader's located "missing field"
+  }
+  return g;
+}
+
+GainSet ReadGainSet(ConfigReader& t, const std::string& name, bool attitude_flies) {
   GainSet set;
   set.name = name;
   set.where = t.Where();
-  auto att = t.Table("attitude");
+  // [position] and, where attitude channels fly, [attitude] give every gain of their
+  // channels; a channel's own table may then override some of them.
   auto pos = t.Table("position");
-  const controller::ChannelGains ga = ReadGains(att, controller::ChannelGains{});
-  const controller::ChannelGains gp = ReadGains(pos, controller::ChannelGains{});
-  for (int i = 0; i < kNumChannels; ++i) {
+  const controller::ChannelGains gp = ReadCompleteGains(pos);
+  controller::ChannelGains ga = gp;
+  if (attitude_flies) {
+    auto att = t.Table("attitude");
+    ga = ReadCompleteGains(att);
+  } else {
+    for (const char* k : {"attitude", "roll", "pitch", "yaw"}) {
+      if (t.Has(k)) {
+        throw ConfigError(t.Where(k) + t.Path(k) + " does not apply: plant = \"position_only\" flies the altitude, x and y "
+                          "channels only (ideal attitude); expected no attitude gains");
+      }
+    }
+  }
+  for (int i = 0; i < (attitude_flies ? kNumChannels : model::kRoll); ++i) {
     set.channel[i] = i < model::kRoll ? gp : ga;
     // A channel's value comes from [attitude] or [position] unless its own table has it.
     for (const char* k : kGainKeys) {
@@ -297,6 +327,7 @@ Scenario Read(ConfigReader& root) {
     in.atol = t->Number("atol", in.atol);
     in.sample_period_s = t->Number("sample_period_s", in.sample_period_s);
     in.max_steps = t->Integer("max_steps", in.max_steps);
+    in.max_wall_s = t->Number("max_wall_s", in.max_wall_s);
     in.budget_tighten = t->Number("budget_tighten", in.budget_tighten);
     in.budget_factor = t->Number("budget_factor", in.budget_factor);
     t->Finish();
@@ -362,8 +393,15 @@ Scenario Read(ConfigReader& root) {
     s.kb[model::kY] = barrier.Number("y_m");
     if (s.plant == model::PlantKind::kCascade) {
       for (int i = model::kRoll; i <= model::kYaw; ++i) s.kb[i] = barrier.Angle(model::ChannelName(i));
-    } else {  // no attitude channel flies; accepted for symmetry with cascade files
-      for (int i = model::kRoll; i <= model::kYaw; ++i) s.kb[i] = barrier.Angle(model::ChannelName(i), s.kb[i]);
+    } else {  // no attitude channel flies: an attitude barrier does not apply
+      for (int i = model::kRoll; i <= model::kYaw; ++i) {
+        for (const std::string k : {std::string(model::ChannelName(i)) + "_deg", std::string(model::ChannelName(i)) + "_rad"}) {
+          if (barrier.Has(k)) {
+            throw ConfigError(barrier.Where(k) + barrier.Path(k) + " does not apply: plant = \"position_only\" flies no attitude "
+                              "channel; expected no attitude barrier");
+          }
+        }
+      }
     }
     barrier.Finish();
   }
@@ -389,7 +427,7 @@ Scenario Read(ConfigReader& root) {
     auto gains = root.Table("gains");
     for (const auto& name : gains.Keys()) {
       auto g = gains.Table(name);
-      s.gain_sets.push_back(ReadGainSet(g, name));
+      s.gain_sets.push_back(ReadGainSet(g, name, s.plant == model::PlantKind::kCascade));
     }
     gains.Finish();
     // scenarios/README.md: the default is the first set of the file.
@@ -439,6 +477,7 @@ void ValidateOrThrow(const IntegrationConfig& in, std::string_view where) {
   Check(where, "atol", in.atol, Range::Positive());
   Check(where, "sample_period_s", in.sample_period_s, Range::Open(0, 1), "s");
   CheckInteger(where, "max_steps", in.max_steps, 1, 100000000);
+  Check(where, "max_wall_s", in.max_wall_s, Range::LeftOpen(0, 86400), "s");
   Check(where, "budget_tighten", in.budget_tighten, Range::Open(1, 1e12));
   Check(where, "budget_factor", in.budget_factor, Range::Closed(1, 1e12));
 }
@@ -470,11 +509,15 @@ void ValidateOrThrow(const TransitionSettings& ts, std::string_view where) {
 
 void ValidateOrThrow(const DisturbanceConfig& d, std::string_view where) {
   for (int i = 0; i < kNumChannels; ++i) {
+    // Each term costs a sin and a cos per right-hand side: a bound keeps the flight's cost
+    // bounded (issue 9: 1e6 terms took minutes).
+    CheckInteger(where, std::string(model::ChannelName(i)) + " (number of terms)",
+                 static_cast<std::int64_t>(d.terms[i].size()), 0, 1000);
     for (std::size_t k = 0; k < d.terms[i].size(); ++k) {
       const std::string term = JoinPath(where, model::ChannelName(i)) + "[" + std::to_string(k) + "]";
       Check(term, "cos", d.terms[i][k].cos_amp, Range::Any());
       Check(term, "sin", d.terms[i][k].sin_amp, Range::Any());
-      Check(term, "w_rad_s", d.terms[i][k].w_rad_s, Range::NonNegative(), "rad/s");
+      Check(term, "w_rad_s", d.terms[i][k].w_rad_s, Range::Closed(0, 1e4), "rad/s");
     }
   }
 }
@@ -500,6 +543,17 @@ void ValidateOrThrow(const GainSet& g, std::string_view where) {
 
 void ValidateOrThrow(const Scenario& s) {
   const Range pos = Range::Positive();
+  // Names become output folders (common/output_folder.h): data, never paths.
+  if (!IsValidName(s.name)) {
+    FailField("scenario", "name", "\"" + s.name + "\"",
+              "a name of 1 to 64 characters from A-Z a-z 0-9 _ . - not starting with '.' (it names an output folder)");
+  }
+  for (const auto& g : s.gain_sets) {
+    if (!IsValidName(g.name)) {
+      FailField("gains", g.name, "a gain set named \"" + g.name + "\"",
+                "a name of 1 to 64 characters from A-Z a-z 0-9 _ . - not starting with '.' (it names an output folder)");
+    }
+  }
   // [scenario]
   Check("scenario", "duration_s", s.duration_s, Range::LeftOpen(0, 3600), "s");
   Check("scenario", "steady_state_after_s", s.steady_state_after_s, Range::NonNegative(), "s");
@@ -548,7 +602,10 @@ void ValidateOrThrow(const Scenario& s) {
   // [barrier]
   const char* kb_keys[6] = {"altitude_m", "x_m", "y_m", "roll_rad", "pitch_rad", "yaw_rad"};
   for (int i = 0; i < kNumChannels; ++i) {
-    const Range r = i < model::kRoll ? pos : Range::Open(0, i == model::kYaw ? std::numbers::pi : kHalfPi);
+    // A position barrier up to 10 km: beyond it V = (kb^2/pi) tan(...) loses its meaning long
+    // before it overflows (kb ~ 1e154 m did, and failed LYAP at t = 0).
+    const Range r = i < model::kRoll ? Range::LeftOpen(0, 1e4)
+                                     : Range::Open(0, i == model::kYaw ? std::numbers::pi : kHalfPi);
     Check("barrier", kb_keys[i], s.kb[i], r, i < model::kRoll ? "m" : "rad");
   }
   // [initial]: |e1(0)| < kb or the controller is undefined (doc 01 s5). The attitude
@@ -595,8 +652,45 @@ void ValidateOrThrow(const Scenario& s) {
   ValidateOrThrow(s.disturbance, "disturbance");
   ValidateOrThrow(s.noise, "noise");
   for (int i = 0; i < 3; ++i) {
+    // The aerodynamic model (Beard & McLain's low-speed, incompressible coefficients) and a
+    // vehicle that cruises at 15-25 m/s: a steady wind beyond 50 m/s is outside both.
     const char* wind[3] = {"north_m_s", "east_m_s", "down_m_s"};
-    Check("wind", wind[i], s.wind_ned_m_s[i], Range::Any(), "m/s");
+    Check("wind", wind[i], s.wind_ned_m_s[i], Range::Closed(-50, 50), "m/s");
+  }
+  // Fields that do not apply to the chosen plant are errors, never ignored (issue 9).
+  const auto must_be_zero = [](const char* where, std::string field, double v, const char* why) {
+    if (v != 0.0) FailField(where, field, FormatNumber(v), std::string("no value: it does not apply, ") + why);
+  };
+  if (s.plant == model::PlantKind::kPositionOnly) {
+    const char* why = "plant = \"position_only\" flies ideal attitude (no moment, attitude or rate channel)";
+    for (int i = 0; i < 3; ++i) must_be_zero("noise", std::string("m") + "xyz"[i] + "_std_Nm", s.noise.moment_std_Nm[i], why);
+    must_be_zero("noise", "attitude_std_rad", s.noise.attitude_std_rad, why);
+    must_be_zero("noise", "rate_std_rad_s", s.noise.rate_std_rad_s, why);
+    for (int i = model::kRoll; i <= model::kYaw; ++i) {
+      if (!s.disturbance.terms[i].empty()) {
+        FailField("disturbance", model::ChannelName(i), std::to_string(s.disturbance.terms[i].size()) + " terms",
+                  std::string("no terms: it does not apply, ") + why);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      must_be_zero("initial", std::string(kAxes[i]) + "_rad", s.initial[6 + 2 * i], why);
+      must_be_zero("initial", angle_rates[i], s.initial[7 + 2 * i], why);
+    }
+  } else {
+    const char* why = "ux and uy are the inputs of plant = \"position_only\"; this plant's are u1 and the moments";
+    must_be_zero("noise", "ux_std", s.noise.ux_std, why);
+    must_be_zero("noise", "uy_std", s.noise.uy_std, why);
+  }
+  if (!s.full_vehicle) {
+    const char* why = "wind and [plant_options] act on plant = \"full\" only";
+    for (int i = 0; i < 3; ++i) {
+      must_be_zero("wind", std::array<const char*, 3>{"north_m_s", "east_m_s", "down_m_s"}[i], s.wind_ned_m_s[i], why);
+    }
+    const model::FullPlantOptions defaults;
+    if (s.full_options.aerodynamics != defaults.aerodynamics || s.full_options.ideal_actuators != defaults.ideal_actuators ||
+        s.full_options.inertia_rate_term != defaults.inertia_rate_term) {
+      FailField("plant_options", "", "set", std::string("no [plant_options]: ") + why);
+    }
   }
   // The controller of each gain set, as it will fly (kb, damping and the [controller] table).
   for (const auto& g : s.gain_sets) controller::ValidateOrThrow(s.ControllerFor(g), "controller");

@@ -33,6 +33,9 @@ struct IntegrationConfig {
   double atol{1e-10};                            ///< > 0
   double sample_period_s{0.01};  ///< control period = recording period [s], > 0
   std::int64_t max_steps{100000};///< per sample interval (per run without restarts)
+  /// Wall-clock limit of one flight [s] (each rerun of the budget has its own): the
+  /// integration stops there, the flight is inconclusive and says why. In (0, 86400].
+  double max_wall_s{600.0};
   /// The integration error budget (verify/budget.h): the reruns use rtol and atol divided
   /// by budget_tighten (> 1), and a barrier verdict stands only when its margin exceeds
   /// budget_factor (>= 1) times the largest e1 difference the reruns show.

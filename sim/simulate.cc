@@ -12,6 +12,9 @@ namespace tricert::sim {
 IntegratorFactory SundialsFactory() {
   return [](OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg) {
     IntegratorOptions opt{cfg.rtol, cfg.atol, static_cast<long>(cfg.max_steps)};
+    opt.deadline = std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(cfg.max_wall_s));
     return cfg.mode == Mode::kContinuous ? MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt)
                                          : MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
   };
@@ -141,8 +144,28 @@ bool Cancelled(const RunOptions& o) { return o.cancel != nullptr && o.cancel->lo
 
 }  // namespace
 
+FlightWork EstimateWork(const Scenario& s) {
+  FlightWork w;
+  const double n = s.duration_s / s.integration.sample_period_s;
+  w.samples = std::isfinite(n) && n < 9e15 ? static_cast<std::int64_t>(std::llround(n)) + 1 : INT64_MAX;
+  const double bytes = static_cast<double>(w.samples) * static_cast<double>(sizeof(Sample));
+  w.record_bytes = bytes < 1.8e19 ? static_cast<std::size_t>(bytes) : SIZE_MAX;
+  return w;
+}
+
+void CheckMemory(const Scenario& s, std::size_t bytes, std::size_t limit, const char* what) {
+  if (bytes <= limit) return;
+  const FlightWork w = EstimateWork(s);
+  throw ConfigError("integration.sample_period_s = " + FormatNumber(s.integration.sample_period_s) +
+                    " s over scenario.duration_s = " + FormatNumber(s.duration_s) + " s: " + std::to_string(w.samples) +
+                    " samples, " + what + " " + FormatMeasured(static_cast<double>(bytes) / (1 << 20), 4) +
+                    " MiB, above the memory limit of " + FormatMeasured(static_cast<double>(limit) / (1 << 20), 4) +
+                    " MiB (--max-memory): expected a longer sample period, a shorter flight or a larger limit");
+}
+
 SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
                           const IntegratorFactory& factory) {
+  if (options.record) CheckMemory(scenario, EstimateWork(scenario).record_bytes, options.max_memory_bytes, "a record of");
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult r;
   r.scenario = scenario.name;

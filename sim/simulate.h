@@ -103,6 +103,19 @@ using IntegratorFactory = std::function<std::unique_ptr<Integrator>(
     OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg)>;
 IntegratorFactory SundialsFactory();
 
+/// The work of one flight, known before it starts (issue 9: bounded work).
+struct FlightWork {
+  std::int64_t samples{0};     ///< recorded instants: duration / sample period + 1
+  std::size_t record_bytes{0}; ///< the recorded samples in memory
+};
+FlightWork EstimateWork(const Scenario& scenario);
+/// Throws ConfigError (naming the sample period, the duration and the limit) when `bytes`
+/// of `what` exceed `limit`.
+void CheckMemory(const Scenario& scenario, std::size_t bytes, std::size_t limit, const char* what);
+
+/// A laptop's worth: 4 GiB (tricert ... --max-memory).
+inline constexpr std::size_t kDefaultMaxMemoryBytes = std::size_t{4} << 30;
+
 struct RunOptions {
   std::string gains;                 ///< a BLF gain set ("" = the default) or "PID"
   std::optional<Mode> mode;          ///< overrides scenario.integration.mode
@@ -110,6 +123,9 @@ struct RunOptions {
   bool record{true};                 ///< keep every sample (false: summaries only)
   /// Polled at every sample: once set, the flight stops and says so (result.interrupted).
   const std::atomic<bool>* cancel{nullptr};
+  /// A recorded flight whose record would exceed this is refused before it starts
+  /// (ConfigError naming the sample period and the duration).
+  std::size_t max_memory_bytes{kDefaultMaxMemoryBytes};
 };
 
 /// Flies the scenario. Integration failures do not throw: the result says so

@@ -212,6 +212,15 @@ CheckedFlight CheckFlight(const sim::Scenario& scenario, const sim::RunOptions& 
   CheckedFlight f;
   sim::RunOptions o = options;
   o.record = true;  // the envelopes, the budget and the attainability check read the record
+  // Bounded work: the records held at once (the nominal and the budget's reruns), the
+  // envelopes, the attainability samples and the CSV text, before anything flies.
+  const sim::FlightWork work = sim::EstimateWork(scenario);
+  const double records = 1.0 + (check.integration_budget ? 2.0 + (check.compare_modes ? 1.0 : 0.0) : 0.0);
+  const double per_sample_outputs = 6 * 7 * sizeof(double) + 48 + 1200;  // envelopes, margins, a CSV row
+  const double total = records * static_cast<double>(work.record_bytes) +
+                       per_sample_outputs * static_cast<double>(work.samples);
+  sim::CheckMemory(scenario, total < 1.8e19 ? static_cast<std::size_t>(total) : SIZE_MAX, o.max_memory_bytes,
+                   "the flight, its checks and its outputs need about");
   f.result = sim::Simulate(scenario, o);
   const sim::SimulationResult& r = f.result;
   const auto interrupted = [&o] {

@@ -100,8 +100,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ValidateGainsTest, DefaultsAreValid) {
   // GIVEN the default gains WHEN validated THEN no error
   EXPECT_NO_THROW(ValidateOrThrow(ChannelGains{}, "gains.IAOBS.roll"));
-  // AND l = 0 (no observer) is allowed: the law is defined, the guarantee is not
-  EXPECT_NO_THROW(ValidateOrThrow(ChannelGains{1, 1, 0, 0.1}, "gains.x"));
+  // AND l = 0 (no observer: dtilde' = d') is refused (doc 08: the observer gain is > 0)
+  EXPECT_THROW(ValidateOrThrow(ChannelGains{1, 1, 0, 0.1}, "gains.x"), ConfigError);
 }
 
 TEST(ValidateGainsTest, MessageNamesFieldValueAndRange) {
@@ -112,7 +112,7 @@ TEST(ValidateGainsTest, MessageNamesFieldValueAndRange) {
   EXPECT_EQ(ErrorOf({0.0, 4.2, 1.3, 0.2}, "gains.BS.pitch"),
             "gains.BS.pitch.c_a = 0 1/s: expected a value > 0 1/s");
   EXPECT_EQ(ErrorOf({1.0, -2.0, 1.3, 0.2}, "g"), "g.c_b = -2 1/s: expected a value > 0 1/s");
-  EXPECT_EQ(ErrorOf({1.0, 2.0, -1.0, 0.2}, "g"), "g.l = -1 1/s: expected a value >= 0 1/s");
+  EXPECT_EQ(ErrorOf({1.0, 2.0, -1.0, 0.2}, "g"), "g.l = -1 1/s: expected a value > 0 1/s");
   // AND NaN is never accepted
   EXPECT_EQ(ErrorOf({1.0, 2.0, 1.0, std::nan("")}, "g"), "g.tau_s = nan s: expected a value > 0 s");
 }

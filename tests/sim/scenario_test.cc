@@ -226,7 +226,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadEdit{"negative_tau", "tau_s = 0.2265 }", "tau_s = -0.5 }", "-0.5",
                 {"gains.IAOBS.attitude.tau_s = -0.5 s: expected a value > 0 s"}},
         BadEdit{"kb_zero", "altitude_m = 0.5", "altitude_m = 0", "0",
-                {"barrier.altitude_m = 0 m: expected a value > 0 m"}},
+                {"barrier.altitude_m = 0 m: expected a value in (0, 10000] m"}},
         // 9.0 m against h_d = 10 m: |e1(0)| = 1 m >= kb = 0.5 m.
         BadEdit{"initial_outside_barrier", "h_m = 9.7", "h_m = 9.0", "9.0",
                 {"initial.h_m = 9", "altitude channel", "|e1(0)| = 1 m", "kb = 0.5 m"}},
@@ -381,10 +381,10 @@ TEST(ScenarioValidateTest, EachPartRejectsABadValueWithFieldValueRangeAndUnit) {
       {"tilt.end_rad", 2.0, Range::Closed(0, half_pi), "rad", [](Scenario* s) { s->tilt.end_rad = 2.0; }},
       {"reference.period_s", 0.0, Range::Positive(), "s", [](Scenario* s) { s->reference.period_s = 0.0; }},
       {"barrier.roll_rad", 2.0, Range::Open(0, half_pi), "rad", [](Scenario* s) { s->kb[model::kRoll] = 2.0; }},
-      {"gains.BS.pitch.l", -1.0, Range::NonNegative(), "1/s",
+      {"gains.BS.pitch.l", -1.0, Range::Positive(), "1/s",
        [](Scenario* s) { s->gain_sets[1].channel[model::kPitch].l = -1.0; }},
       {"noise.position_std_m", -0.1, Range::NonNegative(), "m", [](Scenario* s) { s->noise.position_std_m = -0.1; }},
-      {"disturbance.roll[0].w_rad_s", -1.0, Range::NonNegative(), "rad/s",
+      {"disturbance.roll[0].w_rad_s", -1.0, Range::Closed(0, 1e4), "rad/s",
        [](Scenario* s) { s->disturbance.terms[model::kRoll].push_back({0.1, 0.0, -1.0}); }},
       {"controller.command_filter_zeta", 0.0, Range::Positive(), "",
        [](Scenario* s) { s->controller.command_filter_zeta = 0.0; }},
@@ -446,6 +446,140 @@ TEST(ScenarioValidateTest, ACrossFieldErrorFromAFileIsLocatedAtTheFieldItNames) 
                                 std::to_string(duration.column) +
                                 ": scenario.duration_s = 12 s: expected a multiple of "
                                 "integration.sample_period_s = 0.007 s")) << msg;
+}
+
+}  // namespace
+}  // namespace tricert::sim
+
+// ---------------------------------------------------------------------------------------
+// Hostile input (issue 9): names are data, fields that do not apply are errors, gain tables
+// are complete, work is bounded before a flight starts.
+
+namespace tricert::sim {
+namespace {
+
+/// The shipped file's text with `from` replaced (the test fails if it is not there).
+std::string Edit(const std::string& file, const std::string& from, const std::string& to) {
+  std::string text = ReadText(file);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// The ConfigError message of loading `text` ("" if it loads).
+std::string LoadError(const std::string& text) {
+  try {
+    LoadScenarioFromString(text, "hostile.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(HostileScenarioTest, NamesThatWouldBePathsAreRefusedWithTheirPosition) {
+  for (const char* bad : {"/tmp/elsewhere", "../escape", "..", ".", "", "a/b"}) {
+    SCOPED_TRACE(bad);
+    const std::string m = LoadError(Edit(kCase1, "name = \"paper_case1\"", std::string("name = \"") + bad + "\""));
+    EXPECT_NE(m.find("scenario.name"), std::string::npos) << m;
+    EXPECT_NE(m.find("hostile.toml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("names an output folder"), std::string::npos) << m;
+  }
+  const std::string g = LoadError(Edit(kCase1, "[gains.BS]", "[gains.\"../../x\"]"));
+  EXPECT_NE(g.find("../../x"), std::string::npos) << g;
+  EXPECT_NE(g.find("names an output folder"), std::string::npos) << g;
+}
+
+TEST(HostileScenarioTest, FieldsThatDoNotApplyToThePlantAreErrors) {
+  struct Case {
+    const std::string* file;
+    const char* from;
+    const char* to;
+    const char* says;
+  };
+  const std::vector<Case> cases = {
+      {&kCase1, "[barrier]", "[wind]\nnorth_m_s = 3.0\n\n[barrier]", "wind.north_m_s"},
+      {&kCase2, "[barrier]", "[wind]\nnorth_m_s = 3.0\n\n[barrier]", "wind.north_m_s"},
+      {&kCase2, "[noise]", "[noise]\nattitude_std_rad = 0.01", "noise.attitude_std_rad"},
+      {&kCase2, "[disturbance]", "[disturbance]\nroll = [ { sin = 0.1, w_rad_s = 1.0 } ]", "disturbance.roll"},
+      {&kCase2, "y_m = 1.0\n", "y_m = 1.0\nroll_rad = 0.35\n", "barrier.roll_rad does not apply"},
+      {&kCase2, "[gains.BS]\n", "[gains.BS]\nattitude = { c_a = 10.0, c_b = 5.0, l = 1.0, tau_s = 0.5 }\n",
+       "gains.BS.attitude does not apply"},
+      {&kCase2, "[initial]", "[plant_options]\naerodynamics = false\n\n[initial]", "plant_options"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.says);
+    const std::string m = LoadError(Edit(*c.file, c.from, c.to));
+    EXPECT_NE(m.find(c.says), std::string::npos) << m;
+    EXPECT_NE(m.find("hostile.toml:"), std::string::npos) << m;
+  }
+  // AND ux_std, an input of the position-only plant, is refused on the cascade
+  Scenario s = LoadScenario(kCase1);
+  s.noise.ux_std = 0.1;
+  try {
+    ValidateOrThrow(s);
+    ADD_FAILURE() << "ux_std accepted on the cascade";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.info().field, "noise.ux_std");
+  }
+}
+
+TEST(HostileScenarioTest, AGainTableMustGiveEveryGain) {
+  const std::string m = LoadError(
+      Edit(kCase1, "position = { c_a = 1.0, c_b = 2.0, l = 1.0, tau_s = 0.5 }", "position = { c_a = 1.0 }"));
+  EXPECT_NE(m.find("gains.BS.position.c_b"), std::string::npos) << m;
+  EXPECT_NE(m.find("missing"), std::string::npos) << m;
+}
+
+TEST(HostileScenarioTest, WindBeyondTheAerodynamicModelIsRefusedBeforeFlying) {
+  const std::string m = LoadError(Edit(kSourceDir + "/scenarios/paper_case1_full_hover.toml", "[barrier]",
+                                       "[wind]\nnorth_m_s = 400.0\n\n[barrier]"));
+  EXPECT_NE(m.find("wind.north_m_s = 400 m/s: expected a value in [-50, 50] m/s"), std::string::npos) << m;
+}
+
+TEST(HostileScenarioTest, AHugeBarrierOrManyDisturbanceTermsAreRefused) {
+  Scenario s = LoadScenario(kCase1);
+  s.kb[model::kX] = 1e160;
+  EXPECT_THROW(ValidateOrThrow(s), ConfigError);
+  s = LoadScenario(kCase1);
+  s.disturbance.terms[model::kAltitude].resize(1001, SinusoidTerm{0.1, 0.0, 1.0});
+  EXPECT_THROW(ValidateOrThrow(s), ConfigError);
+}
+
+TEST(HostileScenarioTest, ARecordThatWouldNotFitIsRefusedBeforeTheFlight) {
+  // GIVEN Case 1 at a 1 us sample period (12 million samples) and at 1 ns
+  for (double dt : {1e-6, 1e-9}) {
+    Scenario s = LoadScenario(kCase1);
+    s.integration.sample_period_s = dt;
+    // WHEN flown with recording THEN a ConfigError names the fields and the limit, at once
+    RunOptions o;
+    o.max_memory_bytes = std::size_t{1} << 30;
+    try {
+      (void)Simulate(s, o);
+      ADD_FAILURE() << "flew at dt = " << dt;
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("integration.sample_period_s"), std::string::npos) << m;
+      EXPECT_NE(m.find("--max-memory"), std::string::npos) << m;
+    }
+  }
+  // AND the estimate itself is the sample count times a sample
+  const Scenario s = LoadScenario(kCase1);
+  EXPECT_EQ(EstimateWork(s).samples, 1201);
+  EXPECT_EQ(EstimateWork(s).record_bytes, 1201 * sizeof(Sample));
+}
+
+TEST(HostileScenarioTest, AFlightPastItsWallClockLimitStopsAndSaysWhy) {
+  // GIVEN the full-vehicle circle in continuous mode (BDF, about 0.2 s) with a 1 ms limit
+  Scenario s = LoadScenario(kSourceDir + "/scenarios/paper_case1_full_hover.toml");
+  s.integration.max_wall_s = 1e-3;
+  RunOptions o;
+  o.mode = Mode::kContinuous;
+  const SimulationResult r = Simulate(s, o);
+  // THEN the integration stops, and its message names the limit
+  EXPECT_FALSE(r.integration_ok);
+  EXPECT_LT(r.t_end, s.duration_s);
+  EXPECT_NE(r.integration_message.find("integration.max_wall_s"), std::string::npos) << r.integration_message;
 }
 
 }  // namespace

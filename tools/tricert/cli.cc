@@ -65,13 +65,15 @@ verify::CheckedFlight FlyAndWrite(const sim::Scenario& s, sim::RunOptions opt, c
 }
 
 int Simulate(const std::string& file, const std::string& gains, const std::string& mode,
-             std::optional<std::uint64_t> seed, const verify::CheckOptions& check, const std::string& out) {
+             std::optional<std::uint64_t> seed, const verify::CheckOptions& check, const std::string& out,
+             std::size_t max_memory) {
   if (out.empty()) throw ConfigError("--out = \"\": expected a folder");
   const auto s = sim::LoadScenario(file);
   sim::RunOptions opt;
   opt.gains = gains;
   opt.mode = ParseMode(mode);
   opt.seed = seed;
+  opt.max_memory_bytes = max_memory;
   return verify::ExitCode(FlyAndWrite(s, opt, check, out).verdict);
 }
 
@@ -86,12 +88,13 @@ int CheckGains(const std::string& file, const std::string& gains) {
 }
 
 int Compare(const std::string& file, const std::string& mode, std::optional<std::uint64_t> seed,
-            const verify::CheckOptions& check, const std::string& out, double window_start_s) {
+            const verify::CheckOptions& check, const std::string& out, double window_start_s, std::size_t max_memory) {
   const auto s = sim::LoadScenario(file);
   sim::RunOptions opt;
   opt.mode = ParseMode(mode);
   opt.seed = seed;
   opt.cancel = &InterruptFlag();
+  opt.max_memory_bytes = max_memory;
   verify::ValidateCompareWindow(s, window_start_s);  // bad input before any folder is made
   const std::filesystem::path dir(out);
   std::vector<std::unique_ptr<OutputFolder>> folders;  // every controller's folder taken before flying
@@ -129,7 +132,8 @@ int Prove(const std::string& file, const verify::ProveRequest& request, const st
   return verify::ExitCode(proof.verdict);
 }
 
-int Run(const std::vector<std::string>& files, const verify::CheckOptions& check, const std::string& out, bool strict) {
+int Run(const std::vector<std::string>& files, const verify::CheckOptions& check, const std::string& out, bool strict,
+        std::size_t max_memory) {
   // Every file is read and checked, and every output folder named, before any flight; two
   // flights never share a folder.
   std::vector<sim::Scenario> scenarios;
@@ -150,6 +154,7 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
         sim::RunOptions opt;
         opt.gains = name;
         opt.mode = mode;
+        opt.max_memory_bytes = max_memory;
         flights.emplace_back(&s, opt);
         dirs.push_back(PathUnder(out, std::filesystem::path(s.name) / (name + "-" + sim::ModeName(mode))));
       }
@@ -187,6 +192,29 @@ std::uint64_t ParseUnsigned(const std::string& flag, const std::string& text, st
   return v;
 }
 
+/// A byte count: digits with an optional K, M or G (powers of 1024), at least 1 MiB.
+std::size_t ParseBytes(const std::string& flag, const std::string& text) {
+  std::string digits = text;
+  std::uint64_t scale = 1;
+  if (!digits.empty()) {
+    const char unit = digits.back();
+    if (unit == 'K' || unit == 'k') scale = 1ULL << 10;
+    if (unit == 'M' || unit == 'm') scale = 1ULL << 20;
+    if (unit == 'G' || unit == 'g') scale = 1ULL << 30;
+    if (scale != 1) digits.pop_back();
+  }
+  const std::uint64_t max = (1ULL << 50) / scale;  // 1 PiB: no wrap
+  const std::string expected = "a size in bytes, or with K, M or G, from 1M to 1048576G";
+  std::uint64_t n = 0;
+  try {
+    n = ParseUnsigned(flag, digits, max);
+  } catch (const ConfigError&) {
+    throw ConfigError(flag + " = " + text + ": expected " + expected);
+  }
+  if (n * scale < (1ULL << 20)) throw ConfigError(flag + " = " + text + ": expected " + expected);
+  return static_cast<std::size_t>(n * scale);
+}
+
 void CheckFinite(const std::string& flag, double v, bool positive) {
   if (!std::isfinite(v) || (positive && !(v > 0))) {
     throw ConfigError(flag + " = " + FormatNumber(v) + ": expected a finite value" + (positive ? " > 0" : ""));
@@ -203,7 +231,9 @@ Invocation Parse(const std::vector<std::string>& args) {
   app.require_subcommand(1);
 
   Invocation v;
-  std::string require = "all", seed_text;
+  std::string require = "all", seed_text, memory_text;
+  const std::string memory_help =
+      "Memory a flight with its checks may use, bytes or with K, M, G (default 4G); larger is refused before it flies";
   const std::string require_help =
       "Requirements that decide the verdict and the exit code, comma-separated: BLF, LYAP, GAIN (or BLF-roll, ...), "
       "INT-BUDGET, ALLOC, ATTAIN, TRANS, or all (default all)";
@@ -215,6 +245,7 @@ Invocation Parse(const std::vector<std::string>& args) {
       ->check(CLI::IsMember({"continuous", "sampled"}));
   sim_cmd->add_option("--seed", seed_text, "Noise seed, an integer in [0, 2^63 - 1] (default: the scenario's)");
   sim_cmd->add_option("--require", require, require_help);
+  sim_cmd->add_option("--max-memory", memory_text, memory_help);
   sim_cmd->add_option("--out", v.out, "Output folder for trajectory.csv, result.json and verdict.json")->required();
 
   auto* chk = app.add_subcommand("check-gains", "Check the paper's decay-rate conditions per channel");
@@ -228,6 +259,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   cmp->add_option("--seed", seed_text, "Noise seed, an integer in [0, 2^63 - 1] (default: the scenario's)");
   auto* from = cmp->add_option("--from", v.window_start_s, "Metrics from this time [s], before the flight's end (default: the whole flight)");
   cmp->add_option("--require", require, require_help);
+  cmp->add_option("--max-memory", memory_text, memory_help);
   cmp->add_option("--out", v.out, "Output folder: compare.csv, compare.json, one folder per controller")->required();
 
   auto* trim = app.add_subcommand("trim", "Hover trim and level-flight trims of the scenario's full vehicle, or which limit binds");
@@ -257,6 +289,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   auto* run = app.add_subcommand("run", "Fly every gain set of each scenario in both modes; print the verdicts");
   run->add_option("scenarios", v.files, "Scenario TOML files")->required();
   run->add_option("--require", require, require_help);
+  run->add_option("--max-memory", memory_text, memory_help);
   run->add_option("--out", v.out, "Output folder (one subfolder per run, plus summary.json)")->required();
   run->add_flag("--strict", v.strict, "Exit 1 unless every run passes");
 
@@ -282,6 +315,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove") {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
+  if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
   if (!seed_text.empty()) v.seed = ParseUnsigned("--seed", seed_text, static_cast<std::uint64_t>(INT64_MAX));
   if (from->count() > 0) CheckFinite("--from", v.window_start_s, false);
   for (double a : v.airspeeds) CheckFinite("--airspeed", a, true);
@@ -296,12 +330,12 @@ Invocation Parse(const std::vector<std::string>& args) {
 }
 
 int Execute(const Invocation& v) {
-  if (v.command == "simulate") return Simulate(v.file, v.gains, v.mode, v.seed, v.check, v.out);
+  if (v.command == "simulate") return Simulate(v.file, v.gains, v.mode, v.seed, v.check, v.out, v.max_memory_bytes);
   if (v.command == "check-gains") return CheckGains(v.file, v.gains);
   if (v.command == "trim") return Trim(v.file, v.airspeeds);
   if (v.command == "prove") return Prove(v.file, v.prove, v.out);
-  if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s);
-  if (v.command == "run") return Run(v.files, v.check, v.out, v.strict);
+  if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s, v.max_memory_bytes);
+  if (v.command == "run") return Run(v.files, v.check, v.out, v.strict, v.max_memory_bytes);
   throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run");
 }
 

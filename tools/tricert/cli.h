@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/simulate.h"
 #include "verify/check_flight.h"
 #include "verify/prove.h"
 
@@ -26,6 +27,7 @@ struct Invocation {
   verify::ProveRequest prove;
   std::vector<std::string> files;
   bool strict{false};
+  std::size_t max_memory_bytes{sim::kDefaultMaxMemoryBytes};  ///< --max-memory
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).
