@@ -19,17 +19,17 @@ endforeach()
 
 # Corpora live in the build tree (the fuzzer adds to them); seeds come from the repository.
 set(_corpus ${CMAKE_BINARY_DIR}/fuzz-corpus)
-file(MAKE_DIRECTORY ${_corpus}/scenario ${_corpus}/cli)
+file(MAKE_DIRECTORY ${_corpus}/scenario ${_corpus}/cli ${CMAKE_BINARY_DIR}/fuzz-artifacts)
 file(GLOB _scenario_seeds ${CMAKE_SOURCE_DIR}/scenarios/*.toml)
 file(COPY ${_scenario_seeds} DESTINATION ${_corpus}/scenario-seeds)
 enable_testing()
 add_test(NAME fuzz_scenario
          COMMAND tricert_fuzz_scenario -max_total_time=${TRICERT_FUZZ_SECONDS} -runs=${TRICERT_FUZZ_RUNS}
-                 -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+                 -max_len=65536 -timeout=10 -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz-artifacts/scenario- -rss_limit_mb=2048 -print_final_stats=1
                  ${_corpus}/scenario ${_corpus}/scenario-seeds)
 add_test(NAME fuzz_cli
          COMMAND tricert_fuzz_cli -max_total_time=${TRICERT_FUZZ_SECONDS} -runs=${TRICERT_FUZZ_RUNS}
-                 -max_len=2048 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+                 -max_len=2048 -timeout=10 -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz-artifacts/cli- -rss_limit_mb=2048 -print_final_stats=1
                  ${_corpus}/cli ${CMAKE_SOURCE_DIR}/fuzz/seeds/cli)
 set_tests_properties(fuzz_scenario fuzz_cli PROPERTIES WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")

@@ -556,8 +556,12 @@ void ValidateOrThrow(const Scenario& s) {
   }
   // [scenario]
   Check("scenario", "duration_s", s.duration_s, Range::LeftOpen(0, 3600), "s");
-  Check("scenario", "steady_state_after_s", s.steady_state_after_s, Range::NonNegative(), "s");
-  Check("scenario", "observer_after_s", s.observer_after_s, Range::NonNegative(), "s");
+  // The metric windows must hold samples (a window past the flight's end would report no
+  // samples for every flight: refused before any).
+  Check("scenario", "steady_state_after_s", s.steady_state_after_s, Range::RightOpen(0, s.duration_s), "s",
+        "scenario.duration_s");
+  Check("scenario", "observer_after_s", s.observer_after_s, Range::RightOpen(0, s.duration_s), "s",
+        "scenario.duration_s");
   Check("scenario", "divergence_stop_ratio", s.divergence_stop_ratio, Range::Above(1));
   ValidateOrThrow(s.integration, "integration");
   model::ValidateOrThrow(s.vehicle, "vehicle");

@@ -16,6 +16,7 @@ PACKAGES=(
   libtomlplusplus-dev                               # scenario files
   libgtest-dev                                      # tests
   libbenchmark-dev                                  # bench/
+  clang libclang-rt-14-dev                          # fuzz/ (libFuzzer, ASan, UBSan)
 )
 
 missing=()

@@ -96,6 +96,13 @@ TEST(HostPlantTest, FullVehicleFlightRunsAndReportsTheAllocation) {
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos);
   text.replace(at, from.size(), "duration_s = 2.0");
+  // (the metric windows must lie inside the flight)
+  const std::string window = "steady_state_after_s = 4.0";
+  ASSERT_NE(text.find(window), std::string::npos);
+  text.replace(text.find(window), window.size(), "steady_state_after_s = 1.0");
+  const std::string observer = "observer_after_s = 2.0";
+  ASSERT_NE(text.find(observer), std::string::npos);
+  text.replace(text.find(observer), observer.size(), "observer_after_s = 1.0");
   const Scenario s = LoadScenarioFromString(text, "full_hover_2s.toml");
   // WHEN it is flown in sampled-data mode
   RunOptions opt;

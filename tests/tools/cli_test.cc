@@ -556,9 +556,16 @@ long SeedOfSet(const fs::path& dir, const std::string& trajectory_a, const std::
 TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
   const fs::path dir = FreshDir();
   const fs::path out = dir / "flight";
-  // GIVEN two flights of Case 2 that differ (seeds 1 and 2), each written once for reference
-  const std::vector<std::string> a = {"simulate", "scenarios/paper_case2.toml", "--seed", "1", "--out", out.string()};
-  const std::vector<std::string> b = {"simulate", "scenarios/paper_case2.toml", "--seed", "2", "--out", out.string()};
+  // GIVEN two flights of Case 2 that differ (seeds 1 and 2), shortened to 6 s, each written
+  // once for reference
+  std::string text = ReadText("scenarios/paper_case2.toml");
+  const std::string from = "duration_s = 12.0";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "duration_s = 6.0");
+  const std::string file = (dir / "short.toml").string();
+  WriteText(file, text);
+  const std::vector<std::string> a = {"simulate", file, "--seed", "1", "--out", out.string()};
+  const std::vector<std::string> b = {"simulate", file, "--seed", "2", "--out", out.string()};
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(Tricert(b, dir).exit_code, 0);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -175,7 +175,9 @@ TEST(TransitionTest, AHeadwindNeedsTheWindEstimate) {
 
 TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
   // GIVEN the flight stopped at 5 s, before the transition airspeed
-  const sim::Scenario s = sim::LoadScenarioFromString(WithLine("duration_s = 14.0", "duration_s = 5.0"), "transition_5s.toml");
+  std::string text = WithLine("duration_s = 14.0", "duration_s = 5.0");
+  text.replace(text.find("steady_state_after_s = 10.0"), 27, "steady_state_after_s = 4.0");  // inside the flight
+  const sim::Scenario s = sim::LoadScenarioFromString(text, "transition_5s.toml");
   const CheckedFlight f = Fly(s);
   ASSERT_TRUE(f.result.transition.has_value());
   EXPECT_FALSE(f.result.transition->full_tilt_s.has_value());
