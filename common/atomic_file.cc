@@ -11,6 +11,30 @@
 
 namespace tricert {
 
+void WriteFileFlushed(const std::filesystem::path& path, std::string_view contents) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError("cannot write '" + path.string() + "': " + std::strerror(errno));
+  const char* p = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      throw IoError("cannot write '" + path.string() + "': " + why);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd);
+    throw IoError("cannot flush '" + path.string() + "': " + why);
+  }
+  if (::close(fd) != 0) throw IoError("cannot close '" + path.string() + "': " + std::strerror(errno));
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -22,28 +46,11 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
     }
   }
   const std::string tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw IoError("cannot write '" + tmp + "': " + std::strerror(errno));
-  }
-  const char* p = contents.data();
-  std::size_t left = contents.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw IoError("cannot write '" + tmp + "': " + why);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = std::strerror(errno);
+  try {
+    WriteFileFlushed(tmp, contents);
+  } catch (const IoError&) {
     ::unlink(tmp.c_str());
-    throw IoError("cannot flush '" + tmp + "': " + why);
+    throw;
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);

@@ -8,6 +8,11 @@
 
 namespace tricert {
 
+/// Writes `contents` to `path` (created or truncated) and flushes it to the disk (fsync).
+/// Not atomic by itself: the building block of WriteFileAtomically and of OutputFolder.
+/// Throws IoError.
+void WriteFileFlushed(const std::filesystem::path& path, std::string_view contents);
+
 /// Writes `contents` to `path` atomically; creates the parent folder. Throws IoError.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view contents);
 

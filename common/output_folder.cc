@@ -9,6 +9,7 @@
 #include <cstring>
 #include <string>
 
+#include "common/atomic_file.h"
 #include "common/errors.h"
 
 namespace tricert {
@@ -66,30 +67,6 @@ long ReadPid(const fs::path& p) {
   const ssize_t n = ::read(fd, buf, sizeof buf - 1);
   ::close(fd);
   return n > 0 ? std::strtol(buf, nullptr, 10) : -1;
-}
-
-void WriteAll(const fs::path& p, std::string_view data) {
-  const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError("cannot write '" + p.string() + "': " + std::strerror(errno));
-  const char* q = data.data();
-  std::size_t left = data.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, q, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      throw IoError("cannot write '" + p.string() + "': " + why);
-    }
-    q += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    ::close(fd);
-    throw IoError("cannot flush '" + p.string() + "': " + why);
-  }
-  if (::close(fd) != 0) throw IoError("cannot close '" + p.string() + "': " + std::strerror(errno));
 }
 
 void SyncDir(const fs::path& d) {
@@ -177,10 +154,10 @@ void OutputFolder::Commit(const std::vector<std::pair<std::string, std::string>>
     std::string manifest = "tricert output folder\n";
     for (const auto& [name, contents] : files) {
       if (!IsValidName(name)) throw IoError("output file name '" + name + "' is not a plain file name");
-      WriteAll(tmp_ / name, contents);
+      WriteFileFlushed(tmp_ / name, contents);
       manifest += name + " " + std::to_string(contents.size()) + "\n";
     }
-    WriteAll(tmp_ / kManifestName, manifest);  // last: a folder with it is complete
+    WriteFileFlushed(tmp_ / kManifestName, manifest);  // last: a folder with it is complete
     SyncDir(tmp_);
     if (fs::exists(fs::symlink_status(dir_, ec))) {
       if (::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, dir_.c_str(), RENAME_EXCHANGE) != 0) {

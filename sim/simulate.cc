@@ -185,6 +185,18 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
 
   Monitor mon(scenario, &r);
   mon.keep_ = options.record;
+  // The flight stops once it has diverged (it has failed already) or when cancelled.
+  const auto stop_at = [&](double tk) {
+    if (mon.Diverged()) {
+      r.diverged_at_s = tk;
+      return true;
+    }
+    if (Cancelled(options)) {
+      r.interrupted = true;
+      return true;
+    }
+    return false;
+  };
   if (options.record) r.samples.reserve(static_cast<std::size_t>(n_samples + 1));
   double t_reached = 0.0;
   // Declared before the integrator, which refers to them, and outside the try so that the
@@ -211,14 +223,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         ctrl.Advance(dt, out, cstate.data());
         loop.set_segment(k);
         mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input), dt);
-        if (mon.Diverged()) {
-          r.diverged_at_s = tk;
-          break;
-        }
-        if (Cancelled(options)) {
-          r.interrupted = true;
-          break;
-        }
+        if (stop_at(tk)) break;
         if (k > 0) integ->Restart(tk, x.data());
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
@@ -260,14 +265,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
         record(k, tk, dt);
-        if (mon.Diverged()) {
-          r.diverged_at_s = tk;
-          break;
-        }
-        if (Cancelled(options)) {
-          r.interrupted = true;
-          break;
-        }
+        if (stop_at(tk)) break;
         if (k > 0 && jumps_at(k)) integ->Restart(tk, z.data());
         integ->AdvanceTo(time_of(k + 1), z.data(), next_jump_after(k));
         t_reached = time_of(k + 1);
