@@ -4,6 +4,7 @@
 
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "common/validate.h"
 #include "model/control_plant.h"
 #include "sim/simulate.h"
 #include "verify/check_flight.h"
@@ -12,9 +13,6 @@ namespace tricert::verify {
 
 namespace {
 
-void Check(bool ok, const std::string& flag, double v, const std::string& expected) {
-  if (!ok) throw ConfigError(flag + " = " + FormatNumber(v) + ": expected " + expected);
-}
 
 int ChannelIndex(const sim::Scenario& s, const std::string& name) {
   for (int i = 0; i < s.NumChannels(); ++i) {
@@ -31,19 +29,18 @@ void Validate(const ProveRequest& q, const sim::Scenario& s) {
     for (int i = 0; i < s.NumChannels(); ++i) names += std::string(i ? ", " : "") + model::ChannelName(i);
     throw ConfigError("--channel " + q.channel + ": expected one of this scenario's channels (" + names + ")");
   }
-  const auto finite = [](double v) { return std::isfinite(v); };
-  Check(finite(q.eps) && q.eps > 0 && q.eps < 1, "--eps", q.eps, "a value in (0, 1)");
-  Check(finite(q.e2_max) && q.e2_max > 0, "--e2-max", q.e2_max, "a finite value > 0");
-  Check(finite(q.dtilde_max) && q.dtilde_max > 0, "--dtilde-max", q.dtilde_max, "a finite value > 0");
-  Check(finite(q.ef_max) && q.ef_max > 0, "--ef-max", q.ef_max, "a finite value > 0");
-  Check(finite(q.xi) && q.xi >= 0, "--xi", q.xi, "a finite value >= 0");
-  Check(finite(q.r_d) && q.r_d >= 0, "--r-d", q.r_d, "a finite value >= 0");
-  if (q.rho) Check(finite(*q.rho) && *q.rho >= 0, "--rho", *q.rho, "a finite value >= 0");
-  if (q.m) Check(finite(*q.m) && *q.m >= 0, "--m", *q.m, "a finite value >= 0");
-  Check(q.max_depth >= 1 && q.max_depth <= 200, "--max-depth", q.max_depth, "an integer in [1, 200]");
-  Check(q.max_boxes >= 1, "--max-boxes", static_cast<double>(q.max_boxes), "an integer >= 1");
-  Check(q.search_iterations >= 0 && q.search_iterations <= 60, "--search-iterations", q.search_iterations,
-        "an integer in [0, 60]");
+  // The flags through the one validator of the scenario fields (common/validate.h).
+  Check("", "--eps", q.eps, Range::Open(0, 1));
+  Check("", "--e2-max", q.e2_max, Range::Positive());
+  Check("", "--dtilde-max", q.dtilde_max, Range::Positive());
+  Check("", "--ef-max", q.ef_max, Range::Positive());
+  Check("", "--xi", q.xi, Range::NonNegative());
+  Check("", "--r-d", q.r_d, Range::NonNegative());
+  if (q.rho) Check("", "--rho", *q.rho, Range::NonNegative());
+  if (q.m) Check("", "--m", *q.m, Range::NonNegative());
+  CheckInteger("", "--max-depth", q.max_depth, 1, 200);
+  CheckInteger("", "--max-boxes", static_cast<std::int64_t>(q.max_boxes), 1, 1000000000);
+  CheckInteger("", "--search-iterations", q.search_iterations, 0, 60);
 }
 
 ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {

@@ -628,3 +628,48 @@ TEST(CliTest, RunRefusesTwoScenariosThatWouldShareAFolder) {
   EXPECT_NE(r.err.find("expected distinct names"), std::string::npos) << Describe(r);
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
+
+TEST(CliTest, EveryNumberAUserGivesIsCheckedBeforeAnyWork) {
+  const fs::path dir = FreshDir();
+  struct Case {
+    std::vector<std::string> args;
+    const char* says;
+  };
+  const std::string hover = "scenarios/hover_certify.toml";
+  const std::string out = (dir / "o").string();
+  const std::vector<Case> cases = {
+      {{"simulate", kCase1, "--seed", "-1", "--out", out}, "--seed = -1: expected an integer in [0, 9223372036854775807]"},
+      {{"simulate", kCase1, "--seed", "1e3", "--out", out}, "--seed = 1e3"},
+      {{"simulate", kCase1, "--max-memory", "12Q", "--out", out}, "--max-memory = 12Q"},
+      {{"prove", hover, "--rho", "-5", "--out", out}, "--rho = -5: expected a value >= 0"},
+      {{"prove", hover, "--m", "inf", "--out", out}, "--m = inf"},
+      {{"prove", hover, "--xi", "nan", "--out", out}, "--xi = nan"},
+      {{"prove", hover, "--max-depth", "-3", "--out", out}, "--max-depth = -3"},
+      {{"prove", "scenarios/paper_case2.toml", "--channel", "roll", "--out", out},
+       "expected one of this scenario's channels (altitude, x, y)"},
+      {{"trim", "scenarios/paper_case1_full.toml", "--airspeed", "-5"}, "--airspeed = -5: expected a value > 0"},
+      {{"trim", "scenarios/paper_case1_full.toml", "--airspeed", "nan"}, "--airspeed = nan"},
+      {{"compare", kCase1, "--from", "nan", "--out", out}, "--from = nan"},
+      {{"compare", kCase1, "--from", "1e9", "--out", out}, "window_start_s = 1e+09"},
+      {{"simulate", kCase1, "--out", ""}, "--out = \"\": expected a folder"},
+      {{"bogus"}, "unknown subcommand 'bogus'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.says);
+    const CliRun r = Tricert(c.args, dir);
+    EXPECT_EQ(r.exit_code, 2) << Describe(r);
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << Describe(r);
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << Describe(r);
+  }
+  EXPECT_FALSE(fs::exists(dir / "o"));
+}
+
+TEST(CliTest, AFolderTricertDidNotWriteIsNotOverwritten) {
+  const fs::path dir = FreshDir();
+  fs::create_directories(dir / "mine");
+  WriteText(dir / "mine" / "notes.txt", "keep");
+  const CliRun r = Tricert({"simulate", "scenarios/paper_case2.toml", "--out", (dir / "mine").string()}, dir);
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("tricert did not write"), std::string::npos) << Describe(r);
+  EXPECT_EQ(ReadText(dir / "mine" / "notes.txt"), "keep");
+}

@@ -27,6 +27,7 @@
 #include "common/errors.h"
 #include "common/interrupt.h"
 #include "common/output_folder.h"
+#include "common/validate.h"
 #include "controller/gains.h"
 #include "model/trim.h"
 #include "reports/compare_writer.h"
@@ -215,10 +216,9 @@ std::size_t ParseBytes(const std::string& flag, const std::string& text) {
   return static_cast<std::size_t>(n * scale);
 }
 
+/// A number flag through the one validator of the scenario fields (common/validate.h).
 void CheckFinite(const std::string& flag, double v, bool positive) {
-  if (!std::isfinite(v) || (positive && !(v > 0))) {
-    throw ConfigError(flag + " = " + FormatNumber(v) + ": expected a finite value" + (positive ? " > 0" : ""));
-  }
+  Check("", flag, v, positive ? Range::Positive() : Range::Any());
 }
 
 }  // namespace
