@@ -1,16 +1,18 @@
 #pragma once
 /// @file
-/// The double-precision controller as the simulator flies it: any controller with the
-/// BlfController interface (InitialState, CalcOutput, CalcStateDerivative, Step) behind one
-/// virtual interface, its state a flat array of doubles (the ODE states of continuous mode).
+/// The double-precision controller as the simulator flies it: any controller satisfying
+/// controller::FlightController (InitialState, CalcOutput, CalcStateDerivative, Step)
+/// behind one virtual interface, its state a flat array of doubles (the ODE states of continuous mode).
 
 #include <array>
+#include <concepts>
 #include <cstring>
 #include <memory>
 #include <string>
 #include <type_traits>
 
 #include "controller/blf_controller.h"
+#include "controller/controller_concept.h"
 
 namespace tricert::sim {
 
@@ -37,8 +39,10 @@ class HostController {
   virtual std::string name() const = 0;
 };
 
-/// Adapts controller C with state type S (a plain struct of doubles) to HostController.
-template <class C, class S>
+/// Adapts controller C with state type S (a plain struct of doubles) to HostController. C
+/// must satisfy the controller concept (controller/controller_concept.h) on double.
+template <controller::FlightController C, class S>
+  requires std::same_as<typename C::Scalar, double>
 class ControllerAdapter final : public HostController {
   static_assert(std::is_trivially_copyable_v<S> && sizeof(S) % sizeof(double) == 0,
                 "a controller state must be a plain struct of doubles");
