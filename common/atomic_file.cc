@@ -1,9 +1,11 @@
 #include "common/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -43,6 +45,19 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
     if (ec) {
       throw IoError("cannot create folder '" + path.parent_path().string() +
                     "': " + ec.message());
+    }
+  }
+  // Temporaries of this file left by processes that died (SIGKILL, power cut) go first.
+  {
+    const std::string prefix = path.filename().string() + ".tmp.";
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
+      const long pid = std::strtol(n.c_str() + prefix.size(), nullptr, 10);
+      if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+        fs::remove(e.path(), ec);
+      }
     }
   }
   const std::string tmp = path.string() + ".tmp." + std::to_string(::getpid());

@@ -25,8 +25,11 @@ void CheckAxes(std::string_view where, const std::string& field, const std::arra
 }  // namespace
 
 void ValidateOrThrow(const ChannelGains& g, std::string_view where) {
-  Check(where, "c_a", g.c_a, Range::Positive(), "1/s");
-  Check(where, "c_b", g.c_b, Range::Positive(), "1/s");
+  // Up to 1e6 1/s: a time constant of a microsecond, 10^4 times faster than the 100 Hz
+  // loop; beyond it the continuous loop only grows stiff (c_a = 1e12 kept CVODE busy for
+  // minutes) and no sampled controller could follow.
+  Check(where, "c_a", g.c_a, Range::LeftOpen(0, 1e6), "1/s");
+  Check(where, "c_b", g.c_b, Range::LeftOpen(0, 1e6), "1/s");
   // l > 0: with l = 0 there is no observer (dtilde' = d'; doc 08 "observer gain, > 0").
   Check(where, "l", g.l, Range::Positive(), "1/s");
   Check(where, "tau_s", g.tau_s, Range::Positive(), "s");

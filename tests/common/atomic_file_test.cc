@@ -3,6 +3,10 @@
 #include "common/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <iterator>
 
 #include <filesystem>
 #include <fstream>
@@ -89,6 +93,31 @@ TEST_F(AtomicFileTest, RenameOntoAFolderFailsAndRemovesTheTemporary) {
     EXPECT_EQ(e.path().filename(), "taken");
   }
   EXPECT_EQ(entries, 1);
+}
+
+}  // namespace
+}  // namespace tricert
+
+namespace tricert {
+namespace {
+
+TEST(AtomicFileStaleTest, TemporariesOfDeadProcessesAreRemoved) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / ("tricert_atomic_stale_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // GIVEN the temporary of a process that died (a forked child) beside summary.json
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const fs::path stale = dir / ("summary.json.tmp." + std::to_string(child));
+  std::ofstream(stale) << "half";
+  // WHEN summary.json is written THEN the stale temporary is gone, the file is whole
+  WriteFileAtomically(dir / "summary.json", "{}\n");
+  EXPECT_FALSE(fs::exists(stale));
+  std::ifstream in(dir / "summary.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "{}\n");
 }
 
 }  // namespace

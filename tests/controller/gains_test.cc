@@ -110,9 +110,11 @@ TEST(ValidateGainsTest, MessageNamesFieldValueAndRange) {
   EXPECT_EQ(ErrorOf({7.4, 4.2, 1.3, -0.1}, "gains.IAOBS.roll"),
             "gains.IAOBS.roll.tau_s = -0.1 s: expected a value > 0 s");
   EXPECT_EQ(ErrorOf({0.0, 4.2, 1.3, 0.2}, "gains.BS.pitch"),
-            "gains.BS.pitch.c_a = 0 1/s: expected a value > 0 1/s");
-  EXPECT_EQ(ErrorOf({1.0, -2.0, 1.3, 0.2}, "g"), "g.c_b = -2 1/s: expected a value > 0 1/s");
+            "gains.BS.pitch.c_a = 0 1/s: expected a value in (0, 1e+06] 1/s");
+  EXPECT_EQ(ErrorOf({1.0, -2.0, 1.3, 0.2}, "g"), "g.c_b = -2 1/s: expected a value in (0, 1e+06] 1/s");
   EXPECT_EQ(ErrorOf({1.0, 2.0, -1.0, 0.2}, "g"), "g.l = -1 1/s: expected a value > 0 1/s");
+  // AND a gain that only makes the loop stiff (c_a = 1e12 kept CVODE busy for minutes)
+  EXPECT_EQ(ErrorOf({1e12, 4.2, 1.3, 0.2}, "g"), "g.c_a = 1e+12 1/s: expected a value in (0, 1e+06] 1/s");
   // AND NaN is never accepted
   EXPECT_EQ(ErrorOf({1.0, 2.0, 1.0, std::nan("")}, "g"), "g.tau_s = nan s: expected a value > 0 s");
 }
