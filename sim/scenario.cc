@@ -388,11 +388,14 @@ Scenario Read(ConfigReader& root) {
   }
   {
     auto barrier = root.Table("barrier");
-    s.kb[model::kAltitude] = barrier.Number("altitude_m");
-    s.kb[model::kX] = barrier.Number("x_m");
-    s.kb[model::kY] = barrier.Number("y_m");
-    if (s.plant == model::PlantKind::kCascade) {
-      for (int i = model::kRoll; i <= model::kYaw; ++i) s.kb[i] = barrier.Angle(model::ChannelName(i));
+    // Read with a NaN fallback, unknown keys first (altitude_deg is an unknown key, not a
+    // missing altitude_m), then the missing ones with the reader's located error.
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    const char* pos_keys[3] = {"altitude_m", "x_m", "y_m"};
+    for (int i = 0; i < 3; ++i) s.kb[i] = barrier.Number(pos_keys[i], none);
+    const bool attitude = s.plant == model::PlantKind::kCascade;
+    if (attitude) {
+      for (int i = model::kRoll; i <= model::kYaw; ++i) s.kb[i] = barrier.Angle(model::ChannelName(i), none);
     } else {  // no attitude channel flies: an attitude barrier does not apply
       for (int i = model::kRoll; i <= model::kYaw; ++i) {
         for (const std::string k : {std::string(model::ChannelName(i)) + "_deg", std::string(model::ChannelName(i)) + "_rad"}) {
@@ -404,6 +407,15 @@ Scenario Read(ConfigReader& root) {
       }
     }
     barrier.Finish();
+    for (int i = 0; i < 3; ++i) {
+      if (!barrier.Has(pos_keys[i])) (void)barrier.Number(pos_keys[i]);
+    }
+    if (attitude) {
+      for (int i = model::kRoll; i <= model::kYaw; ++i) {
+        const std::string n = model::ChannelName(i);
+        if (!barrier.Has(n + "_deg") && !barrier.Has(n + "_rad")) (void)barrier.Angle(n);
+      }
+    }
   }
   {
     auto t = root.Table("initial");

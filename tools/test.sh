@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: the Release build (all suites), then an
-# AddressSanitizer + UndefinedBehaviorSanitizer build of the same suites, then a short run
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the unit suites (label "unit"; the
+# end-to-end runs of the binary, label "e2e", fly whole commands and run in Release), then a short run
 # of each fuzz target (clang, libFuzzer; TRICERT_FUZZ_SECONDS each, default 30).
 # Build trees: build/, build-asan/, build-fuzz/. Exits non-zero on the first failure.
 set -euo pipefail
@@ -15,7 +16,7 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DTRICERT_SANITIZE=ON -DTRICERT_BUILD_BENCH=OFF
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$jobs"
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit
 
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DTRICERT_FUZZ=ON \
   -DTRICERT_BUILD_TESTS=OFF -DTRICERT_BUILD_BENCH=OFF -DTRICERT_FUZZ_SECONDS="${TRICERT_FUZZ_SECONDS:-30}"

@@ -524,6 +524,11 @@ TEST(HostileScenarioTest, FieldsThatDoNotApplyToThePlantAreErrors) {
   }
 }
 
+TEST(HostileScenarioTest, AMisspeltKeyIsUnknownNotAMissingOne) {
+  const std::string m = LoadError(Edit(kCase1, "altitude_m = 0.5", "altitude_deg = 0.5"));
+  EXPECT_NE(m.find("unknown field barrier.altitude_deg"), std::string::npos) << m;
+}
+
 TEST(HostileScenarioTest, AGainTableMustGiveEveryGain) {
   const std::string m = LoadError(
       Edit(kCase1, "position = { c_a = 1.0, c_b = 2.0, l = 1.0, tau_s = 0.5 }", "position = { c_a = 1.0 }"));
