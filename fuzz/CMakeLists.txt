@@ -22,7 +22,6 @@ set(_corpus ${CMAKE_BINARY_DIR}/fuzz-corpus)
 file(MAKE_DIRECTORY ${_corpus}/scenario ${_corpus}/cli ${CMAKE_BINARY_DIR}/fuzz-artifacts)
 file(GLOB _scenario_seeds ${CMAKE_SOURCE_DIR}/scenarios/*.toml)
 file(COPY ${_scenario_seeds} DESTINATION ${_corpus}/scenario-seeds)
-enable_testing()
 add_test(NAME fuzz_scenario
          COMMAND tricert_fuzz_scenario -max_total_time=${TRICERT_FUZZ_SECONDS} -runs=${TRICERT_FUZZ_RUNS}
                  -max_len=65536 -timeout=10 -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz-artifacts/scenario- -rss_limit_mb=2048 -print_final_stats=1
