@@ -20,15 +20,9 @@ using Mpfr = boost::multiprecision::number<boost::multiprecision::mpfr_float_bac
                                            boost::multiprecision::et_off>;
 
 template <>
-struct ScalarTraits<Mpfr> {
+struct ScalarTraits<Mpfr> : DecidingScalarGuards {
   /// 2^(1 - 168).
   static constexpr double kEpsilon = detail::Pow2(1 - std::numeric_limits<Mpfr>::digits);
-  static constexpr double kInputLimit = 1e30;
-  static constexpr double kTiny = 1e-12;
-  static constexpr double kGuardFloor = 1e-9;
-  static constexpr bool kCanBeUndecided = false;
-  static bool Undecided() noexcept { return false; }
-  static void SetUndecided(bool) noexcept {}
 };
 
 }  // namespace tricert

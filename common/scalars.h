@@ -39,16 +39,9 @@ constexpr double Pow2(int e) noexcept {
 }
 }  // namespace detail
 
-/// What the controller needs to know about a scalar type beyond its arithmetic. This
-/// primary template covers the IEEE types (double, float); every other type specialises it
-/// (common/interval.h, common/mpfr_scalar.h; a Q-format type defines its own range-sized
-/// guards, e.g. an input limit below its saturation value and a tiny of one LSB).
-template <typename T>
-struct ScalarTraits {
-  static_assert(std::numeric_limits<T>::is_iec559,
-                "a scalar type that is not IEEE 754 specialises tricert::ScalarTraits");
-  /// Spacing of T at 1 (machine epsilon), for tolerances and documented guards.
-  static constexpr double kEpsilon = static_cast<double>(std::numeric_limits<T>::epsilon());
+/// The guards of a floating type that always decides its comparisons (double, float,
+/// MPFR): what the controller needs beyond the epsilon.
+struct DecidingScalarGuards {
   /// Magnitudes at or above this count as not finite (the allocation's input guard, which
   /// replaces them by 0): 1e30 fits every IEEE type of the list (float's max is 3.4e38).
   static constexpr double kInputLimit = 1e30;
@@ -63,6 +56,18 @@ struct ScalarTraits {
   /// The sticky undecided-comparison flag (always clear for a type that always decides).
   static bool Undecided() noexcept { return false; }
   static void SetUndecided(bool) noexcept {}
+};
+
+/// What the controller needs to know about a scalar type beyond its arithmetic. This
+/// primary template covers the IEEE types (double, float); every other type specialises it
+/// (common/interval.h, common/mpfr_scalar.h; a Q-format type defines its own range-sized
+/// guards, e.g. an input limit below its saturation value and a tiny of one LSB).
+template <typename T>
+struct ScalarTraits : DecidingScalarGuards {
+  static_assert(std::numeric_limits<T>::is_iec559,
+                "a scalar type that is not IEEE 754 specialises tricert::ScalarTraits");
+  /// Spacing of T at 1 (machine epsilon), for tolerances and documented guards.
+  static constexpr double kEpsilon = static_cast<double>(std::numeric_limits<T>::epsilon());
 };
 
 /// Casts a host-side double (a gain, a limit) into the scalar `T`, once, outside the loop.
