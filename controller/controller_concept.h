@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What a flight controller is, as the simulator flies it (verify/host_controller.h's
+/// What a flight controller is, as the simulator flies it (sim/host_controller.h's
 /// ControllerAdapter; doc 01 s5-6): a scalar type and a state type, an initial state from
 /// the first measurement, the continuous form (CalcOutput, CalcStateDerivative) and the
 /// sampled form (Step = CalcOutput then Advance by dt), every one of them noexcept.

@@ -148,7 +148,7 @@ struct TransitionConfig {
 /// (controller/transition_config.h) throws it as a ConfigError. The conditions that need
 /// the vehicle or the sample period (alpha below the stall, the tilt rate within the
 /// servo's, k_a dt < 1, the forward thrust within the rotors') are the scenario's
-/// (verify/scenario.h ValidateOrThrow(Scenario)).
+/// (sim/scenario.h ValidateOrThrow(Scenario)).
 using TransitionConfigIssue = ConfigIssue;
 TransitionConfigIssue CheckTransitionConfig(const TransitionConfig& config) noexcept;
 

@@ -3,7 +3,7 @@
 /// Host-side validation of the vehicle's parameter file and the tilt schedule (doc 00
 /// "One Validate() per config struct"): each check names the field under `where`, its
 /// value, the accepted range and the unit (common/validate.h), and throws
-/// tricert::ConfigError. The TOML reader (verify/scenario.h) calls these and adds only the
+/// tricert::ConfigError. The TOML reader (sim/scenario.h) calls these and adds only the
 /// file:line:column; a vehicle built in C++ (a Monte-Carlo dispersion) is checked the same.
 
 #include <string_view>

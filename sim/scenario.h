@@ -68,7 +68,7 @@ struct ReferenceConfig {
 
 /// [transition] (full vehicle, reference type "transition"): the transition manager's
 /// configuration (controller/transition_manager.h) and the stated bounds its result is
-/// judged against (verify/transition_report.h).
+/// judged against (sim/transition_stats.h).
 struct TransitionSettings {
   controller::TransitionConfig config;  ///< wing terms filled from [vehicle]
   /// true: the air-data system knows the steady [wind] (a converged wind estimator, as

@@ -93,7 +93,7 @@ struct SimulationResult {
   std::array<double, 4> max_abs_allocation_shortfall{};
   double wall_time_s{0};
   std::vector<Sample> samples;
-  /// Scenarios with [transition]: what the transition achieved (verify/transition_report.h).
+  /// Scenarios with [transition]: what the transition achieved (sim/transition_stats.h).
   std::optional<TransitionSummary> transition;
 };
 

@@ -151,7 +151,7 @@ class AttainableMomentSet {
 
 // ---- Along a trajectory ----
 
-/// One sample of a trajectory: what verify/simulate.h's Sample carries (t, u1_N,
+/// One sample of a trajectory: what sim/simulate.h's Sample carries (t, u1_N,
 /// moment_Nm, collective_tilt_rad, airspeed_m_s), without depending on it.
 struct AttainabilityQuery {
   double t_s{0.0};

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Per-channel performance metrics of a recorded flight (std::vector<Sample> of
-/// verify/simulate.h) and the comparison table of several controllers (rows controller x
+/// sim/simulate.h) and the comparison table of several controllers (rows controller x
 /// channel) as CSV text and as JSON. Host code, double.
 ///
 /// The error of channel i is e(t) = Sample.e1_true[i] (true x1 - r); t = Sample.t; e_lin is

@@ -1,6 +1,6 @@
 // Tests of controller/controller_concept.h: BLF, PID and transition controllers satisfy the
 // FlightController concept on every scalar of the list, and one fixture, templated on the
-// concept, checks the contract the simulator relies on (verify/host_controller.h's
+// concept, checks the contract the simulator relies on (sim/host_controller.h's
 // ControllerAdapter) for each of them.
 
 #include "controller/controller_concept.h"

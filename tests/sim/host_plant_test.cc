@@ -1,4 +1,4 @@
-// Tests of verify/host_plant: the control-oriented model and the full vehicle behind one
+// Tests of sim/host_plant: the control-oriented model and the full vehicle behind one
 // interface (initial state, the control-oriented view and its rate, the allocation path).
 
 #include "sim/host_plant.h"

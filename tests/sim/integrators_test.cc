@@ -1,4 +1,4 @@
-// Tests of verify/integrators: accuracy on a problem with a known solution, restarts, the
+// Tests of sim/integrators: accuracy on a problem with a known solution, restarts, the
 // reported failure, and that the project's vector kernels change no result (bit for bit).
 
 #include "sim/integrators.h"

@@ -1,4 +1,4 @@
-// Tests of verify/scenario.h: the shipped files load with the values they state, and bad
+// Tests of sim/scenario.h: the shipped files load with the values they state, and bad
 // files give a ConfigError that names the file, line:column, the dotted field and what was
 // expected (scenarios/README.md; doc 00 "Config structs").
 //

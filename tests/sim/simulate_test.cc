@@ -1,4 +1,4 @@
-// Tests of verify/simulate.h: closed-loop flights of the paper's cases (doc 01 s6-7), the
+// Tests of sim/simulate.h: closed-loop flights of the paper's cases (doc 01 s6-7), the
 // barrier monitor's summaries, determinism, integration failures and a reference answer.
 //
 // Every full flight costs ~10 ms (Case 1, Case 2 sampled) to ~300 ms (Case 2 continuous
@@ -449,7 +449,7 @@ nlohmann::ordered_json Summaries(const Scenario& s, const SimulationResult& r) {
                                  {"rms_error", c.rms_error},
                                  {"rms_error_steady", c.rms_error_steady.value()}};
   }
-  return {{"about", "Reference answer of tests/verify/simulate_test.cc (Case1IaobsSampledMatchesReferenceAnswer); "
+  return {{"about", "Reference answer of tests/sim/simulate_test.cc (Case1IaobsSampledMatchesReferenceAnswer); "
                     "regenerate as described there"},
           {"scenario", "scenarios/paper_case1.toml"},
           {"gains", r.gains},
