@@ -248,8 +248,7 @@ TEST(ScenarioTest, UnknownFieldErrorListsTheAcceptedFields) {
   const std::string msg = LoadError(text, "bad_unknown_field.toml");
   ASSERT_FALSE(msg.empty());
   // THEN the message says which fields the table accepts (the "accepted range" of a name):
-  // ConfigReader::Finish() lists the keys the table's reader asked for (fixed in 779c342;
-  // this was a GTEST_SKIP documenting the bug)
+  // ConfigReader::Finish() lists the keys the table's reader asked for
   EXPECT_TRUE(Contains(msg, "expected one of the fields of [gains.IAOBS.attitude]: c_a, c_b, l, tau_s")) << msg;
 }
 
@@ -271,8 +270,7 @@ TEST(ScenarioTest, UnknownDefaultGainSetNamesFieldLineAndKnownSets) {
   // ... and, like every other field error, names the line:column and the dotted field
   const std::string where = "bad_default_gains.toml:" + std::to_string(place.line) + ":" +
                             std::to_string(place.column) + ": ";
-  // (ValidateOrThrow(Scenario) checks it; the reader adds the value's position. This was a
-  // GTEST_SKIP: the check went through Scenario::Gains, without line:column or field.)
+  // (ValidateOrThrow(Scenario) checks it; the reader adds the value's position.)
   EXPECT_TRUE(Contains(msg, where + "scenario.default_gains = \"IAOBSX\": expected one of the "
                               "[gains.NAME] tables: IAOBS, BS")) << msg;
 }
@@ -285,7 +283,7 @@ TEST(ScenarioTest, DefaultGainSetIsTheFirstInTheFile) {
   // WHEN it is loaded
   const Scenario s = LoadScenarioFromString(text, "no_default_gains.toml");
   // THEN the default is the first set of the file, [gains.IAOBS], not the alphabetically
-  // first "BS" (ConfigReader::Keys() returns the file order; this was a GTEST_SKIP)
+  // first "BS" (ConfigReader::Keys() returns the file order)
   EXPECT_EQ(s.default_gains, "IAOBS");
   ASSERT_EQ(s.gain_sets.size(), 2u);
   EXPECT_EQ(s.gain_sets[0].name, "IAOBS");
