@@ -568,10 +568,15 @@ TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
   const std::vector<std::string> b = {"simulate", file, "--seed", "2", "--out", out.string()};
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(Tricert(b, dir).exit_code, 0);
-  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
   const std::string trajectory_b = ReadText(out / "trajectory.csv");
   ASSERT_EQ(Tricert(a, dir).exit_code, 0);
+  const auto t2 = std::chrono::steady_clock::now();
   const std::string trajectory_a = ReadText(out / "trajectory.csv");
+  // The longer of the two runs: the kills below spread over 2.5 of it, so that under a
+  // loaded machine (ctest -j) some still come after the swap.
+  const double run_s = std::max(std::chrono::duration<double>(t1 - t0).count(),
+                                std::chrono::duration<double>(t2 - t1).count());
   ASSERT_NE(trajectory_a, trajectory_b);
   // WHEN the seed-2 flight is killed (SIGKILL) at instants spread over its run, including
   // while it writes, again and again
@@ -581,7 +586,7 @@ TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
     const long before = SeedOfSet(out, trajectory_a, trajectory_b);
     const long flown = before == 1 ? 2 : 1;
     const pid_t pid = Spawn(flown == 2 ? b : a);
-    ::usleep(static_cast<useconds_t>(1e6 * run_s * 1.3 * (k + 1) / kKills));
+    ::usleep(static_cast<useconds_t>(1e6 * run_s * 2.5 * (k + 1) / kKills));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
