@@ -15,7 +15,9 @@ add_executable(tricert_bench_proof bench_proof.cc)
 target_link_libraries(tricert_bench_proof PRIVATE tricert_verify benchmark::benchmark)
 set_target_properties(tricert_bench_proof PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# The attainable moment set (doc 02 s4): hull build time and margin queries per second.
+# The attainable moment set (doc 02 s4): hull build time, margin queries per second, and the
+# check of whole flights per sample (issue 10).
 add_executable(tricert_bench_attainability bench_attainability.cc)
-target_link_libraries(tricert_bench_attainability PRIVATE tricert_attainability benchmark::benchmark)
+target_link_libraries(tricert_bench_attainability PRIVATE tricert_verify benchmark::benchmark)
+target_compile_definitions(tricert_bench_attainability PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_attainability PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

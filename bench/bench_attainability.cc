@@ -7,6 +7,15 @@
 ///   Build/tilt60/N   a_c = 60 deg, u1 = m g, Va = 15 m/s (elevons added), N delta samples
 ///   Query/hover      SignedDistance of 4096 moments (uniform in a box 1.5 times the set's),
 ///   Query/tilt60     items_processed = moments, so items_per_second is queries per second
+///   Bound            HausdorffBound from a_c = 55 deg, u1 = m g, 15 m/s to an operating point
+///                    1e-3 rad, 0.01 N and 0.01 m/s away (bound_Nm: the bound)
+///   Flight/NAME      the attainability check of a whole recorded flight (the sampled
+///                    mode's nominal flight of scenarios/NAME.toml, flown once before timing):
+///                    items_processed = samples, so 1 / items_per_second is the cost per
+///                    sample (issue 10's target: <= 2 us per sample on paper_case2); counters
+///                    sets (sets built) and bounded (samples served by a reused set)
+///   Flight/NAME/rebuild   the same with a set built at every change of operating point
+///                    (reuse_fraction 0: what the check cost before the reuse), for the ratio
 ///
 /// Counters: points (generating points), vertices, facets of the set built.
 ///
@@ -20,10 +29,15 @@
 #include <numbers>
 #include <vector>
 
+#include <string>
+
 #include "common/rng.h"
 #include "controller/allocation.h"
 #include "model/vehicle_params.h"
+#include "sim/scenario.h"
+#include "sim/simulate.h"
 #include "verify/attainability.h"
+#include "verify/flight_attainability.h"
 
 namespace {
 
@@ -80,6 +94,44 @@ void BM_Query(benchmark::State& state, const v::OperatingPoint* op) {
   Counters(state, set);
 }
 
+void BM_Bound(benchmark::State& state) {
+  const v::OperatingPoint at{55.0 * std::numbers::pi / 180.0, kWeightN, 15.0};
+  const v::AttainableMomentSet set(kConfig, at);
+  const v::OperatingPoint near{at.collective_tilt_rad + 1e-3, at.thrust_N + 0.01, at.airspeed_m_s + 0.01};
+  for (auto _ : state) benchmark::DoNotOptimize(set.HausdorffBound(near));
+  state.counters["bound_Nm"] = set.HausdorffBound(near);
+}
+
+void BM_Flight(benchmark::State& state, const char* name, double reuse_fraction, double resolution = 0.01) {
+  namespace sim = tricert::sim;
+  const sim::Scenario sc = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+  sim::RunOptions o;
+  o.mode = sim::Mode::kSampled;
+  const sim::SimulationResult r = sim::Simulate(sc, o);
+  v::TrajectoryCheckOptions options;
+  options.reuse_fraction = reuse_fraction;
+  options.worst_margin_resolution_Nm = resolution;
+  v::TrajectoryAttainability a;
+  for (auto _ : state) {
+    a = v::CheckFlightAttainability(sc, r, options);
+    benchmark::DoNotOptimize(a.worst_margin_Nm);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(a.samples.size()));
+  state.counters["sets"] = static_cast<double>(a.sets_built);
+  state.counters["bounded"] = static_cast<double>(a.samples_bounded);
+  state.counters["transported"] = static_cast<double>(a.sets_transported);
+}
+
+BENCHMARK(BM_Bound)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Flight, dbg2_r1, "paper_case2", 0.25, 0.1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, dbg2_r4, "paper_case2", 0.25, 0.4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, dbg2_f5_r4, "paper_case2", 0.5, 0.4)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, dbg1_r4, "paper_case1", 0.25, 1.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2", 0.25)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1, "paper_case1", 0.25)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover, "paper_case1_full_hover", 0.25)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2/rebuild, "paper_case2", 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1/rebuild, "paper_case1", 0.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Build, hover, &kHover)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Build, tilt60, &kTilt60)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Query, hover, &kHover)->Unit(benchmark::kMicrosecond);

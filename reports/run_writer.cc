@@ -102,7 +102,7 @@ std::string TrajectoryCsv(const sim::Scenario& s, const verify::CheckedFlight& f
     }
   }
   const verify::TrajectoryAttainability* att = f.attainability ? &*f.attainability : nullptr;
-  if (att != nullptr) out += ",attainable_margin_Nm";
+  if (att != nullptr) out += ",attainable_margin_Nm,attainable_margin_bound_Nm";
   out += ",status,released_mask,allocation_status,shortfall_thrust_N,shortfall_mx_Nm,shortfall_my_Nm,shortfall_mz_Nm,collective_tilt_rad,airspeed_m_s\n";
   for (std::size_t k = 0; k < r.samples.size(); ++k) {
     const auto& p = r.samples[k];
@@ -134,15 +134,17 @@ std::string TrajectoryCsv(const sim::Scenario& s, const verify::CheckedFlight& f
     }
     if (att != nullptr) {
       // The check drops a repeated final time, so match by time, not by index.
-      double m = std::nan("");
+      double m = std::nan(""), bound = std::nan("");
       for (std::size_t j = std::min(k, att->samples.size() - 1) + 1; j-- > 0;) {
         if (att->samples[j].t_s == p.t) {
           m = att->samples[j].margin_Nm;
+          bound = att->samples[j].margin_bound_Nm;
           break;
         }
         if (att->samples[j].t_s < p.t) break;
       }
       out += ',', Num(&out, m);
+      out += ',', Num(&out, bound);
     }
     out += ',' + std::to_string(p.status) + ',' + std::to_string(p.released_mask) + ',' + std::to_string(p.allocation_status);
     for (double v : p.allocation_shortfall) out += ',', Num(&out, v);
@@ -180,11 +182,18 @@ json AttainabilityJson(const verify::TrajectoryAttainability& a) {
           {"first_outside_s", Opt(a.first_outside_s)},
           {"time_thrust_unattainable_s", a.time_empty_s},
           {"sets_built", a.sets_built},
-          {"method", "each commanded moment against the CGAL hull of the attainable moment set at the sample's commanded "
-                     "collective tilt, thrust and airspeed (verify/attainability.h): exact at a fixed tilt; over the "
-                     "differential-tilt window the hull of samples, an approximation within ~0.025 N m; a margin < 0 "
-                     "outside (lower bound on the distance); worst_margin null = a thrust the rotors cannot produce"},
-          {"evidence_file", "trajectory.csv column attainable_margin_Nm"}};
+          {"sets_transported", a.sets_transported},
+          {"samples_bounded", a.samples_bounded},
+          {"method", "each commanded moment against the attainable moment set at the sample's commanded collective tilt, "
+                     "thrust and airspeed (verify/attainability.h), the convex hull of its actuators' extreme moments (CGAL): "
+                     "exact at a fixed tilt; over the differential-tilt window the hull of samples, within ~0.025 N m. The "
+                     "margin is the Euclidean signed distance (>= 0 inside: to the boundary; < 0 outside: minus the distance "
+                     "to the set). A set made for one sample serves the next while its certified Hausdorff bound to theirs "
+                     "is at most a quarter of the margin (attainable_margin_bound_Nm: that sample's margin lies within "
+                     "+- it; 0: computed on its own set), so every inside/outside decision is that of the sample's own "
+                     "set; worst_margin is computed on its own set, within 0.01 N m of the least; null = a thrust the "
+                     "rotors cannot produce"},
+          {"evidence_file", "trajectory.csv columns attainable_margin_Nm, attainable_margin_bound_Nm"}};
 }
 
 json BudgetJson(const verify::IntegrationBudget& b, int n) {

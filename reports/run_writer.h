@@ -22,7 +22,7 @@
 
 namespace tricert::reports {
 
-inline constexpr const char* kResultSchema = "tricert.simulate/2";
+inline constexpr const char* kResultSchema = "tricert.simulate/3";
 
 /// The CSV text: a header line, then one row per sample (SI units; names carry units).
 std::string TrajectoryCsv(const sim::Scenario& scenario, const verify::CheckedFlight& f);

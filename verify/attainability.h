@@ -49,6 +49,14 @@
 ///    it, e.g. below its blend airspeed it does not use the elevons at all, and its stated
 ///    priorities may give up a moment for the thrust.
 ///
+/// THE MARGIN (SignedDistance) is the Euclidean signed distance to the set: inside, the
+/// distance to its boundary (the least facet slack); outside, minus the distance to the set
+/// (computed on the facets the moment sees: the nearest point lies on one of them); for a
+/// flat set, minus the distance to it (0 on it). It is 1-Lipschitz in the set: for any two
+/// compact convex sets K, K', |s(m, K) - s(m, K')| <= d_H(K, K') (s(m, K) = min over unit u
+/// of h_K(u) - u . m, h the support function), which is what lets a set built at one sample
+/// stand for the next ones (HausdorffBound, CheckTrajectoryAttainability).
+///
 /// Degenerate sets are results, not errors: a thrust outside what the rotors can produce in
 /// the whole window gives the EMPTY set (no point; every margin -infinity); a flat set
 /// (affine dimension < 3 within 1024 epsilon of its size: a fixed-delta slice, or all
@@ -113,12 +121,29 @@ class AttainableMomentSet {
   AttainableMomentSet(const AttainableMomentSet&) = delete;
   AttainableMomentSet& operator=(const AttainableMomentSet&) = delete;
 
-  /// Signed margin of a moment [N m]: min over facets of (offset - n . m). Inside (>= 0) it
-  /// is the exact Euclidean distance to the hull's boundary. Outside (< 0) it is minus the
-  /// largest facet-plane violation, which is a LOWER BOUND on the Euclidean distance to
-  /// the hull (equal to it when the nearest point of the hull lies inside a facet, smaller
-  /// near edges and vertices). -infinity when the set is empty; NaN for a non-finite m.
+  /// Signed margin of a moment [N m] (see THE MARGIN above): >= 0 inside, the distance to
+  /// the boundary; < 0 outside, minus the distance to the set. -infinity when the set is
+  /// empty; NaN for a non-finite m.
   double SignedDistance(const std::array<double, 3>& moment_Nm) const;
+  /// An upper bound on the Hausdorff distance [N m] between this set and the one built with
+  /// the same configuration and options at `op` (so the margin of any moment at `op` lies
+  /// within +- this of SignedDistance): 0 at this set's own operating point; +infinity when
+  /// the two sets are not built from the same delta slices (a breakpoint entered or left the
+  /// window, a slice emptied or filled) or `op` is out of range. Computed without a hull:
+  /// the slices' points at `op` against this set's, slice by slice (d_H of two hulls is at
+  /// most that of their generating point sets), plus the elevons' parallelogram, plus a
+  /// rounding allowance of 4 flat_tolerance_Nm().
+  double HausdorffBound(const OperatingPoint& op) const;
+  /// The set at `op` (same configuration and options) from this set's facet structure: the
+  /// same hull vertices (by name: their delta slice, cube corner or edge, elevon corner) at
+  /// their positions at `op`, with the same facets, kept only if that is still the convex
+  /// hull of the points at `op`: each facet's vertices coplanar and in convex order, and
+  /// every point at `op` inside every facet's plane (within flat_tolerance_Nm). Then the
+  /// result is the set the constructor builds at `op` (its facets, margins and volume, to
+  /// rounding), in tens of microseconds instead of a CGAL hull's milliseconds. Nothing when
+  /// the structure changed (a vertex appeared or vanished), the set is not 3D or `op` is out
+  /// of range: build it then.
+  std::optional<AttainableMomentSet> Transport(const OperatingPoint& op) const;
   /// SignedDistance(m) >= -tolerance (false for NaN and for the empty set).
   bool Contains(const std::array<double, 3>& moment_Nm, double tolerance_Nm = 0.0) const;
 
@@ -146,6 +171,7 @@ class AttainableMomentSet {
 
  private:
   struct Impl;
+  explicit AttainableMomentSet(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
@@ -163,21 +189,27 @@ struct AttainabilityQuery {
 
 struct TrajectoryCheckOptions {
   AttainabilityOptions set{};
-  /// The last set is reused while a_c, u1 and Va each stay within these of the operating
-  /// point it was built at (all >= 0; 0 rebuilds at every change). The margin is then that
-  /// of a set built at most this far away: a thrust step dT moves the rotors' slice
-  /// vertices by about dT x (lever arm) / cos(tilt), so keep them small.
-  double tilt_tolerance_rad{1e-6};
-  double thrust_tolerance_N{1e-4};
-  double airspeed_tolerance_m_s{1e-4};
+  /// A set built at an earlier sample serves a later one while its HausdorffBound to the
+  /// sample's operating point is at most reuse_fraction x |margin|: the sign of the margin is
+  /// then certain and its value known to within that fraction. Otherwise a set is built at
+  /// the sample. In [0, 1): 0 builds a set at every change of the operating point.
+  double reuse_fraction{0.25};
+  /// The reported worst margin is one computed on its sample's own set, and no sample's
+  /// margin can be lower than it by more than this [N m] (samples whose interval reaches
+  /// below are rebuilt until none does). >= 0, finite.
+  double worst_margin_resolution_Nm{0.01};
 };
 
 /// Per sample: its margin (SignedDistance of the commanded moment; -infinity when the set
-/// was empty, i.e. the thrust itself was not attainable, or the moment not finite) and
-/// whether a set was built for it.
+/// was empty, i.e. the thrust itself was not attainable, or the moment not finite), how far
+/// the margin of the sample's own set can be from it, and whether a set was built for it.
 struct AttainabilitySample {
   double t_s{0.0};
   double margin_Nm{0.0};
+  /// The margin at the sample's own operating point lies in margin_Nm +- this [N m] (0 when
+  /// the set was built at the sample or at the same operating point): the HausdorffBound of
+  /// the reused set; always below |margin_Nm|, so the sign is that of the sample's own set.
+  double margin_bound_Nm{0.0};
   bool set_built{false};
   bool set_empty{false};
 };
@@ -193,12 +225,18 @@ struct TrajectoryAttainability {
   std::optional<double> first_outside_s;  ///< first t with margin < 0
   double time_empty_s{0.0};  ///< part of time_outside_s where the thrust was unattainable
   std::size_t sets_built{0};
+  std::size_t sets_transported{0};  ///< of sets_built, those made by Transport (no CGAL hull)
+  std::size_t samples_bounded{0};  ///< samples whose margin_bound_Nm > 0
 };
 
-/// Checks each commanded moment against the attainable set of its sample's a_c, u1 and Va.
-/// Throws std::invalid_argument for no sample, a time that is not finite or not strictly
-/// increasing, a tolerance < 0, or a sample whose operating point the set refuses (the
-/// message names the sample index and time); ConfigError for an invalid config.
+/// Checks each commanded moment against the attainable set of its sample's a_c, u1 and Va,
+/// building a set only where a reused one cannot decide (TrajectoryCheckOptions). The
+/// inside/outside classification of every sample, time_outside_s, samples_outside and
+/// first_outside_s are those of each sample's own set; worst_margin_Nm is a margin of its
+/// sample's own set, within worst_margin_resolution_Nm of the least. Throws
+/// std::invalid_argument for no sample, a time that is not finite or not strictly
+/// increasing, an option out of range, or a sample whose operating point the set refuses
+/// (the message names the sample index and time); ConfigError for an invalid config.
 TrajectoryAttainability CheckTrajectoryAttainability(const controller::AllocationConfig& config,
                                                      const std::vector<AttainabilityQuery>& samples,
                                                      const TrajectoryCheckOptions& options = {});

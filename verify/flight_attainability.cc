@@ -6,14 +6,6 @@
 
 namespace tricert::verify {
 
-TrajectoryCheckOptions FlightCheckOptions() {
-  TrajectoryCheckOptions o;
-  o.tilt_tolerance_rad = 1e-6;
-  o.thrust_tolerance_N = 1e-3;
-  o.airspeed_tolerance_m_s = 1e-3;
-  return o;
-}
-
 TrajectoryAttainability CheckFlightAttainability(const sim::Scenario& scenario, const sim::SimulationResult& r,
                                                  const TrajectoryCheckOptions& options) {
   if (r.samples.empty()) throw std::invalid_argument("CheckFlightAttainability: the flight has no recorded samples");

@@ -14,15 +14,9 @@
 
 namespace tricert::verify {
 
-/// The options a flight is checked with: the default set (17 delta samples plus the
-/// breakpoints, thrust constrained), rebuilt when the tilt moves by 1e-6 rad, the thrust
-/// by 1e-3 N or the airspeed by 1e-3 m/s (a 1e-3 N thrust step moves the set by about
-/// 1e-3 x 0.6 m = 6e-4 N m, far below its 0.025 N m sampling error).
-TrajectoryCheckOptions FlightCheckOptions();
-
 /// Checks the flight's recorded samples (r.samples must not be empty). A commanded thrust
 /// outside what the rotors can produce (the empty set) counts as outside.
 TrajectoryAttainability CheckFlightAttainability(const sim::Scenario& scenario, const sim::SimulationResult& r,
-                                                 const TrajectoryCheckOptions& options = FlightCheckOptions());
+                                                 const TrajectoryCheckOptions& options = {});
 
 }  // namespace tricert::verify

@@ -171,7 +171,7 @@ TEST(CliTest, SimulateCase1WritesTrajectoryAndResult) {
 
   // result.json: the verdict and every channel's summary.
   const auto j = nlohmann::json::parse(ReadText(out / "result.json"));
-  EXPECT_EQ(j["schema"], "tricert.simulate/2");
+  EXPECT_EQ(j["schema"], "tricert.simulate/3");
   EXPECT_EQ(j["verdict"], "fail");
   EXPECT_EQ(j["barrier_verdict"], "pass");
   EXPECT_EQ(j["gains"], "IAOBS");

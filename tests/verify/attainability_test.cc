@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -85,6 +86,56 @@ struct Parallelepiped {
     return v;
   }
 };
+
+/// The exact Euclidean distance from m to the parallelepiped, by its faces: the nearest
+/// point A T minimises |A T - m|^2 over the box, so its free coordinates (those strictly
+/// inside (0, Tmax)) solve the least-squares problem with the others fixed at 0 or Tmax.
+/// Every choice of fixed coordinates and values is solved (Cramer's rule on the normal
+/// equations, at most 3x3) and the feasible solutions compared.
+double ExactDistance(const Parallelepiped& p, const Vec& m) {
+  double best = kInf;
+  for (int code = 0; code < 27; ++code) {  // each coordinate: 0 free, 1 at 0, 2 at Tmax
+    std::array<int, 3> how{code % 3, code / 3 % 3, code / 9};
+    std::array<double, 3> t{};
+    std::vector<int> free;
+    Vec rhs = m;
+    for (int i = 0; i < 3; ++i) {
+      if (how[i] == 0) {
+        free.push_back(i);
+      } else {
+        t[i] = how[i] == 1 ? 0.0 : p.tmax;
+        for (int j = 0; j < 3; ++j) rhs[j] -= p.col[i][j] * t[i];
+      }
+    }
+    const std::size_t n = free.size();
+    if (n > 0) {
+      // Normal equations G x = b, G_ab = col_a . col_b, b_a = col_a . rhs.
+      std::array<std::array<double, 3>, 3> g{};
+      std::array<double, 3> b{};
+      for (std::size_t a = 0; a < n; ++a) {
+        b[a] = Dot(p.col[free[a]], rhs);
+        for (std::size_t c = 0; c < n; ++c) g[a][c] = Dot(p.col[free[a]], p.col[free[c]]);
+      }
+      const auto det = [&](const std::array<std::array<double, 3>, 3>& q) {
+        if (n == 1) return q[0][0];
+        if (n == 2) return q[0][0] * q[1][1] - q[0][1] * q[1][0];
+        return q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) - q[0][1] * (q[1][0] * q[2][2] - q[1][2] * q[2][0]) +
+               q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+      };
+      const double d = det(g);
+      bool feasible = true;
+      for (std::size_t a = 0; a < n; ++a) {
+        auto q = g;
+        for (std::size_t r = 0; r < n; ++r) q[r][a] = b[r];
+        t[free[a]] = det(q) / d;
+        feasible = feasible && t[free[a]] >= 0.0 && t[free[a]] <= p.tmax;
+      }
+      if (!feasible) continue;
+    }
+    best = std::min(best, Norm(Sub(p.Map(t), m)));
+  }
+  return best;
+}
 
 Parallelepiped ExactParallelepiped(const AllocationConfig& c, double a0, double a1) {
   Parallelepiped p;
@@ -205,11 +256,12 @@ TEST_P(ParallelepipedTest, RandomPointsAreClassifiedAndMarginsAreExact) {
     const double excess = tmax * (0.02 + 0.48 * rng.Uniform(k + 100000, 0));
     t_out[i] = rng.Uniform(k + 100000, 1) < 0.5 ? -excess : tmax + excess;
     const Vec m_out = exact.Map(t_out);
-    // THEN it is outside, its margin is minus the largest exact plane violation, and that is
-    // a lower bound on its distance: at most the distance to a point of the set
+    // THEN it is outside and its margin is minus its exact Euclidean distance to the set:
+    // at least the largest plane violation, at most the distance to a point of the set
     EXPECT_FALSE(set.Contains(m_out)) << "k = " << k;
     const double margin = set.SignedDistance(m_out);
-    EXPECT_TRUE(CompareNear(margin, exact.Margin(m_out), 0.0, tol.offset)) << "k = " << k;
+    EXPECT_TRUE(CompareNear(margin, -ExactDistance(exact, m_out), 0.0, tol.offset)) << "k = " << k;
+    EXPECT_LE(margin, exact.Margin(m_out) + tol.offset) << "k = " << k;
     std::array<double, 3> t_clamped = t_out;
     for (double& v : t_clamped) v = std::clamp(v, 0.0, tmax);
     EXPECT_LE(-margin, Norm(Sub(m_out, exact.Map(t_clamped))) + tol.offset) << "k = " << k;
@@ -546,26 +598,188 @@ TEST(TrajectoryAttainabilityTest, ReportsMarginsTimeOutsideAndWorst) {
   EXPECT_EQ(r.time_empty_s, 0.0);
 }
 
-TEST(TrajectoryAttainabilityTest, RebuildsOnlyBeyondTheTolerances) {
-  // GIVEN a thrust that drifts by 1e-5 N per sample, then steps by 1 N, then the tilt moves
+/// The support function of a set's vertices in direction u.
+double Support(const std::vector<Vec>& vertices, const Vec& u) {
+  double h = -kInf;
+  for (const Vec& v : vertices) h = std::max(h, Dot(u, v));
+  return h;
+}
+
+/// A random walk of operating points over the flight envelope (tilt in [0, 100] deg, thrust
+/// 30-140 N, airspeed 0-25 m/s) with random moment demands of up to 60 N m per axis, one
+/// sample every 10 ms; steps of up to `step` times the full range per sample.
+std::vector<AttainabilityQuery> RandomTrajectory(std::uint64_t seed, int n, double step) {
+  const CounterRng rng(seed, 7);
+  std::vector<AttainabilityQuery> q;
+  double ac = 0.3, u1 = 88.0, va = 5.0;
+  for (int k = 0; k < n; ++k) {
+    const auto u = [&](int j) { return 2.0 * rng.Uniform(static_cast<std::uint64_t>(k), j) - 1.0; };
+    ac = std::clamp(ac + step * 100 * kDeg * u(0), 0.0, 100 * kDeg);
+    u1 = std::clamp(u1 + step * 110.0 * u(1), 30.0, 140.0);
+    va = std::clamp(va + step * 25.0 * u(2), 0.0, 25.0);
+    q.push_back({0.01 * k, ac, u1, va, {60.0 * u(3), 60.0 * u(4), 60.0 * u(5)}});
+  }
+  return q;
+}
+
+TEST(AttainableMomentSetTest, HausdorffBoundHoldsTheSupportFunctions) {
+  // GIVEN pairs of operating points near each other across the envelope (steps of 0.1 %
+  // to 3 % of the range), and the sets built at both
+  const AllocationConfig c = Flight();
+  const CounterRng rng(2026, 53);
+  int compared = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const double scale = std::pow(10.0, -3.0 + 1.5 * rng.Uniform(k, 0));
+    const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
+    const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
+                           a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
+                           std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+    const AttainableMomentSet sa(c, a), sb(c, b);
+    // WHEN the bound is computed from the first set to the second operating point
+    const double eps = sa.HausdorffBound(b);
+    EXPECT_EQ(sa.HausdorffBound(a), 0.0);
+    if (!std::isfinite(eps)) continue;  // not comparable: the other set is built instead
+    ++compared;
+    EXPECT_EQ(sa.IsEmpty(), sb.IsEmpty()) << "k = " << k;
+    if (sa.IsEmpty()) {
+      EXPECT_EQ(eps, 0.0) << "k = " << k;  // two empty sets
+      continue;
+    }
+    // THEN in 200 random directions the support functions differ by no more than it, and it
+    // is not wildly loose (the largest support difference is at least 1 % of it, or it is
+    // rounding)
+    const auto va = sa.Vertices(), vb = sb.Vertices();
+    double largest = 0.0;
+    for (std::uint64_t j = 0; j < 200; ++j) {
+      Vec u{2 * rng.Uniform(1000 * k + j, 7) - 1, 2 * rng.Uniform(1000 * k + j, 8) - 1, 2 * rng.Uniform(1000 * k + j, 9) - 1};
+      const double len = Norm(u);
+      u = {u[0] / len, u[1] / len, u[2] / len};
+      const double diff = std::abs(Support(va, u) - Support(vb, u));
+      largest = std::max(largest, diff);
+      EXPECT_LE(diff, eps) << "k = " << k << " j = " << j;
+    }
+    EXPECT_TRUE(largest >= 0.01 * eps || eps < 1e-9) << "k = " << k << ": " << largest << " vs bound " << eps;
+  }
+  // AND most nearby pairs are comparable
+  EXPECT_GT(compared, 150);
+}
+
+TEST(AttainableMomentSetTest, ATransportedSetIsTheBuiltOne) {
+  // GIVEN pairs of operating points near each other across the envelope (as in the test
+  // above), and random moments in a box 1.5 times the set's
+  const AllocationConfig c = Flight();
+  const CounterRng rng(2026, 59);
+  int transported = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const double scale = std::pow(10.0, -4.0 + 2.0 * rng.Uniform(k, 0));
+    const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
+    const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
+                           a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
+                           std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+    const AttainableMomentSet sa(c, a), sb(c, b);
+    // WHEN the first is transported to the second operating point
+    const std::optional<AttainableMomentSet> t = sa.Transport(b);
+    if (!t) continue;  // the structure changed: the set is built instead
+    ++transported;
+    // THEN it is the set built there: its volume, its vertices and the margins of 100 random
+    // moments, to rounding (1e-9 N m; margins of ~10 N m)
+    EXPECT_NEAR(t->Volume(), sb.Volume(), 1e-9 * sb.Volume()) << "k = " << k;
+    EXPECT_EQ(t->Dimension(), 3);
+    // (the same polytope: each one's vertices in the other; a transported vertex may now lie
+    // on an edge or a facet, where CGAL drops it)
+    const auto vt = t->Vertices(), vb = sb.Vertices();
+    for (const Vec& v : vt) EXPECT_GE(sb.SignedDistance(v), -1e-9) << "k = " << k;
+    for (const Vec& v : vb) EXPECT_GE(t->SignedDistance(v), -1e-9) << "k = " << k;
+    Vec lo = vb.front(), hi = vb.front();
+    for (const Vec& v : vb) {
+      for (int j = 0; j < 3; ++j) lo[j] = std::min(lo[j], v[j]), hi[j] = std::max(hi[j], v[j]);
+    }
+    for (std::uint64_t j = 0; j < 100; ++j) {
+      Vec m{};
+      for (int i = 0; i < 3; ++i) {
+        m[i] = 0.5 * (lo[i] + hi[i]) + 0.75 * (hi[i] - lo[i]) * (2 * rng.Uniform(1000 * k + j, 7 + static_cast<std::uint64_t>(i)) - 1);
+      }
+      EXPECT_NEAR(t->SignedDistance(m), sb.SignedDistance(m), 1e-9) << "k = " << k << " j = " << j;
+    }
+  }
+  // AND most nearby pairs keep their structure
+  EXPECT_GT(transported, 100);
+}
+
+TEST(TrajectoryAttainabilityTest, ReusedMarginsAgreeWithEachSamplesOwnSet) {
+  // GIVEN random trajectories over the envelope: slow (0.1 % of the range per sample, as
+  // a flight), and fast (2 %), 400 samples each with random demands
+  const AllocationConfig c = Flight();
+  for (const double step : {1e-3, 2e-2}) {
+    const auto q = RandomTrajectory(static_cast<std::uint64_t>(1e6 * step), 400, step);
+    // WHEN checked with reuse (the default) and with a set at every sample (fraction 0)
+    const TrajectoryAttainability r = CheckTrajectoryAttainability(c, q);
+    TrajectoryCheckOptions every;
+    every.reuse_fraction = 0.0;
+    const TrajectoryAttainability e = CheckTrajectoryAttainability(c, q, every);
+    EXPECT_EQ(e.sets_built, q.size());
+    EXPECT_EQ(e.samples_bounded, 0u);
+    ASSERT_EQ(r.samples.size(), q.size());
+    std::size_t bounded = 0;
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      const AttainabilitySample& x = r.samples[k];
+      // THEN each margin is within its stated bound of the margin on the sample's own set,
+      // the bound at most a quarter of it, and the classification is the same
+      const double own = AttainableMomentSet(c, {q[k].collective_tilt_rad, q[k].thrust_N, q[k].airspeed_m_s})
+                             .SignedDistance(q[k].moment_Nm);
+      // (sets transported from a neighbour's are the built ones to rounding: 1e-9 N m)
+      EXPECT_NEAR(e.samples[k].margin_Nm, own, 1e-9) << k;
+      EXPECT_LE(std::abs(x.margin_Nm - own), x.margin_bound_Nm + 1e-9) << "step " << step << " k = " << k;
+      EXPECT_LE(x.margin_bound_Nm, 0.25 * std::abs(x.margin_Nm)) << k;
+      EXPECT_EQ(x.margin_Nm < 0.0, own < 0.0) << k;
+      if (x.margin_bound_Nm == 0.0) {
+        EXPECT_NEAR(x.margin_Nm, own, 1e-9) << k;  // built, or transported (to rounding)
+      }
+      bounded += x.margin_bound_Nm > 0.0 ? 1 : 0;
+    }
+    EXPECT_EQ(r.samples_bounded, bounded);
+    // AND the totals are the same as with a set at every sample; the worst margin is one
+    // on its own set and within the 0.01 N m resolution of the least
+    EXPECT_EQ(r.samples_outside, e.samples_outside);
+    EXPECT_EQ(r.time_outside_s, e.time_outside_s);
+    EXPECT_EQ(r.first_outside_s, e.first_outside_s);
+    EXPECT_EQ(r.time_empty_s, e.time_empty_s);
+    EXPECT_LE(r.worst_margin_Nm, e.worst_margin_Nm + 0.01);
+    EXPECT_GE(r.worst_margin_Nm, e.worst_margin_Nm - 1e-9);
+    const std::size_t w = static_cast<std::size_t>(std::llround(r.worst_margin_t_s / 0.01));
+    EXPECT_NEAR(r.worst_margin_Nm, e.samples[w].margin_Nm, 1e-9);
+    // AND the slow trajectory builds far fewer sets than it has samples
+    if (step == 1e-3) {
+      EXPECT_LT(r.sets_built, q.size() / 4) << r.sets_built;
+    }
+  }
+}
+
+TEST(TrajectoryAttainabilityTest, ASetIsBuiltWhereTheReusedOneCannotDecide) {
+  // GIVEN hover samples whose thrust drifts by 1e-3 N per sample with a 10 N m pitch demand
+  // (margin ~20 N m), and one sample demanding a pitch within 1 mN m of the limit
   const AllocationConfig c = Flight();
   auto q = HoverQueries(88.0, 8);
-  for (int k = 0; k < 8; ++k) q[k].thrust_N = 88.0 + 1e-5 * k;
-  q[5].thrust_N = q[6].thrust_N = 89.0;
-  q[7].thrust_N = 89.0;
-  q[7].collective_tilt_rad = 0.1;
-  // WHEN checked with the default tolerances (1e-4 N, 1e-6 rad)
+  for (int k = 0; k < 8; ++k) {
+    q[k].thrust_N = 88.0 + 1e-3 * k;
+    q[k].moment_Nm = {0.0, 10.0, 0.0};
+  }
+  // (the pitch limit of the first set, by bisection)
+  const AttainableMomentSet first(c, {0.0, 88.0, 0.0});
+  double lo = 10.0, hi = 100.0;
+  for (int i = 0; i < 60; ++i) (first.SignedDistance({0.0, 0.5 * (lo + hi), 0.0}) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  q[6].moment_Nm = {0.0, lo - 1e-3, 0.0};
   const TrajectoryAttainability r = CheckTrajectoryAttainability(c, q);
-  // THEN sets are built at samples 0 (first), 5 (thrust step) and 7 (tilt), and the drift of
-  // 4e-5 N within the tolerance reuses the first
+  // THEN the first set serves the drift (bounded margins), and the sample near the limit has a
+  // set of its own
   std::vector<bool> built;
-  for (const auto& s : r.samples) built.push_back(s.set_built);
-  EXPECT_EQ(built, (std::vector<bool>{true, false, false, false, false, true, false, true}));
-  EXPECT_EQ(r.sets_built, 3u);
-  // AND with zero tolerances every change rebuilds
-  TrajectoryCheckOptions exact;
-  exact.thrust_tolerance_N = exact.tilt_tolerance_rad = exact.airspeed_tolerance_m_s = 0.0;
-  EXPECT_EQ(CheckTrajectoryAttainability(c, q, exact).sets_built, 7u);
+  for (const auto& x : r.samples) built.push_back(x.set_built);
+  EXPECT_EQ(built, (std::vector<bool>{true, false, false, false, false, false, true, false}));
+  EXPECT_EQ(r.samples[0].margin_bound_Nm, 0.0);
+  EXPECT_GT(r.samples[3].margin_bound_Nm, 0.0);
+  EXPECT_EQ(r.samples[6].margin_bound_Nm, 0.0);
+  EXPECT_EQ(r.sets_built, 2u);
+  EXPECT_EQ(r.samples_bounded, 6u);
 }
 
 TEST(TrajectoryAttainabilityTest, UnattainableThrustCountsAsOutside) {
@@ -608,8 +822,12 @@ TEST(TrajectoryAttainabilityTest, BadInputsAreRefusedWithTheSample) {
   q[1].collective_tilt_rad = 3.0;
   EXPECT_THAT(message(q), HasSubstr("sample 1 (t = 0.01 s): AttainableMomentSet: collective_tilt_rad = 3"));
   TrajectoryCheckOptions o;
-  o.thrust_tolerance_N = -1.0;
-  EXPECT_THAT(message(HoverQueries(88.0, 2), o), HasSubstr("thrust_tolerance_N = -1: expected a number >= 0"));
+  o.reuse_fraction = 1.0;
+  EXPECT_THAT(message(HoverQueries(88.0, 2), o), HasSubstr("reuse_fraction = 1: expected a number in [0, 1)"));
+  o = {};
+  o.worst_margin_resolution_Nm = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(message(HoverQueries(88.0, 2), o),
+              HasSubstr("worst_margin_resolution_Nm = nan: expected a finite number >= 0"));
 }
 
 }  // namespace
