@@ -123,10 +123,6 @@ void BM_Flight(benchmark::State& state, const char* name, double reuse_fraction,
 }
 
 BENCHMARK(BM_Bound)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Flight, dbg2_r1, "paper_case2", 0.25, 0.1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, dbg2_r4, "paper_case2", 0.25, 0.4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, dbg2_f5_r4, "paper_case2", 0.5, 0.4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, dbg1_r4, "paper_case1", 0.25, 1.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2", 0.25)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Flight, paper_case1, "paper_case1", 0.25)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover, "paper_case1_full_hover", 0.25)->Unit(benchmark::kMillisecond);

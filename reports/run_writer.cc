@@ -191,7 +191,7 @@ json AttainabilityJson(const verify::TrajectoryAttainability& a) {
                      "to the set). A set made for one sample serves the next while its certified Hausdorff bound to theirs "
                      "is at most a quarter of the margin (attainable_margin_bound_Nm: that sample's margin lies within "
                      "+- it; 0: computed on its own set), so every inside/outside decision is that of the sample's own "
-                     "set; worst_margin is computed on its own set, within 0.01 N m of the least; null = a thrust the "
+                     "set; worst_margin is computed on its own set, within 0.025 N m (the set's own sampling error) of the least; null = a thrust the "
                      "rotors cannot produce"},
           {"evidence_file", "trajectory.csv columns attainable_margin_Nm, attainable_margin_bound_Nm"}};
 }

@@ -196,8 +196,10 @@ struct TrajectoryCheckOptions {
   double reuse_fraction{0.25};
   /// The reported worst margin is one computed on its sample's own set, and no sample's
   /// margin can be lower than it by more than this [N m] (samples whose interval reaches
-  /// below are rebuilt until none does). >= 0, finite.
-  double worst_margin_resolution_Nm{0.01};
+  /// below get sets of their own until none does). >= 0, finite. Default 0.025 N m: the
+  /// 17-sample set's own error against the true attainable set (the file comment), below
+  /// which a finer worst margin says nothing more about the vehicle.
+  double worst_margin_resolution_Nm{0.025};
 };
 
 /// Per sample: its margin (SignedDistance of the commanded moment; -infinity when the set

@@ -739,12 +739,12 @@ TEST(TrajectoryAttainabilityTest, ReusedMarginsAgreeWithEachSamplesOwnSet) {
     }
     EXPECT_EQ(r.samples_bounded, bounded);
     // AND the totals are the same as with a set at every sample; the worst margin is one
-    // on its own set and within the 0.01 N m resolution of the least
+    // on its own set and within the 0.025 N m resolution of the least
     EXPECT_EQ(r.samples_outside, e.samples_outside);
     EXPECT_EQ(r.time_outside_s, e.time_outside_s);
     EXPECT_EQ(r.first_outside_s, e.first_outside_s);
     EXPECT_EQ(r.time_empty_s, e.time_empty_s);
-    EXPECT_LE(r.worst_margin_Nm, e.worst_margin_Nm + 0.01);
+    EXPECT_LE(r.worst_margin_Nm, e.worst_margin_Nm + 0.025);
     EXPECT_GE(r.worst_margin_Nm, e.worst_margin_Nm - 1e-9);
     const std::size_t w = static_cast<std::size_t>(std::llround(r.worst_margin_t_s / 0.01));
     EXPECT_NEAR(r.worst_margin_Nm, e.samples[w].margin_Nm, 1e-9);
