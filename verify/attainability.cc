@@ -416,6 +416,14 @@ struct AttainableMomentSet::Impl {
 
   Generator generator() const { return {config, allocator, options}; }
 
+  /// Where a moment is against a 3D set: its margin, the facet of the least slack (inside)
+  /// or of the nearest point (outside), and the most violated facet.
+  struct Location {
+    double margin{0.0};
+    std::size_t facet{0}, most_violated{0};
+  };
+  Location Locate(const Vec3& m) const;
+
   /// Adds the half-space n . m <= max over `vertices` of n . v: the offset is taken over
   /// every vertex, so that the facets contain the whole vertex set whatever the rounding of
   /// a normal.
@@ -822,19 +830,101 @@ double AttainableMomentSet::SignedDistance(const std::array<double, 3>& m) const
     case 2: return -PolygonDistance(m, s.flat_vertices, s.flat_normal);
     default: break;
   }
+  return s.Locate(m).margin;
+}
+
+AttainableMomentSet::Impl::Location AttainableMomentSet::Impl::Locate(const Vec3& m) const {
   // Inside: the least slack is the distance to the boundary. Outside: the nearest point of
   // the hull lies on a facet whose plane m violates (the normal cone there holds m - p),
   // so the distance is the least distance to those facets' polygons.
+  Location at;
   double margin = kInf;
-  for (const Facet& f : s.facets) margin = std::min(margin, f.offset - Dot(f.normal, m));
-  if (margin >= 0.0) return margin;
+  for (std::size_t j = 0; j < facets.size(); ++j) {
+    const double slack = facets[j].offset - Dot(facets[j].normal, m);
+    if (slack < margin) margin = slack, at.facet = at.most_violated = j;
+  }
+  if (margin >= 0.0) {
+    at.margin = margin;
+    return at;
+  }
   double distance = kInf;
-  for (std::size_t j = 0; j < s.facets.size(); ++j) {
-    const Facet& f = s.facets[j];
-    if (Dot(f.normal, m) - f.offset > 0.0) distance = std::min(distance, PolygonDistance(m, s.polygons[j], f.normal));
+  for (std::size_t j = 0; j < facets.size(); ++j) {
+    const Facet& f = facets[j];
+    if (Dot(f.normal, m) - f.offset > 0.0) {
+      const double d = PolygonDistance(m, polygons[j], f.normal);
+      if (d < distance) distance = d, at.facet = j;
+    }
   }
   // (the largest violation is a lower bound on the distance: rounding cannot go below it)
-  return -std::max(distance, -margin);
+  at.margin = -std::max(distance, -margin);
+  return at;
+}
+
+std::optional<std::pair<double, double>> AttainableMomentSet::MarginInterval(const std::array<double, 3>& m,
+                                                                             const OperatingPoint& op) const {
+  const Impl& s = *impl_;
+  if (s.dimension != 3 || OperatingPointError(s.config, op)) return std::nullopt;
+  if (!(std::isfinite(m[0]) && std::isfinite(m[1]) && std::isfinite(m[2]))) return std::nullopt;
+  PointSources g;
+  g.sources.reserve(s.sources.sources.size());
+  s.generator()(op, op.collective_tilt_rad == s.op.collective_tilt_rad ? &s.sources : nullptr, &g);
+  if (g.Empty()) return std::nullopt;
+  // Each vertex v of this set and a point v' of the set at op (its namesake, or the nearest
+  // point of its slice... of any slice): |v - v'| bounds how far v is from that set.
+  std::vector<double> disp(s.hull_vertices.size());
+  for (std::size_t i = 0; i < disp.size(); ++i) {
+    const Vec3& v = s.hull_vertices[i];
+    const std::optional<Vec3> w = s.hull_keys[i] >= 0 ? g.Find(s.hull_keys[i]) : std::nullopt;
+    double d = w ? Norm(Sub(v, *w)) : kInf;
+    if (!w) {
+      for (const PointSources::Source& x : g.sources) {
+        for (int a = 0; a < x.count; ++a) {
+          if (g.elevon_count == 0) d = std::min(d, Norm(Sub(v, x.points[a])));
+          for (int e = 0; e < g.elevon_count; ++e) d = std::min(d, Norm(Sub(v, Add(x.points[a], g.elevon[e]))));
+        }
+      }
+    }
+    disp[i] = d;
+  }
+  const auto facet_disp = [&](std::size_t j) {
+    double d = 0.0;
+    for (const std::size_t i : s.facet_vertices[j]) d = std::max(d, disp[i]);
+    return d;
+  };
+  // The support of the set at op in a direction: the largest n . p over its points.
+  const auto support = [&g](const Vec3& n) {
+    double h = -kInf;
+    for (const PointSources::Source& x : g.sources) {
+      for (int a = 0; a < x.count; ++a) {
+        if (g.elevon_count == 0) h = std::max(h, Dot(n, x.points[a]));
+        for (int e = 0; e < g.elevon_count; ++e) h = std::max(h, Dot(n, Add(x.points[a], g.elevon[e])));
+      }
+    }
+    return h;
+  };
+  const Impl::Location at = s.Locate(m);
+  double lo = 0.0, hi = 0.0;
+  if (at.margin >= 0.0) {
+    // Inside. Lower: for a direction u in the normal cone of vertex v, h'(u) >= u . v' >=
+    // h(u) - |v - v'|, and u . (v - m) >= the least slack of v's facets (m inside): so the
+    // margin at op is at least min over facets of (slack - the largest |v - v'| of its
+    // vertices). Upper: the margin at op is at most h'(n) - n . m for any unit n (n: the
+    // nearest facet's normal).
+    lo = kInf;
+    for (std::size_t j = 0; j < s.facets.size(); ++j) {
+      lo = std::min(lo, s.facets[j].offset - Dot(s.facets[j].normal, m) - facet_disp(j));
+    }
+    hi = support(s.facets[at.facet].normal) - Dot(s.facets[at.facet].normal, m);
+  } else {
+    // Outside. Lower: the nearest point p = sum l_i v_i of the nearest facet's polygon has
+    // sum l_i v'_i in the set at op, within the largest |v_i - v'_i| of p. Upper: the
+    // distance at op is at least n . m - h'(n) (n: the most violated facet's normal).
+    lo = at.margin - facet_disp(at.facet);
+    const Vec3& n = s.facets[at.most_violated].normal;
+    hi = -(Dot(n, m) - support(n));
+  }
+  const double rounding = 4.0 * s.flat_tol;
+  return std::pair{lo - rounding, std::max(lo, hi) + rounding};
 }
 
 double AttainableMomentSet::HausdorffBound(const OperatingPoint& op) const {
@@ -944,9 +1034,10 @@ TrajectoryAttainability CheckTrajectoryAttainability(const controller::Allocatio
 
   TrajectoryAttainability r;
   r.samples.resize(samples.size());
-  // The margin of sample k on `set` if it decides: its HausdorffBound to the sample's own
-  // set within reuse_fraction of |margin| (a non-finite command is outside whatever the
-  // set: -infinity, exactly).
+  // The margin of sample k from `set` if it decides: an interval on the margin of the
+  // sample's own set whose half-width is within reuse_fraction of its centre's magnitude,
+  // from the set's HausdorffBound (cheap) or else its MarginInterval (local, tighter). A
+  // non-finite command is outside whatever the set: -infinity, exactly.
   const auto bounded = [&](const AttainableMomentSet& set, std::size_t k) -> std::optional<AttainabilitySample> {
     const AttainabilityQuery& q = samples[k];
     AttainabilitySample out{q.t_s, -kInf, 0.0, false, set.IsEmpty()};
@@ -954,7 +1045,16 @@ TrajectoryAttainability CheckTrajectoryAttainability(const controller::Allocatio
     const double eps = set.HausdorffBound(op_of(q));
     out.margin_Nm = set.SignedDistance(q.moment_Nm);
     out.margin_bound_Nm = eps;
-    if (eps == 0.0 || (eps < kInf && eps <= options.reuse_fraction * std::abs(out.margin_Nm))) return out;
+    const auto decides = [&options](const AttainabilitySample& x) {
+      return x.margin_bound_Nm == 0.0 ||
+             (x.margin_bound_Nm < kInf && x.margin_bound_Nm <= options.reuse_fraction * std::abs(x.margin_Nm));
+    };
+    if (decides(out)) return out;
+    if (const auto iv = set.MarginInterval(q.moment_Nm, op_of(q))) {
+      out.margin_Nm = 0.5 * (iv->first + iv->second);
+      out.margin_bound_Nm = 0.5 * (iv->second - iv->first);
+      if (out.margin_bound_Nm > 0.0 && decides(out)) return out;
+    }
     return std::nullopt;
   };
   const auto exact = [&](const AttainableMomentSet& set, std::size_t k) {

@@ -134,6 +134,14 @@ class AttainableMomentSet {
   /// most that of their generating point sets), plus the elevons' parallelogram, plus a
   /// rounding allowance of 4 flat_tolerance_Nm().
   double HausdorffBound(const OperatingPoint& op) const;
+  /// Bounds [lo, hi] on the margin of `moment_Nm` against the set at `op` (same
+  /// configuration and options), from this set's facets and the points at `op`, without a
+  /// hull: local to the moment (the facets near it), so much tighter than
+  /// SignedDistance +- HausdorffBound where the set moves unevenly (a tilt change moves the
+  /// front rotors' slice vertices far more than the rest). Nothing for a set that is not 3D,
+  /// an empty set at `op`, an `op` out of range or a non-finite moment.
+  std::optional<std::pair<double, double>> MarginInterval(const std::array<double, 3>& moment_Nm,
+                                                          const OperatingPoint& op) const;
   /// The set at `op` (same configuration and options) from this set's facet structure: the
   /// same hull vertices (by name: their delta slice, cube corner or edge, elevon corner) at
   /// their positions at `op`, with the same facets, kept only if that is still the convex

@@ -664,6 +664,41 @@ TEST(AttainableMomentSetTest, HausdorffBoundHoldsTheSupportFunctions) {
   EXPECT_GT(compared, 150);
 }
 
+TEST(AttainableMomentSetTest, MarginIntervalHoldsTheBuiltSetsMargin) {
+  // GIVEN pairs of nearby operating points (0.01 % to 1 % of the range apart) and random
+  // moments inside and outside
+  const AllocationConfig c = Flight();
+  const CounterRng rng(2026, 61);
+  int tighter = 0, compared = 0;
+  for (std::uint64_t k = 0; k < 150; ++k) {
+    const double scale = std::pow(10.0, -4.0 + 2.0 * rng.Uniform(k, 0));
+    const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
+    const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
+                           a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
+                           std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+    const AttainableMomentSet sa(c, a), sb(c, b);
+    if (sa.Dimension() != 3 || sb.IsEmpty()) continue;
+    const double eps = sa.HausdorffBound(b);
+    for (std::uint64_t j = 0; j < 40; ++j) {
+      const Vec m{40 * (2 * rng.Uniform(100 * k + j, 7) - 1), 40 * (2 * rng.Uniform(100 * k + j, 8) - 1),
+                  40 * (2 * rng.Uniform(100 * k + j, 9) - 1)};
+      // WHEN the first set bounds the margin at the second operating point
+      const auto iv = sa.MarginInterval(m, b);
+      ASSERT_TRUE(iv.has_value()) << "k = " << k;
+      // THEN the built set's margin is inside the interval, which is no wider than the
+      // Hausdorff bound's where that is finite, and mostly narrower
+      const double own = sb.SignedDistance(m);
+      EXPECT_LE(iv->first, own + 1e-9) << "k = " << k << " j = " << j;
+      EXPECT_GE(iv->second, own - 1e-9) << "k = " << k << " j = " << j;
+      if (std::isfinite(eps)) {
+        ++compared;
+        tighter += iv->second - iv->first < 2 * eps ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(tighter, compared / 2) << tighter << " of " << compared;
+}
+
 TEST(AttainableMomentSetTest, ATransportedSetIsTheBuiltOne) {
   // GIVEN pairs of operating points near each other across the envelope (as in the test
   // above), and random moments in a box 1.5 times the set's
