@@ -14,8 +14,9 @@
 ///                    items_processed = samples, so 1 / items_per_second is the cost per
 ///                    sample (issue 10's target: <= 2 us per sample on paper_case2); counters
 ///                    sets (sets built) and bounded (samples served by a reused set)
-///   Flight/NAME/rebuild   the same with a set built at every change of operating point
-///                    (reuse_fraction 0: what the check cost before the reuse), for the ratio
+///   Flight/NAME/cgal_every_sample   the same with a CGAL hull at every change of operating
+///                    point (reuse_fraction 0, no transport: what the check cost before
+///                    issue 10), for the ratio in the same run
 ///
 /// Counters: points (generating points), vertices, facets of the set built.
 ///
@@ -102,15 +103,17 @@ void BM_Bound(benchmark::State& state) {
   state.counters["bound_Nm"] = set.HausdorffBound(near);
 }
 
-void BM_Flight(benchmark::State& state, const char* name, double reuse_fraction, double resolution = 0.01) {
+void BM_Flight(benchmark::State& state, const char* name, bool reuse) {
   namespace sim = tricert::sim;
   const sim::Scenario sc = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/" + name + ".toml");
   sim::RunOptions o;
   o.mode = sim::Mode::kSampled;
   const sim::SimulationResult r = sim::Simulate(sc, o);
   v::TrajectoryCheckOptions options;
-  options.reuse_fraction = reuse_fraction;
-  options.worst_margin_resolution_Nm = resolution;
+  if (!reuse) {
+    options.reuse_fraction = 0.0;
+    options.transport = false;
+  }
   v::TrajectoryAttainability a;
   for (auto _ : state) {
     a = v::CheckFlightAttainability(sc, r, options);
@@ -123,11 +126,12 @@ void BM_Flight(benchmark::State& state, const char* name, double reuse_fraction,
 }
 
 BENCHMARK(BM_Bound)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2", 0.25)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1, "paper_case1", 0.25)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover, "paper_case1_full_hover", 0.25)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case2/rebuild, "paper_case2", 0.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1/rebuild, "paper_case1", 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1, "paper_case1", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover, "paper_case1_full_hover", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2/cgal_every_sample, "paper_case2", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1/cgal_every_sample, "paper_case1", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover/cgal_every_sample, "paper_case1_full_hover", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Build, hover, &kHover)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Build, tilt60, &kTilt60)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Query, hover, &kHover)->Unit(benchmark::kMicrosecond);

@@ -1087,7 +1087,7 @@ TrajectoryAttainability CheckTrajectoryAttainability(const controller::Allocatio
   const auto own = [&](std::size_t k) {
     const auto order = ranked(k);
     std::optional<AttainableMomentSet> set;
-    for (std::size_t j = 0; j < std::min(kTries, pool.size()) && !set; ++j) {
+    for (std::size_t j = 0; j < std::min(kTries, pool.size()) && options.transport && !set; ++j) {
       set = pool[order[j].second].Transport(op_of(samples[k]));
     }
     if (set) {

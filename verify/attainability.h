@@ -208,6 +208,9 @@ struct TrajectoryCheckOptions {
   /// 17-sample set's own error against the true attainable set (the file comment), below
   /// which a finer worst margin says nothing more about the vehicle.
   double worst_margin_resolution_Nm{0.025};
+  /// false: every set a sample needs is built by CGAL, none transported from a neighbour
+  /// (the reference the transported sets are tested and benchmarked against).
+  bool transport{true};
 };
 
 /// Per sample: its margin (SignedDistance of the commanded moment; -infinity when the set

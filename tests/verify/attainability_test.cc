@@ -747,12 +747,14 @@ TEST(TrajectoryAttainabilityTest, ReusedMarginsAgreeWithEachSamplesOwnSet) {
   const AllocationConfig c = Flight();
   for (const double step : {1e-3, 2e-2}) {
     const auto q = RandomTrajectory(static_cast<std::uint64_t>(1e6 * step), 400, step);
-    // WHEN checked with reuse (the default) and with a set at every sample (fraction 0)
+    // WHEN checked with reuse (the default) and with a CGAL set at every sample
     const TrajectoryAttainability r = CheckTrajectoryAttainability(c, q);
     TrajectoryCheckOptions every;
     every.reuse_fraction = 0.0;
+    every.transport = false;  // a CGAL hull at every sample: the reference
     const TrajectoryAttainability e = CheckTrajectoryAttainability(c, q, every);
     EXPECT_EQ(e.sets_built, q.size());
+    EXPECT_EQ(e.sets_transported, 0u);
     EXPECT_EQ(e.samples_bounded, 0u);
     ASSERT_EQ(r.samples.size(), q.size());
     std::size_t bounded = 0;
@@ -763,7 +765,7 @@ TEST(TrajectoryAttainabilityTest, ReusedMarginsAgreeWithEachSamplesOwnSet) {
       const double own = AttainableMomentSet(c, {q[k].collective_tilt_rad, q[k].thrust_N, q[k].airspeed_m_s})
                              .SignedDistance(q[k].moment_Nm);
       // (sets transported from a neighbour's are the built ones to rounding: 1e-9 N m)
-      EXPECT_NEAR(e.samples[k].margin_Nm, own, 1e-9) << k;
+      EXPECT_EQ(e.samples[k].margin_Nm, own) << k;
       EXPECT_LE(std::abs(x.margin_Nm - own), x.margin_bound_Nm + 1e-9) << "step " << step << " k = " << k;
       EXPECT_LE(x.margin_bound_Nm, 0.25 * std::abs(x.margin_Nm)) << k;
       EXPECT_EQ(x.margin_Nm < 0.0, own < 0.0) << k;
