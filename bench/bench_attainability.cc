@@ -14,6 +14,8 @@
 ///                    items_processed = samples, so 1 / items_per_second is the cost per
 ///                    sample (issue 10's target: <= 2 us per sample on paper_case2); counters
 ///                    sets (sets built) and bounded (samples served by a reused set)
+///   Flight/NAME/sign_only   the same without pinning the worst margin (resolution 1e9 N m):
+///                    the inside/outside decisions and per-sample bounds alone
 ///   Flight/NAME/cgal_every_sample   the same with a CGAL hull at every change of operating
 ///                    point (reuse_fraction 0, no transport: what the check cost before
 ///                    issue 10), for the ratio in the same run
@@ -103,17 +105,20 @@ void BM_Bound(benchmark::State& state) {
   state.counters["bound_Nm"] = set.HausdorffBound(near);
 }
 
-void BM_Flight(benchmark::State& state, const char* name, bool reuse) {
+enum class Check { kDefault, kSignOnly, kCgalEverySample };
+
+void BM_Flight(benchmark::State& state, const char* name, Check check) {
   namespace sim = tricert::sim;
   const sim::Scenario sc = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/" + name + ".toml");
   sim::RunOptions o;
   o.mode = sim::Mode::kSampled;
   const sim::SimulationResult r = sim::Simulate(sc, o);
   v::TrajectoryCheckOptions options;
-  if (!reuse) {
+  if (check == Check::kCgalEverySample) {
     options.reuse_fraction = 0.0;
     options.transport = false;
   }
+  if (check == Check::kSignOnly) options.worst_margin_resolution_Nm = 1e9;  // no refinement of the worst
   v::TrajectoryAttainability a;
   for (auto _ : state) {
     a = v::CheckFlightAttainability(sc, r, options);
@@ -126,12 +131,13 @@ void BM_Flight(benchmark::State& state, const char* name, bool reuse) {
 }
 
 BENCHMARK(BM_Bound)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2", true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1, "paper_case1", true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover, "paper_case1_full_hover", true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case2/cgal_every_sample, "paper_case2", false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1/cgal_every_sample, "paper_case1", false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover/cgal_every_sample, "paper_case1_full_hover", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2", Check::kDefault)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2/sign_only, "paper_case2", Check::kSignOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1, "paper_case1", Check::kDefault)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover, "paper_case1_full_hover", Check::kDefault)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2/cgal_every_sample, "paper_case2", Check::kCgalEverySample)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1/cgal_every_sample, "paper_case1", Check::kCgalEverySample)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case1_full_hover/cgal_every_sample, "paper_case1_full_hover", Check::kCgalEverySample)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Build, hover, &kHover)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Build, tilt60, &kTilt60)->Arg(17)->Arg(65)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Query, hover, &kHover)->Unit(benchmark::kMicrosecond);
