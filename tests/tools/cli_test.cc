@@ -634,6 +634,42 @@ TEST(CliTest, RunRefusesTwoScenariosThatWouldShareAFolder) {
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
 
+TEST(CliTest, RunGivesTheSameFlightsWhateverTheJobs) {
+  // GIVEN the transition scenario (two gain sets, four flights) run one at a time and two at
+  // a time
+  const fs::path dir = FreshDir();
+  const std::string scenario = "scenarios/transition.toml";
+  const CliRun one = Tricert({"run", scenario, "--jobs", "1", "--out", (dir / "one").string()}, dir);
+  const CliRun two = Tricert({"run", scenario, "--jobs", "2", "--out", (dir / "two").string()}, dir);
+  ASSERT_EQ(one.exit_code, 0) << Describe(one);
+  ASSERT_EQ(two.exit_code, 0) << Describe(two);
+  // THEN every trajectory is the same to the bit, the table is the same, and the flights are
+  // printed in the same order
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "one")) {
+    if (e.path().filename() != "trajectory.csv") continue;
+    const fs::path other = dir / "two" / fs::relative(e.path(), dir / "one");
+    EXPECT_EQ(ReadText(e.path()), ReadText(other)) << other;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
+  const auto table = [](const std::string& out) {
+    const auto at = out.find("scenario ");
+    return out.substr(at, out.find("wrote", at) - at);
+  };
+  EXPECT_EQ(table(one.out), table(two.out));
+  const auto order = [](const std::string& out) {
+    std::string heads;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("transition  gains", 0) == 0) heads += line.substr(0, line.find("seed")) + "\n";
+    }
+    return heads;
+  };
+  EXPECT_EQ(order(one.out), order(two.out));
+  EXPECT_FALSE(order(one.out).empty());
+}
+
 TEST(CliTest, EveryNumberAUserGivesIsCheckedBeforeAnyWork) {
   const fs::path dir = FreshDir();
   struct Case {
@@ -657,6 +693,9 @@ TEST(CliTest, EveryNumberAUserGivesIsCheckedBeforeAnyWork) {
       {{"compare", kCase1, "--from", "nan", "--out", out}, "--from = nan"},
       {{"compare", kCase1, "--from", "1e9", "--out", out}, "window_start_s = 1e+09"},
       {{"simulate", kCase1, "--out", ""}, "--out = \"\": expected a folder"},
+      {{"run", kCase1, "--jobs", "0", "--out", out}, "--jobs = 0: expected an integer in [1, 64]"},
+      {{"run", kCase1, "--jobs", "65", "--out", out}, "--jobs = 65: expected an integer in [1, 64]"},
+      {{"run", kCase1, "--jobs", "two", "--out", out}, "--jobs = two"},
       {{"bogus"}, "unknown subcommand 'bogus'"},
   };
   for (const Case& c : cases) {

@@ -14,12 +14,16 @@
 #include <cstdlib>
 #include <sstream>
 
+#include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/atomic_file.h"
@@ -52,17 +56,21 @@ std::optional<sim::Mode> ParseMode(const std::string& s) {
 }
 
 /// The one flight pipeline of `simulate` and `run`: take the folder (one writer), check,
-/// write the set, print. SIGINT/SIGTERM stop the flight; nothing is written then.
-verify::CheckedFlight FlyAndWrite(const sim::Scenario& s, sim::RunOptions opt, const verify::CheckOptions& check,
-                                  const std::filesystem::path& dir) {
+/// write the set; `text` is what to print. SIGINT/SIGTERM stop the flight; nothing is
+/// written then.
+struct WrittenFlight {
+  verify::CheckedFlight flight;
+  std::string text;
+};
+WrittenFlight FlyAndWrite(const sim::Scenario& s, sim::RunOptions opt, const verify::CheckOptions& check,
+                          const std::filesystem::path& dir) {
   OutputFolder folder(dir);
   for (const auto& p : folder.cleaned()) std::fprintf(stderr, "tricert: removed the stale '%s'\n", p.string().c_str());
   opt.cancel = &InterruptFlag();
-  verify::CheckedFlight f = verify::CheckFlight(s, opt, check);
-  reports::WriteRunOutputs(folder, s, f);
-  std::fputs(reports::FlightText(s, f).c_str(), stdout);
-  std::printf("  wrote %s/trajectory.csv, result.json and verdict.json\n", dir.string().c_str());
-  return f;
+  WrittenFlight w{verify::CheckFlight(s, opt, check), {}};
+  reports::WriteRunOutputs(folder, s, w.flight);
+  w.text = reports::FlightText(s, w.flight) + "  wrote " + dir.string() + "/trajectory.csv, result.json and verdict.json\n";
+  return w;
 }
 
 int Simulate(const std::string& file, const std::string& gains, const std::string& mode,
@@ -75,7 +83,9 @@ int Simulate(const std::string& file, const std::string& gains, const std::strin
   opt.mode = ParseMode(mode);
   opt.seed = seed;
   opt.max_memory_bytes = max_memory;
-  return verify::ExitCode(FlyAndWrite(s, opt, check, out).verdict);
+  const WrittenFlight w = FlyAndWrite(s, opt, check, out);
+  std::fputs(w.text.c_str(), stdout);
+  return verify::ExitCode(w.flight.verdict);
 }
 
 int CheckGains(const std::string& file, const std::string& gains) {
@@ -134,7 +144,7 @@ int Prove(const std::string& file, const verify::ProveRequest& request, const st
 }
 
 int Run(const std::vector<std::string>& files, const verify::CheckOptions& check, const std::string& out, bool strict,
-        std::size_t max_memory) {
+        std::size_t max_memory, unsigned jobs) {
   // Every file is read and checked, and every output folder named, before any flight; two
   // flights never share a folder.
   std::vector<sim::Scenario> scenarios;
@@ -161,20 +171,64 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
       }
     }
   }
-  std::vector<reports::RunEntry> runs;
-  const auto summary = [&] {
-    WriteFileAtomically(std::filesystem::path(out) / "summary.json", reports::RunSummaryJson(runs).dump(2) + "\n");
-  };
-  try {
-    for (std::size_t k = 0; k < flights.size(); ++k) {
-      const sim::Scenario& s = *flights[k].first;
-      runs.push_back(reports::MakeRunEntry(s, FlyAndWrite(s, flights[k].second, check, dirs[k]), dirs[k]));
+  // The flights are independent (each its own scenario copy, options and folder; the
+  // results do not depend on the order or the thread), so `jobs` of them fly at once, each
+  // worker taking the next in order. What they print comes out in flight order, each as soon
+  // as the ones before it are done. The first failure (an exception) stops new flights; the
+  // ones running finish, everything flown is summarised, and the failure of the earliest
+  // flight is raised.
+  const std::size_t n = flights.size();
+  std::vector<std::optional<reports::RunEntry>> entries(n);
+  std::vector<std::string> texts(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::vector<bool> done(n, false);
+  std::mutex m;
+  std::size_t next = 0, printed = 0;
+  bool stop = false;
+  const auto worker = [&] {
+    for (;;) {
+      std::size_t k = 0;
+      {
+        const std::lock_guard<std::mutex> lock(m);
+        if (stop || next == n) return;
+        k = next++;
+      }
+      std::optional<reports::RunEntry> entry;
+      std::string text;
+      std::exception_ptr error;
+      try {
+        const sim::Scenario& s = *flights[k].first;
+        WrittenFlight w = FlyAndWrite(s, flights[k].second, check, dirs[k]);
+        entry = reports::MakeRunEntry(s, w.flight, dirs[k]);
+        text = std::move(w.text);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(m);
+      entries[k] = std::move(entry);
+      texts[k] = std::move(text);
+      errors[k] = error;
+      done[k] = true;
+      if (error) stop = true;
+      for (; printed < n && done[printed]; ++printed) {
+        std::fputs(texts[printed].c_str(), stdout);
+        std::fflush(stdout);
+      }
     }
-  } catch (...) {
-    summary();  // what was flown is summarised, whatever stopped the rest
-    throw;
+  };
+  const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : jobs, n));
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < workers; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  std::vector<reports::RunEntry> runs;
+  for (auto& e : entries) {
+    if (e) runs.push_back(std::move(*e));
   }
-  summary();
+  WriteFileAtomically(std::filesystem::path(out) / "summary.json", reports::RunSummaryJson(runs).dump(2) + "\n");
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // what was flown is summarised, whatever stopped the rest
+  }
   std::fputs(reports::RunTableText(runs).c_str(), stdout);
   std::printf("wrote %s/summary.json\n", out.c_str());
   bool all_pass = true;
@@ -292,6 +346,10 @@ Invocation Parse(const std::vector<std::string>& args) {
   run->add_option("--max-memory", memory_text, memory_help);
   run->add_option("--out", v.out, "Output folder (one subfolder per run, plus summary.json)")->required();
   run->add_flag("--strict", v.strict, "Exit 1 unless every run passes");
+  std::string jobs_text;
+  run->add_option("--jobs", jobs_text,
+                  "Flights at once, in [1, 64] (default: the machine's hardware threads); results do not depend on it. "
+                  "--max-memory applies to each flight");
 
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
@@ -316,6 +374,11 @@ Invocation Parse(const std::vector<std::string>& args) {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
   if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
+  if (!jobs_text.empty()) {
+    const std::uint64_t jobs = ParseUnsigned("--jobs", jobs_text, static_cast<std::uint64_t>(INT64_MAX));
+    if (jobs < 1 || jobs > 64) throw ConfigError("--jobs = " + jobs_text + ": expected an integer in [1, 64]");
+    v.jobs = static_cast<unsigned>(jobs);
+  }
   if (!seed_text.empty()) v.seed = ParseUnsigned("--seed", seed_text, static_cast<std::uint64_t>(INT64_MAX));
   if (from->count() > 0) CheckFinite("--from", v.window_start_s, false);
   for (double a : v.airspeeds) CheckFinite("--airspeed", a, true);
@@ -335,7 +398,7 @@ int Execute(const Invocation& v) {
   if (v.command == "trim") return Trim(v.file, v.airspeeds);
   if (v.command == "prove") return Prove(v.file, v.prove, v.out);
   if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s, v.max_memory_bytes);
-  if (v.command == "run") return Run(v.files, v.check, v.out, v.strict, v.max_memory_bytes);
+  if (v.command == "run") return Run(v.files, v.check, v.out, v.strict, v.max_memory_bytes, v.jobs);
   throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run");
 }
 

@@ -27,6 +27,7 @@ struct Invocation {
   verify::ProveRequest prove;
   std::vector<std::string> files;
   bool strict{false};
+  unsigned jobs{0};  ///< run --jobs: flights at once (0: the machine's hardware threads)
   std::size_t max_memory_bytes{sim::kDefaultMaxMemoryBytes};  ///< --max-memory
 };
 
