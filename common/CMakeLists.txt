@@ -1,13 +1,15 @@
 add_library(tricert_common config_reader.cc validate.cc rng.cc atomic_file.cc output_folder.cc interrupt.cc)
 target_link_libraries(tricert_common PRIVATE tomlplusplus::tomlplusplus)
 
-# The rigorous interval type (common/interval.h): the decay proof's and, in test builds,
-# the controller scalar list's. MPFR gives its transcendental bounds (doc 02 s2).
+# The rigorous interval types: common/interval.h (MPFR transcendental bounds, the mode saved
+# and restored per operation: the controller scalar list's in test builds, and the reference
+# of the tests) and common/upward_interval.h (the decay proof's inner loop: one upward mode
+# per proof, double-precision cos/sin with a proven error; doc 02 s2, issue 10).
 find_package(PkgConfig REQUIRED)
 # (prefix TricertMpfr, not MPFR: CGAL's FindMPFR reads MPFR_LIBRARIES as a single path)
 pkg_check_modules(TricertMpfr REQUIRED IMPORTED_TARGET GLOBAL mpfr)
 pkg_check_modules(TricertGmp REQUIRED IMPORTED_TARGET GLOBAL gmp)
-add_library(tricert_interval interval.cc)
+add_library(tricert_interval interval.cc upward_interval.cc)
 target_link_libraries(tricert_interval PUBLIC Boost::headers PRIVATE PkgConfig::TricertMpfr)
 # Directed rounding must not be optimised away in interval code (doc 02 s2); users of the
 # arithmetic add it to their own files (verify/: per file; the extended list: below).

@@ -8,3 +8,7 @@ tricert_add_test(common_validate_test SOURCES validate_test.cc LIBS tricert_comm
 tricert_add_test(common_scalars_test SOURCES scalars_test.cc LIBS tricert_common tricert_extended_scalars)
 tricert_add_test(common_interval_test SOURCES interval_test.cc LIBS tricert_interval PkgConfig::TricertMpfr)
 set_source_files_properties(interval_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
+# The upward-rounded interval of the decay proof and its double cos/sin, against MPFR.
+tricert_add_test(common_upward_interval_test SOURCES upward_interval_test.cc
+                 LIBS tricert_interval PkgConfig::TricertMpfr PkgConfig::TricertGmp)
+set_source_files_properties(upward_interval_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
