@@ -149,13 +149,26 @@ std::string ProofText(const verify::ChannelProof& c) {
     o += Fmt("  counterexample: e1 %g, e2 %g, dtilde %g, ef %g: F = %g (rigorous lower end %g)\n", x.point[0],
              x.point[1], x.point[2], x.point[3], x.value, x.interval_lower);
   }
+  // The bracket each search leaves open and the nearest value a counterexample refuted.
+  auto open = [](const verify::ProofSearch& s) {
+    std::string t = Fmt("still open [%g, %g]", s.open_lo, s.open_hi);
+    if (s.refuted) t += Fmt(", refuted at %g", *s.refuted);
+    std::size_t boxes = 0;
+    double seconds = 0.0;
+    for (const auto& st : s.steps) {
+      boxes += st.evaluated;
+      seconds += st.seconds;
+    }
+    return t + Fmt("; %zu steps, %zu enclosures, %.3f s", s.steps.size(), boxes, seconds);
+  };
   if (c.rho_search.any_proved) {
-    o += Fmt("  largest rho the proof closes for at this M: %g\n", c.rho_search.value);
+    o += Fmt("  largest rho the proof closes for at this M: %g (%s)\n", c.rho_search.value, open(c.rho_search).c_str());
   } else {
     o += Fmt("  no rho in [0, %g] closes at this M\n", 2.0 * p.gains.c_a);
   }
   if (c.m_search.any_proved) {
-    o += Fmt("  smallest M the proof closes for at this rho: %g (paper M %g)\n", c.m_search.value, p.m);
+    o += Fmt("  smallest M the proof closes for at this rho: %g (paper M %g; %s)\n", c.m_search.value, p.m,
+             open(c.m_search).c_str());
   }
   o += "  invariant set at rho, M:        " + c.at_rho_m.why + "\n";
   o += "  invariant set at smallest M:    " + c.at_smallest_m.why + "\n";

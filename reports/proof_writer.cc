@@ -23,6 +23,29 @@ json CertificateJson(const verify::InvariantCertificate& c) {
           {"e1_bound_log_paper", Finite(c.e1_bound_log_paper)}, {"why", c.why}};
 }
 
+const char* OutcomeName(verify::StepOutcome o) {
+  switch (o) {
+    case verify::StepOutcome::kProved: return "proved";
+    case verify::StepOutcome::kRefuted: return "refuted";
+    case verify::StepOutcome::kStoppedAtBudget: return "stopped_at_budget";
+    default: return "inconclusive";
+  }
+}
+
+/// A search: its closing value, the bracket still open, the nearest refuted value and every
+/// step with its box budget (the early-stop rule of verify/interval_proof.h).
+json SearchJson(const verify::ProofSearch& s) {
+  json steps = json::array();
+  for (const auto& st : s.steps) {
+    steps.push_back({{"value", st.value}, {"budget", st.budget}, {"enclosures", st.evaluated},
+                     {"outcome", OutcomeName(st.outcome)}, {"seconds", st.seconds}});
+  }
+  return {{"closing", s.any_proved ? json(s.value) : json(nullptr)},
+          {"open", s.any_proved ? json::array({s.open_lo, s.open_hi}) : json(nullptr)},
+          {"refuted_at", s.refuted ? json(*s.refuted) : json(nullptr)},
+          {"steps", steps}};
+}
+
 }  // namespace
 
 json ProofJson(const verify::ChannelProof& c) {
@@ -58,6 +81,8 @@ json ProofJson(const verify::ChannelProof& c) {
                                           : json(nullptr)},
       {"largest_closing_rho", c.rho_search.any_proved ? json(c.rho_search.value) : json(nullptr)},
       {"smallest_closing_m", c.m_search.any_proved ? json(c.m_search.value) : json(nullptr)},
+      {"rho_search", SearchJson(c.rho_search)},
+      {"m_search", SearchJson(c.m_search)},
       {"certificate",
        {{"at_rho_m", CertificateJson(c.at_rho_m)},
         {"at_smallest_m", CertificateJson(c.at_smallest_m)},

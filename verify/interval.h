@@ -1,10 +1,13 @@
 #pragma once
 /// @file
-/// The interval type of the decay proof (doc 02 s2): common/interval.h's rigorous
-/// MPFR-rounded Boost.Interval, the one interval type of the project (it also serves the
-/// controller scalar list). Compile users with -frounding-math.
+/// The interval types of the decay proof (doc 02 s2): common/upward_interval.h's
+/// UpwardInterval, rounded upward once per proof with double-precision cos/sin, for the
+/// branch and bound, and common/interval.h's MPFR-rounded Interval (the one interval type of
+/// the controller scalar list) for the public enclosure results and as the cross-check.
+/// Compile users with -frounding-math.
 
 #include "common/interval.h"
+#include "common/upward_interval.h"
 
 namespace tricert::verify {
 
@@ -17,5 +20,8 @@ using ::tricert::MpfrTan;
 using ::tricert::MpfrTranscRounding;
 using ::tricert::Opaque;
 using ::tricert::RoundDir;
+using ::tricert::RoundingIsUpward;
+using ::tricert::UpwardInterval;
+using ::tricert::UpwardRoundingScope;
 
 }  // namespace tricert::verify

@@ -1,11 +1,13 @@
 #include "verify/interval_proof.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "verify/lyapunov.h"
@@ -15,49 +17,91 @@ namespace {
 
 namespace il = boost::numeric::interval_lib;
 
-Interval Hull(double lo, double hi) { return Interval(lo, hi); }
-
-/// The e1 terms of F: -c_a e1^2/cos(s)^2 + rho (kb^2/pi) tan(s), rewritten (doc 02 s2) as
-/// (1/cos^2 s)(-c_a e1^2 + rho (kb^2/pi) sin s cos s), with sin s cos s = sin(2 s)/2.
-Interval BarrierTerms(const DecayProblem& p, const Interval& e1) {
-  const Interval pi = il::pi<Interval>();
-  const Interval kb2 = boost::numeric::square(Interval(p.kb));
-  const Interval e1sq = boost::numeric::square(e1);
-  const Interval s = pi * e1sq / (2.0 * kb2);
-  const Interval c = boost::numeric::cos(s);
-  const Interval sc = boost::numeric::sin(2.0 * s) / 2.0;
-  return (-p.gains.c_a * e1sq + Interval(p.rho) * (kb2 / pi) * sc) / boost::numeric::square(c);
-}
+// The transcendental functions per interval type: MPFR bounds through Boost for the
+// reference Interval, the double-precision ones of common/upward_interval.h for the proof's.
+Interval CosOf(const Interval& x) { return boost::numeric::cos(x); }
+Interval SinOf(const Interval& x) { return boost::numeric::sin(x); }
+UpwardInterval CosOf(const UpwardInterval& x) { return Cos(x); }
+UpwardInterval SinOf(const UpwardInterval& x) { return Sin(x); }
 
 /// Range of g(x) = a |x| + b x^2 over X (a >= 0), tight when b < 0: g is then concave in
 /// u = |x|, so its minimum is at an end of |X| and its maximum at an end or at the vertex
-/// u* = a / (-2 b), where g = a^2 / (-4 b). Natural evaluation otherwise.
-Interval AbsQuadratic(double a, const Interval& b, const Interval& x) {
-  using boost::numeric::square;
-  if (!(b.upper() < 0.0)) return a * boost::numeric::abs(x) + b * square(x);
-  const Interval u = boost::numeric::abs(x);
-  auto g = [&](double ui) { return a * Interval(ui) + b * square(Interval(ui)); };
-  const Interval g_lo = g(u.lower());
-  const Interval g_hi = g(u.upper());
-  double upper = std::max(g_lo.upper(), g_hi.upper());
-  const Interval vertex = Interval(a) / (-2.0 * b);
-  if (boost::numeric::overlap(vertex, u)) {
-    upper = std::max(upper, (square(Interval(a)) / (-4.0 * b)).upper());
-  }
-  return Interval(std::min(g_lo.lower(), g_hi.lower()), upper);
-}
+/// u* = a / (-2 b), where g = a^2 / (-4 b). Natural evaluation otherwise. The vertex and its
+/// value depend on (a, b) only: computed once per problem.
+template <typename I>
+struct AbsQuadratic {
+  AbsQuadratic(double a_in, const I& b_in)
+      : a(a_in), b(b_in), concave(b_in.upper() < 0.0),
+        vertex(concave ? I(a_in) / (-2.0 * b_in) : I(0.0)),
+        vertex_upper(concave ? (boost::numeric::square(I(a_in)) / (-4.0 * b_in)).upper() : 0.0) {}
 
-/// The (e2, dtilde, ef) terms of F with the exogenous inputs maximised (doc 01 s5):
-/// (rho/2 - c_b) e2^2 + e2 (dtilde + ef) + [xi |dtilde| + (rho/2 - l) dtilde^2]
-/// + [r_d |ef| + (rho/2 - 1/tau) ef^2]; e2 dtilde + e2 ef is factored (subdistributivity)
-/// and each bracket is enclosed as one function of one variable.
-Interval QuadraticTerms(const DecayProblem& p, const Interval& e2, const Interval& dt,
-                        const Interval& ef) {
-  const Interval half_rho = Interval(p.rho) / 2.0;
-  return (half_rho - p.gains.c_b) * boost::numeric::square(e2) + e2 * (dt + ef) +
-         AbsQuadratic(p.xi, half_rho - p.gains.l, dt) +
-         AbsQuadratic(p.r_d, half_rho - Interval(1.0) / p.gains.tau_s, ef);
-}
+  I operator()(const I& x) const {
+    using boost::numeric::square;
+    if (!concave) return a * boost::numeric::abs(x) + b * square(x);
+    const I u = boost::numeric::abs(x);
+    auto g = [&](double ui) { return a * I(ui) + b * square(I(ui)); };
+    const I g_lo = g(u.lower());
+    const I g_hi = g(u.upper());
+    double upper = std::max(g_lo.upper(), g_hi.upper());
+    if (boost::numeric::overlap(vertex, u)) upper = std::max(upper, vertex_upper);
+    return I(std::min(g_lo.lower(), g_hi.lower()), upper);
+  }
+
+  double a;
+  I b;
+  bool concave;
+  I vertex;
+  double vertex_upper;
+};
+
+/// The enclosure of F over a box in the interval type I, with the problem's constants
+/// computed once (the same operations on the same values as when they were computed per
+/// box, so the same intervals). For UpwardInterval: build and use inside an
+/// UpwardRoundingScope.
+template <typename I>
+class MarginTerms {
+ public:
+  explicit MarginTerms(const DecayProblem& p)
+      : p_(p),
+        pi_(il::pi<I>()),
+        kb2_(boost::numeric::square(I(p.kb))),
+        two_kb2_(2.0 * kb2_),
+        rho_kb2_over_pi_(I(p.rho) * (kb2_ / pi_)),
+        half_rho_(I(p.rho) / 2.0),
+        e2_coef_(half_rho_ - p.gains.c_b),
+        dtilde_(p.xi, half_rho_ - p.gains.l),
+        ef_(p.r_d, half_rho_ - I(1.0) / p.gains.tau_s),
+        m_(p.m) {}
+
+  /// The e1 terms of F: -c_a e1^2/cos(s)^2 + rho (kb^2/pi) tan(s), rewritten (doc 02 s2) as
+  /// (1/cos^2 s)(-c_a e1^2 + rho (kb^2/pi) sin s cos s), with sin s cos s = sin(2 s)/2.
+  I Barrier(const I& e1) const {
+    const I e1sq = boost::numeric::square(e1);
+    const I s = pi_ * e1sq / two_kb2_;
+    const I c = CosOf(s);
+    const I sc = SinOf(2.0 * s) / 2.0;
+    return (-p_.gains.c_a * e1sq + rho_kb2_over_pi_ * sc) / boost::numeric::square(c);
+  }
+
+  /// The (e2, dtilde, ef) terms of F with the exogenous inputs maximised (doc 01 s5):
+  /// (rho/2 - c_b) e2^2 + e2 (dtilde + ef) + [xi |dtilde| + (rho/2 - l) dtilde^2]
+  /// + [r_d |ef| + (rho/2 - 1/tau) ef^2]; e2 dtilde + e2 ef is factored (subdistributivity)
+  /// and each bracket is enclosed as one function of one variable.
+  I Quadratic(const I& e2, const I& dt, const I& ef) const {
+    return e2_coef_ * boost::numeric::square(e2) + e2 * (dt + ef) + dtilde_(dt) + ef_(ef);
+  }
+
+  I Margin(const DecayBox& b) const {
+    return Barrier(I(b.lo[0], b.hi[0])) + Quadratic(I(b.lo[1], b.hi[1]), I(b.lo[2], b.hi[2]), I(b.lo[3], b.hi[3])) -
+           m_;
+  }
+
+ private:
+  const DecayProblem& p_;
+  I pi_, kb2_, two_kb2_, rho_kb2_over_pi_, half_rho_, e2_coef_;
+  AbsQuadratic<I> dtilde_, ef_;
+  I m_;
+};
 
 void CheckProblem(const DecayProblem& p) {
   if (!(p.kb > 0.0) || !(p.eps > 0.0 && p.eps < 1.0) || !(p.gains.tau_s > 0.0) ||
@@ -76,67 +120,100 @@ DecayBox InitialBox(const DecayProblem& p) {
   return b;
 }
 
-/// Largest plain value over the centre and the 16 corners.
+/// The e1 terms and the (e2, dtilde, ef) terms of the plain F (DecayMarginPoint is their
+/// sum minus M, in this order).
+double BarrierPoint(const DecayProblem& p, double e1) {
+  const double kb = p.kb;
+  const double s = TangentBlfArgument(e1, kb);
+  const double c = std::cos(s);
+  return (-p.gains.c_a * e1 * e1 + p.rho * (kb * kb / std::numbers::pi) * std::sin(s) * c) / (c * c);
+}
+
+double QuadraticPoint(const DecayProblem& p, double e2, double dt, double ef) {
+  const double half_rho = p.rho / 2.0;
+  return (half_rho - p.gains.c_b) * e2 * e2 + e2 * dt + e2 * ef + p.xi * std::abs(dt) +
+         (half_rho - p.gains.l) * dt * dt + p.r_d * std::abs(ef) + (half_rho - 1.0 / p.gains.tau_s) * ef * ef;
+}
+
+/// Largest plain value over the centre and the 16 corners (the e1 terms taken once for each
+/// of the three e1 values, the rest once for each of the nine (e2, dtilde, ef) points).
 std::pair<double, DecayPoint> BestPoint(const DecayProblem& p, const DecayBox& b) {
-  DecayPoint best{};
-  double best_v = -std::numeric_limits<double>::infinity();
-  auto consider = [&](const DecayPoint& x) {
-    const double v = DecayMarginPoint(p, x);
-    if (v > best_v) {
-      best_v = v;
-      best = x;
-    }
-  };
   DecayPoint centre{};
   for (int i = 0; i < 4; ++i) centre[i] = 0.5 * (b.lo[i] + b.hi[i]);
-  consider(centre);
+  const double barrier_centre = BarrierPoint(p, centre[0]);
+  const double barrier_end[2] = {BarrierPoint(p, b.lo[0]), BarrierPoint(p, b.hi[0])};
+  DecayPoint best = centre;
+  double best_v = barrier_centre + QuadraticPoint(p, centre[1], centre[2], centre[3]) - p.m;
+  double quadratic[8];
+  for (int mask = 0; mask < 8; ++mask) {
+    quadratic[mask] = QuadraticPoint(p, (mask & 1) ? b.hi[1] : b.lo[1], (mask & 2) ? b.hi[2] : b.lo[2],
+                                     (mask & 4) ? b.hi[3] : b.lo[3]);
+  }
   for (int mask = 0; mask < 16; ++mask) {
-    DecayPoint x{};
-    for (int i = 0; i < 4; ++i) x[i] = (mask >> i & 1) ? b.hi[i] : b.lo[i];
-    consider(x);
+    const double v = barrier_end[mask & 1] + quadratic[mask >> 1] - p.m;
+    if (v > best_v) {
+      best_v = v;
+      for (int i = 0; i < 4; ++i) best[i] = (mask >> i & 1) ? b.hi[i] : b.lo[i];
+    }
   }
   return {best_v, best};
 }
 
-}  // namespace
-
-double PaperM(double xi, double r_d) { return xi * xi / 2.0 + r_d * r_d / 4.0; }
-
-double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar) {
-  const auto [e1, e2, dt, ef] = x;
-  const double kb = p.kb;
-  const double c = std::cos(TangentBlfArgument(e1, kb));
-  const double v = TangentBlfLyapunov(e1, e2, dt, ef, kb);
-  const double vdot = -p.gains.c_a * e1 * e1 / (c * c) - p.gains.c_b * e2 * e2 + e2 * dt + e2 * ef +
-                      dt * dd - p.gains.l * dt * dt - ef * ef / p.gains.tau_s - ef * ar;
-  return vdot + p.rho * v - p.m;
+/// Coordinate ascent of the plain F over the box from x: each coordinate stepped both ways
+/// by h times its side while that gains, h halving from 1/4 to 2^-40.
+std::pair<double, DecayPoint> Ascend(const DecayProblem& p, const DecayBox& b, DecayPoint x) {
+  double v = DecayMarginPoint(p, x);
+  for (double h = 0.25; h >= 0x1p-40; h *= 0.5) {
+    for (int sweep = 0; sweep < 64; ++sweep) {
+      bool moved = false;
+      for (int i = 0; i < 4; ++i) {
+        const double side = b.hi[i] - b.lo[i];
+        if (!(side > 0.0)) continue;
+        for (double dir : {-1.0, 1.0}) {
+          DecayPoint y = x;
+          y[i] = std::clamp(x[i] + dir * h * side, b.lo[i], b.hi[i]);
+          const double vy = DecayMarginPoint(p, y);
+          if (vy > v) {
+            v = vy;
+            x = y;
+            moved = true;
+          }
+        }
+      }
+      if (!moved) break;
+    }
+  }
+  return {v, x};
 }
 
-double DecayMarginPoint(const DecayProblem& p, const DecayPoint& x) {
-  const auto [e1, e2, dt, ef] = x;
-  const double kb = p.kb;
-  const double s = TangentBlfArgument(e1, kb);
-  const double c = std::cos(s);
-  const double barrier =
-      (-p.gains.c_a * e1 * e1 + p.rho * (kb * kb / std::numbers::pi) * std::sin(s) * c) / (c * c);
-  const double half_rho = p.rho / 2.0;
-  const double quad = (half_rho - p.gains.c_b) * e2 * e2 + e2 * dt + e2 * ef + p.xi * std::abs(dt) +
-                      (half_rho - p.gains.l) * dt * dt + p.r_d * std::abs(ef) +
-                      (half_rho - 1.0 / p.gains.tau_s) * ef * ef;
-  return barrier + quad - p.m;
+/// The best of the ascents from the centre and from the centres of the four (dtilde, ef)
+/// sign orthants (F is concave in each for the gains of interest; the kinks of |dtilde| and
+/// |ef| separate them).
+std::pair<double, DecayPoint> AscentCandidate(const DecayProblem& p, const DecayBox& b) {
+  DecayPoint centre{};
+  for (int i = 0; i < 4; ++i) centre[i] = 0.5 * (b.lo[i] + b.hi[i]);
+  std::pair<double, DecayPoint> best = Ascend(p, b, centre);
+  for (int orthant = 0; orthant < 4; ++orthant) {
+    DecayPoint x = centre;
+    x[2] = 0.5 * ((orthant & 1) ? b.hi[2] + centre[2] : b.lo[2] + centre[2]);
+    x[3] = 0.5 * ((orthant & 2) ? b.hi[3] + centre[3] : b.lo[3] + centre[3]);
+    const auto found = Ascend(p, b, x);
+    if (found.first > best.first) best = found;
+  }
+  return best;
 }
 
-Interval DecayMarginEnclosure(const DecayProblem& p, const DecayBox& b) {
-  return BarrierTerms(p, Hull(b.lo[0], b.hi[0])) +
-         QuadraticTerms(p, Hull(b.lo[1], b.hi[1]), Hull(b.lo[2], b.hi[2]), Hull(b.lo[3], b.hi[3])) -
-         Interval(p.m);
+StepOutcome OutcomeOf(const ProofResult& r) {
+  if (r.counterexample) return StepOutcome::kRefuted;
+  if (r.Proved()) return StepOutcome::kProved;
+  return r.stopped_at_budget ? StepOutcome::kStoppedAtBudget : StepOutcome::kInconclusive;
 }
 
-ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits) {
-  CheckProblem(p);
-  const auto start = std::chrono::steady_clock::now();
-  ProofResult r;
-  const DecayBox root = InitialBox(p);
+/// The branch and bound of ProveDecay, inside its UpwardRoundingScope, from `root` (the
+/// initial box, computed in the default mode: kb (1 - eps) rounded to nearest).
+void BranchAndBound(const DecayProblem& p, const DecayBox& root, const ProofLimits& limits, ProofResult& r) {
+  assert(RoundingIsUpward());
+  const MarginTerms<UpwardInterval> terms(p);
   std::vector<DecayBox> stack{root};
   auto leaf = [&](const DecayBox& b, BoxStatus st, double upper) {
     r.boxes.push_back({b, st, upper});
@@ -148,18 +225,23 @@ ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits) {
     const DecayBox b = stack.back();
     stack.pop_back();
     if (r.counterexample || r.evaluated >= limits.max_boxes) {
+      if (!r.counterexample) r.stopped_at_budget = true;
       leaf(b, BoxStatus::kInconclusive, std::numeric_limits<double>::quiet_NaN());
       continue;
     }
-    const Interval f = DecayMarginEnclosure(p, b);
+    const UpwardInterval f = terms.Margin(b);
     ++r.evaluated;
     if (f.upper() <= 0.0) {
       leaf(b, BoxStatus::kProved, f.upper());
       continue;
     }
-    const auto [v, x] = BestPoint(p, b);
+    auto [v, x] = BestPoint(p, b);
+    if (b.depth == 0 && r.evaluated == 1) {  // the root: also the ascent (ProveDecay's comment)
+      const auto ascent = AscentCandidate(p, b);
+      if (ascent.first > v) std::tie(v, x) = ascent;
+    }
     if (v > limits.refute_margin) {
-      const Interval fx = DecayMarginEnclosure(p, DecayBox{x, x, b.depth});
+      const UpwardInterval fx = terms.Margin(DecayBox{x, x, b.depth});
       if (fx.lower() > 0.0) {
         r.counterexample = Counterexample{x, v, fx.lower()};
         leaf(b, BoxStatus::kRefuted, f.upper());
@@ -191,49 +273,111 @@ ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits) {
     stack.push_back(hi_half);
     stack.push_back(lo_half);
   }
+}
+
+}  // namespace
+
+double PaperM(double xi, double r_d) { return xi * xi / 2.0 + r_d * r_d / 4.0; }
+
+double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar) {
+  const auto [e1, e2, dt, ef] = x;
+  const double kb = p.kb;
+  const double c = std::cos(TangentBlfArgument(e1, kb));
+  const double v = TangentBlfLyapunov(e1, e2, dt, ef, kb);
+  const double vdot = -p.gains.c_a * e1 * e1 / (c * c) - p.gains.c_b * e2 * e2 + e2 * dt + e2 * ef +
+                      dt * dd - p.gains.l * dt * dt - ef * ef / p.gains.tau_s - ef * ar;
+  return vdot + p.rho * v - p.m;
+}
+
+double DecayMarginPoint(const DecayProblem& p, const DecayPoint& x) {
+  return BarrierPoint(p, x[0]) + QuadraticPoint(p, x[1], x[2], x[3]) - p.m;
+}
+
+Interval DecayMarginEnclosure(const DecayProblem& p, const DecayBox& b) {
+  const UpwardRoundingScope upward;
+  return ToInterval(MarginTerms<UpwardInterval>(p).Margin(b));
+}
+
+Interval DecayMarginEnclosureMpfr(const DecayProblem& p, const DecayBox& b) {
+  return MarginTerms<Interval>(p).Margin(b);
+}
+
+ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits) {
+  CheckProblem(p);
+  const auto start = std::chrono::steady_clock::now();
+  ProofResult r;
+  const DecayBox root = InitialBox(p);
+  {
+    const UpwardRoundingScope upward;  // the one mode switch of the proof
+    BranchAndBound(p, root, limits, r);
+  }
+  // The reported value in the default mode (the search saw it rounded upward).
+  if (r.counterexample) r.counterexample->value = DecayMarginPoint(p, r.counterexample->point);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.boxes_per_second = r.seconds > 0.0 ? static_cast<double>(r.evaluated) / r.seconds : 0.0;
   return r;
 }
 
+std::size_t StepBudget(std::size_t max_boxes, double candidate, double last_closing, const SearchBudget& rule) {
+  if (!(rule.tolerance >= 0.0) || !(rule.floor > 0.0 && rule.floor <= 1.0)) {
+    throw std::invalid_argument("SearchBudget: need tolerance >= 0 and floor in (0, 1]");
+  }
+  const double scale = rule.relative ? rule.tolerance * std::abs(last_closing) : rule.tolerance;
+  const double fraction = std::abs(candidate - last_closing) / scale;
+  if (!(scale > 0.0) || !(fraction < 1.0)) return max_boxes;  // also NaN: the full budget
+  const double boxes = std::ceil(std::max(fraction, rule.floor) * static_cast<double>(max_boxes));
+  return std::clamp<std::size_t>(static_cast<std::size_t>(boxes), 1, max_boxes);
+}
+
 namespace {
 
-/// Bisects p.*field between `safe` (tried first) and `bold` for the boldest value proved.
+/// Bisects p.*field between `safe` (tried first, with the full budget) and `bold` for the
+/// boldest value proved, each step with the budget of the early-stop rule.
 ProofSearch Bisect(DecayProblem p, double DecayProblem::*field, double safe, double bold, int iterations,
-                   const ProofLimits& limits) {
+                   const ProofLimits& limits, const SearchBudget& rule) {
   ProofSearch out;
-  out.value = safe;
-  p.*field = safe;
-  out.at_value = ProveDecay(p, limits);
+  out.value = out.open_lo = out.open_hi = safe;
+  auto attempt = [&](double value, std::size_t budget) {
+    p.*field = value;
+    ProofLimits step = limits;
+    step.max_boxes = budget;
+    ProofResult r = ProveDecay(p, step);
+    out.steps.push_back({value, budget, r.evaluated, OutcomeOf(r), r.seconds});
+    if (r.counterexample) out.refuted = value;  // each later step lies nearer the closing value
+    return r;
+  };
+  out.at_value = attempt(safe, limits.max_boxes);
   out.any_proved = out.at_value.Proved();
   if (!out.any_proved) return out;
   double good = safe;
   double bad = bold;
   for (int i = 0; i < iterations; ++i) {
-    p.*field = 0.5 * (good + bad);
-    ProofResult r = ProveDecay(p, limits);
+    const double candidate = 0.5 * (good + bad);
+    ProofResult r = attempt(candidate, StepBudget(limits.max_boxes, candidate, good, rule));
     ++out.iterations;
     if (r.Proved()) {
-      good = p.*field;
+      good = candidate;
       out.value = good;
       out.at_value = std::move(r);
     } else {
-      bad = p.*field;
+      bad = candidate;
     }
   }
+  out.open_lo = std::min(good, bad);
+  out.open_hi = std::max(good, bad);
   return out;
 }
 
 }  // namespace
 
 ProofSearch LargestClosingRho(DecayProblem p, double rho_lo, double rho_hi, int iterations,
-                              const ProofLimits& limits) {
-  return Bisect(p, &DecayProblem::rho, rho_lo, rho_hi, iterations, limits);
+                              const ProofLimits& limits, const SearchBudget& rule) {
+  return Bisect(p, &DecayProblem::rho, rho_lo, rho_hi, iterations, limits, rule);
 }
 
 ProofSearch SmallestClosingM(DecayProblem p, double m_lo, double m_hi, int iterations,
-                             const ProofLimits& limits) {
-  return Bisect(p, &DecayProblem::m, m_hi, m_lo, iterations, limits);
+                             const ProofLimits& limits, const SearchBudget& rule) {
+  return Bisect(p, &DecayProblem::m, m_hi, m_lo, iterations, limits, rule);
 }
 
 }  // namespace tricert::verify

@@ -1,8 +1,13 @@
 #pragma once
 /// @file
 /// Interval branch-and-bound proof of the decay inequality V' + rho V - M <= 0 for one BLF
-/// channel (doc 02 s2), with the channel's exact V' (doc 01 s5), and the search for the
-/// largest rho it closes for.
+/// channel (doc 02 s2), with the channel's exact V' (doc 01 s5), and the searches for the
+/// largest rho and the smallest M it closes for, whose steps stop early (issue 10 item 3).
+///
+/// Arithmetic: a proof runs inside one UpwardRoundingScope on the UpwardInterval of
+/// common/upward_interval.h (double-precision cos/sin with a proven error bound, the mode set
+/// once per proof). DecayMarginEnclosureMpfr keeps the MPFR-rounded Interval of
+/// common/interval.h, same expression, as the cross-check of the tests and the benchmark.
 
 #include <array>
 #include <cstddef>
@@ -51,8 +56,13 @@ struct DecayBox {
   int depth{0};
 };
 
-/// Rigorous enclosure of the same maximum over a box (same rewritten form).
+/// Rigorous enclosure of the same maximum over a box (same rewritten form), computed as the
+/// proof does (UpwardInterval in its own UpwardRoundingScope; callable from any mode).
 Interval DecayMarginEnclosure(const DecayProblem& p, const DecayBox& box);
+
+/// The same enclosure on the MPFR-rounded Interval (MPFR cos/sin, the mode switched per
+/// operation): the reference path of the tests and of tricert_bench_proof.
+Interval DecayMarginEnclosureMpfr(const DecayProblem& p, const DecayBox& box);
 
 /// Limits of the branch and bound.
 struct ProofLimits {
@@ -82,6 +92,7 @@ struct ProofResult {
   std::size_t refuted{0};
   std::size_t inconclusive{0};
   std::size_t evaluated{0};  ///< enclosures evaluated
+  bool stopped_at_budget{false};  ///< boxes were left when `evaluated` reached max_boxes
   std::optional<Counterexample> counterexample;
   double seconds{0.0};
   double boxes_per_second{0.0};
@@ -90,26 +101,88 @@ struct ProofResult {
 };
 
 /// The branch and bound of doc 02 s2. F is even in e1 and in (e2, dtilde, ef) jointly, so
-/// only e1 >= 0, e2 >= 0 is searched.
+/// only e1 >= 0, e2 >= 0 is searched. Before branching, a coordinate ascent of the plain F
+/// from the root's centre and the centres of its four (dtilde, ef) sign orthants looks for
+/// a counterexample (F is concave in each orthant for the gains of interest, so a false
+/// inequality is usually refuted at once instead of after the whole box budget); every
+/// counterexample is confirmed by a rigorous point enclosure with lower end > 0, so this
+/// changes how fast a false inequality is refuted, never what is proved.
 /// Stops at the first counterexample (the unexplored boxes count as inconclusive).
 ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits = {});
 
-/// A bisection of one parameter of the problem for the boundary the proof still closes at:
-/// `value` is the best proved one (the safe end if none was proved).
-struct ProofSearch {
+/// The early-stop rule of the searches below (issue 10 item 3).
+///
+/// A bisection step tries a candidate c between the last value that closed, g, and the
+/// nearest value that did not. If the step closes, the closing value moves from g to c; so a
+/// step that fails to close within its budget although it would have closed with the full
+/// one changes the search's result by at most the bracket it leaves, 2 |c - g| (from then on
+/// the two searches stay in [g, c] and [c, b], b - g = 2 |c - g|), and always to the safe side:
+/// the closing value is still proved. Hence a step gets a box budget in proportion to what
+/// it can still gain,
+///
+///     budget(c) = max_boxes x clamp(|c - g| / scale, floor, 1),
+///     scale = tolerance x |g| (relative, the default) or tolerance (absolute),
+///
+/// (the full budget when scale is 0, e.g. while g = 0). Every step with |c - g| >= scale keeps
+/// the full budget, so the closing value differs from the full-budget search's by less than
+/// 2 scale (relative default 1e-3: 0.2% of it, the third significant digit), and it stops at
+/// the first truncated step that could have closed. The safe end (the first proof of a
+/// search) and ProveChannel's main proof at the paper's (rho, M) keep the full budget.
+/// The issue's example scale, the initial bracket |rho_hi - rho_lo| (tolerance = bracket,
+/// relative = false), bounds nothing: it truncates every step after the first; measured on
+/// paper_case1 (reported with issue 10) it moved roll's largest rho from 1.73 to 1.71.
+struct SearchBudget {
+  double tolerance{1e-3};
+  bool relative{true};
+  double floor{1.0 / 64.0};  ///< smallest budget, as a fraction of max_boxes, in (0, 1]
+
+  /// Every step with the full budget (the search before issue 10).
+  static SearchBudget Full() { return {0.0, false, 1.0}; }
+};
+
+/// The rule above; at least 1 box.
+std::size_t StepBudget(std::size_t max_boxes, double candidate, double last_closing, const SearchBudget& rule);
+
+/// How a bisection step ended.
+enum class StepOutcome {
+  kProved,          ///< every box proved
+  kRefuted,         ///< a counterexample: the inequality is false at this value
+  kStoppedAtBudget, ///< boxes left when the step's budget ran out
+  kInconclusive,    ///< boxes left at the depth limit (no budget would close them)
+};
+
+struct SearchStep {
   double value{0.0};
+  std::size_t budget{0};     ///< the step's box budget (StepBudget)
+  std::size_t evaluated{0};  ///< enclosures it used
+  StepOutcome outcome{StepOutcome::kInconclusive};
+  double seconds{0.0};
+};
+
+/// A bisection of one parameter of the problem for the boundary the proof still closes at.
+struct ProofSearch {
+  double value{0.0};       ///< the closing value: the boldest one proved (the safe end if none)
   bool any_proved{false};
   int iterations{0};
-  ProofResult at_value;  ///< the proof at `value`
+  /// The bracket still open, open_lo <= open_hi: between the closing value and the nearest
+  /// value that did not close (refuted, stopped at its budget or inconclusive), or the bold
+  /// end of the range when every tried value closed (the bold end itself is never tried).
+  double open_lo{0.0};
+  double open_hi{0.0};
+  /// The refuted value nearest the closing one, if any: the inequality is false there, so
+  /// the true boundary lies between the closing value and it.
+  std::optional<double> refuted;
+  std::vector<SearchStep> steps;  ///< the safe end first, then each bisection step
+  ProofResult at_value;           ///< the proof at `value`
 };
 
 /// The largest rho in [rho_lo, rho_hi] the proof closes for at p.m (rho_lo tried first).
 ProofSearch LargestClosingRho(DecayProblem p, double rho_lo, double rho_hi, int iterations,
-                              const ProofLimits& limits = {});
+                              const ProofLimits& limits = {}, const SearchBudget& rule = {});
 
 /// The smallest M in [m_lo, m_hi] the proof closes for at p.rho (m_hi tried first). The
 /// paper's M = xi^2/2 + r_d^2/4 comes from Young's inequalities; the exact V' needs less.
 ProofSearch SmallestClosingM(DecayProblem p, double m_lo, double m_hi, int iterations,
-                             const ProofLimits& limits = {});
+                             const ProofLimits& limits = {}, const SearchBudget& rule = {});
 
 }  // namespace tricert::verify

@@ -41,6 +41,8 @@ void Validate(const ProveRequest& q, const sim::Scenario& s) {
   CheckInteger("", "--max-depth", q.max_depth, 1, 200);
   CheckInteger("", "--max-boxes", static_cast<std::int64_t>(q.max_boxes), 1, 1000000000);
   CheckInteger("", "--search-iterations", q.search_iterations, 0, 60);
+  Check("", "search_budget.tolerance", q.search_budget.tolerance, Range::NonNegative());
+  Check("", "search_budget.floor", q.search_budget.floor, Range::LeftOpen(0, 1));
 }
 
 ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {
@@ -67,9 +69,9 @@ ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {
   ProofLimits lim;
   lim.max_depth = q.max_depth;
   lim.max_boxes = q.max_boxes;
-  out.proof = ProveDecay(p, lim);
-  out.rho_search = LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, q.search_iterations, lim);
-  out.m_search = SmallestClosingM(p, 0.0, p.m, q.search_iterations, lim);
+  out.proof = ProveDecay(p, lim);  // the main proof keeps the full budget
+  out.rho_search = LargestClosingRho(p, 0.0, 2.0 * p.gains.c_a, q.search_iterations, lim, q.search_budget);
+  out.m_search = SmallestClosingM(p, 0.0, p.m, q.search_iterations, lim, q.search_budget);
   // The certificate needs V(0) of the scenario's initial state and, to be applicable, the
   // flight's d' and alpha'' within the assumed bounds: fly it once (continuous mode, the
   // theorem's setting) and take both from the envelope monitor.

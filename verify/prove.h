@@ -31,6 +31,7 @@ struct ProveRequest {
   int max_depth{60};            ///< in [1, 200]
   std::size_t max_boxes{200000};
   int search_iterations{12};    ///< in [0, 60]
+  SearchBudget search_budget;   ///< the searches' early-stop rule (verify/interval_proof.h)
 };
 
 /// Throws ConfigError naming the flag, its value and the accepted range (NaN and inf
@@ -44,9 +45,9 @@ struct ChannelProof {
   std::string gains;
   DecayProblem problem;
   controller::GainAnalysis analysis;  ///< the paper's rho of the gains
-  ProofResult proof;
-  ProofSearch rho_search;             ///< largest closing rho in [0, 2 c_a] at M
-  ProofSearch m_search;               ///< smallest closing M in [0, M] at rho
+  ProofResult proof;                  ///< at the paper's (or the given) rho and M: the full box budget
+  ProofSearch rho_search;             ///< largest closing rho in [0, 2 c_a] at M (steps stop early)
+  ProofSearch m_search;               ///< smallest closing M in [0, M] at rho (steps stop early)
   InvariantCertificate at_rho_m, at_smallest_m, at_largest_rho;
   EnvelopeReport flight;              ///< the continuous-mode flight's envelope of the channel
   AssumptionCheck assumptions;
