@@ -1,9 +1,12 @@
 #include "verify/interval_proof.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -91,9 +94,11 @@ class MarginTerms {
     return e2_coef_ * boost::numeric::square(e2) + e2 * (dt + ef) + dtilde_(dt) + ef_(ef);
   }
 
-  I Margin(const DecayBox& b) const {
-    return Barrier(I(b.lo[0], b.hi[0])) + Quadratic(I(b.lo[1], b.hi[1]), I(b.lo[2], b.hi[2]), I(b.lo[3], b.hi[3])) -
-           m_;
+  I Margin(const DecayBox& b) const { return Margin(Barrier(I(b.lo[0], b.hi[0])), b); }
+
+  /// The same with the e1 terms given (Barrier of the box's e1 range).
+  I Margin(const I& barrier, const DecayBox& b) const {
+    return barrier + Quadratic(I(b.lo[1], b.hi[1]), I(b.lo[2], b.hi[2]), I(b.lo[3], b.hi[3])) - m_;
   }
 
  private:
@@ -135,13 +140,41 @@ double QuadraticPoint(const DecayProblem& p, double e2, double dt, double ef) {
          (half_rho - p.gains.l) * dt * dt + p.r_d * std::abs(ef) + (half_rho - 1.0 / p.gains.tau_s) * ef * ef;
 }
 
+/// A memo of a function of the box's e1 range: F's e1 terms depend on e1 only, and a box split
+/// in e2, dtilde or ef keeps its e1 range, so in the depth-first search most boxes ask again
+/// for a range asked for just before. Direct-mapped, keyed by the exact bits of both ends: a
+/// hit returns what the function returned for the same doubles, so results are unchanged.
+template <typename V>
+class E1Memo {
+ public:
+  template <typename F>
+  const V& Get(double lo, double hi, F&& compute) {
+    const std::uint64_t a = std::bit_cast<std::uint64_t>(lo);
+    const std::uint64_t b = std::bit_cast<std::uint64_t>(hi);
+    Entry& e = entries_[((a * 0x9E3779B97F4A7C15ull) ^ (b * 0xC2B2AE3D27D4EB4Full)) >> (64 - kBits)];
+    if (!(e.used && e.lo == a && e.hi == b)) e = {a, b, compute(), true};
+    return e.value;
+  }
+
+ private:
+  static constexpr int kBits = 7;
+  struct Entry {
+    std::uint64_t lo{0}, hi{0};
+    V value{};
+    bool used{false};
+  };
+  std::array<Entry, std::size_t{1} << kBits> entries_{};
+};
+
 /// Largest plain value over the centre and the 16 corners (the e1 terms taken once for each
-/// of the three e1 values, the rest once for each of the nine (e2, dtilde, ef) points).
-std::pair<double, DecayPoint> BestPoint(const DecayProblem& p, const DecayBox& b) {
+/// of the three e1 values, through `barrier`, the rest once for each of the nine
+/// (e2, dtilde, ef) points).
+template <typename Barrier>
+std::pair<double, DecayPoint> BestPoint(const DecayProblem& p, const DecayBox& b, Barrier&& barrier) {
   DecayPoint centre{};
   for (int i = 0; i < 4; ++i) centre[i] = 0.5 * (b.lo[i] + b.hi[i]);
-  const double barrier_centre = BarrierPoint(p, centre[0]);
-  const double barrier_end[2] = {BarrierPoint(p, b.lo[0]), BarrierPoint(p, b.hi[0])};
+  const double barrier_centre = barrier(centre[0]);
+  const double barrier_end[2] = {barrier(b.lo[0]), barrier(b.hi[0])};
   DecayPoint best = centre;
   double best_v = barrier_centre + QuadraticPoint(p, centre[1], centre[2], centre[3]) - p.m;
   double quadratic[8];
@@ -214,6 +247,16 @@ StepOutcome OutcomeOf(const ProofResult& r) {
 void BranchAndBound(const DecayProblem& p, const DecayBox& root, const ProofLimits& limits, ProofResult& r) {
   assert(RoundingIsUpward());
   const MarginTerms<UpwardInterval> terms(p);
+  E1Memo<UpwardInterval> barrier_enclosures;
+  E1Memo<double> barrier_values;
+  auto margin = [&](const DecayBox& b) {
+    const UpwardInterval& barrier = barrier_enclosures.Get(
+        b.lo[0], b.hi[0], [&] { return terms.Barrier(UpwardInterval(b.lo[0], b.hi[0])); });
+    return terms.Margin(barrier, b);
+  };
+  auto barrier_point = [&](double e1) {
+    return barrier_values.Get(e1, e1, [&] { return BarrierPoint(p, e1); });
+  };
   std::vector<DecayBox> stack{root};
   auto leaf = [&](const DecayBox& b, BoxStatus st, double upper) {
     r.boxes.push_back({b, st, upper});
@@ -229,13 +272,13 @@ void BranchAndBound(const DecayProblem& p, const DecayBox& root, const ProofLimi
       leaf(b, BoxStatus::kInconclusive, std::numeric_limits<double>::quiet_NaN());
       continue;
     }
-    const UpwardInterval f = terms.Margin(b);
+    const UpwardInterval f = margin(b);
     ++r.evaluated;
     if (f.upper() <= 0.0) {
       leaf(b, BoxStatus::kProved, f.upper());
       continue;
     }
-    auto [v, x] = BestPoint(p, b);
+    auto [v, x] = BestPoint(p, b, barrier_point);
     if (b.depth == 0 && r.evaluated == 1) {  // the root: also the ascent (ProveDecay's comment)
       const auto ascent = AscentCandidate(p, b);
       if (ascent.first > v) std::tie(v, x) = ascent;
