@@ -219,18 +219,23 @@ std::pair<double, DecayPoint> Ascend(const DecayProblem& p, const DecayBox& b, D
   return {v, x};
 }
 
-/// The best of the ascents from the centre and from the centres of the four (dtilde, ef)
-/// sign orthants (F is concave in each for the gains of interest; the kinks of |dtilde| and
-/// |ef| separate them).
+/// The best of the ascents in each of the box's (dtilde, ef) sign orthants, each from the
+/// orthant's centre and kept inside it: F is concave in each for the gains of interest, and
+/// the kinks of |dtilde| and |ef| separate them (an ascent let free can cross a kink at
+/// e2 = 0, where F is even in dtilde, into the wrong orthant and stay there).
 std::pair<double, DecayPoint> AscentCandidate(const DecayProblem& p, const DecayBox& b) {
-  DecayPoint centre{};
-  for (int i = 0; i < 4; ++i) centre[i] = 0.5 * (b.lo[i] + b.hi[i]);
-  std::pair<double, DecayPoint> best = Ascend(p, b, centre);
+  std::pair<double, DecayPoint> best{-std::numeric_limits<double>::infinity(), {}};
   for (int orthant = 0; orthant < 4; ++orthant) {
-    DecayPoint x = centre;
-    x[2] = 0.5 * ((orthant & 1) ? b.hi[2] + centre[2] : b.lo[2] + centre[2]);
-    x[3] = 0.5 * ((orthant & 2) ? b.hi[3] + centre[3] : b.lo[3] + centre[3]);
-    const auto found = Ascend(p, b, x);
+    DecayBox part = b;
+    for (int i : {2, 3}) {
+      const bool upper = (orthant >> (i - 2)) & 1;
+      if (upper) part.lo[i] = std::max(b.lo[i], 0.0);
+      else part.hi[i] = std::min(b.hi[i], 0.0);
+      if (part.lo[i] > part.hi[i]) part.lo[i] = part.hi[i] = upper ? b.lo[i] : b.hi[i];  // the box misses it
+    }
+    DecayPoint centre{};
+    for (int i = 0; i < 4; ++i) centre[i] = 0.5 * (part.lo[i] + part.hi[i]);
+    const auto found = Ascend(p, part, centre);
     if (found.first > best.first) best = found;
   }
   return best;
