@@ -128,9 +128,14 @@ ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits = {});
 /// 2 scale (relative default 1e-3: 0.2% of it, the third significant digit), and it stops at
 /// the first truncated step that could have closed. The safe end (the first proof of a
 /// search) and ProveChannel's main proof at the paper's (rho, M) keep the full budget.
-/// The issue's example scale, the initial bracket |rho_hi - rho_lo| (tolerance = bracket,
-/// relative = false), bounds nothing: it truncates every step after the first; measured on
-/// paper_case1 (reported with issue 10) it moved roll's largest rho from 1.73 to 1.71.
+/// The issue's example scale, the initial bracket (tolerance = |bold - safe|, relative =
+/// false), bounds nothing: every step after the first few is cut to the floor, including
+/// those that would close. Measured on paper_case1 roll (200k boxes, 12 bisections): floor
+/// 0.05, 0.25, 0.5 gave rho 1.68, 1.72, 1.72 and M 0.0745, 0.0737, 0.0736 where the full
+/// budget gives 1.73 and 0.0735; this rule (relative 1e-3) gives 1.73 and 0.0735 on all six
+/// channels. At 12 bisections the rho steps never come within 0.1% of the closing value (the
+/// rule keeps all their budgets) and only the M search's last step is cut; the time goes
+/// down mostly by the cheaper boxes and the root ascent (ProveDecay).
 struct SearchBudget {
   double tolerance{1e-3};
   bool relative{true};

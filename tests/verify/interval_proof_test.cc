@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cfenv>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -208,6 +209,234 @@ TEST(IntervalProofTest, LargestRhoMatchesTheQuadraticFormAnalytically) {
   // and just above the upper end a counterexample exists
   p.rho = rho_star + 2 * p.m + 0.05;
   EXPECT_TRUE(ProveDecay(p, lim).counterexample.has_value());
+}
+
+}  // namespace
+}  // namespace tricert::verify
+
+namespace tricert::verify {
+namespace {
+
+DecayProblem RollAt(double rho, double m) {
+  DecayProblem p;
+  p.gains = {7.4261, 4.2764, 1.3285, 0.2265};
+  p.rho = rho;
+  p.m = m;
+  return p;
+}
+
+/// A random sub-box of the stated box, sides up to `frac` of the box's.
+DecayBox RandomBox(const DecayProblem& p, std::mt19937_64& gen, double frac) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const DecayPoint lo{0.0, 0.0, -p.dtilde_max, -p.ef_max};
+  const DecayPoint hi{p.kb * (1.0 - p.eps), p.e2_max, p.dtilde_max, p.ef_max};
+  DecayBox b;
+  for (int k = 0; k < 4; ++k) {
+    const double c = lo[k] + (hi[k] - lo[k]) * u(gen);
+    const double h = frac * u(gen) * (hi[k] - lo[k]);
+    b.lo[k] = std::max(lo[k], c - h);
+    b.hi[k] = std::min(hi[k], c + h);
+  }
+  return b;
+}
+
+TEST(IntervalProofTest, UpwardEnclosureAgreesWithTheMpfrPath) {
+  // GIVEN 5000 random boxes of the stated problem at the paper's rho and near the largest
+  // closing one, from points to a fifth of the box
+  std::mt19937_64 gen(21);
+  int failures = 0;
+  for (double rho : {0.3285, 1.72}) {
+    const DecayProblem p = StatedProblem(IaobsRoll(), rho);
+    for (int i = 0; i < 2500; ++i) {
+      const DecayBox b = RandomBox(p, gen, i % 5 ? 0.2 : 0.0);
+      // WHEN enclosed by the proof's UpwardInterval path and the MPFR-rounded reference
+      const Interval fast = DecayMarginEnclosure(p, b);
+      const Interval ref = DecayMarginEnclosureMpfr(p, b);
+      // THEN both contain the plain value at the centre and at two corners, and the ends
+      // agree to within 1e-13 (same expression: only cos/sin's last ulps differ)
+      DecayPoint centre{};
+      for (int k = 0; k < 4; ++k) centre[k] = 0.5 * (b.lo[k] + b.hi[k]);
+      for (const DecayPoint& x : {centre, b.lo, b.hi}) {
+        const double v = DecayMarginPoint(p, x);
+        if (!(fast.lower() <= v + 1e-12 && v - 1e-12 <= fast.upper())) ++failures;
+      }
+      if (!CompareNear(fast.upper(), ref.upper(), 1e-13, 1e-13) || !CompareNear(fast.lower(), ref.lower(), 1e-13, 1e-13)) {
+        ++failures;
+      }
+    }
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+TEST(IntervalProofTest, ProofsLeaveTheCallersRoundingModeAndDoNotDependOnIt) {
+  // GIVEN a caller rounding downward WHEN it encloses a box and proves THEN it gets the same
+  // results as from the default mode, and its mode back
+  const DecayProblem p = StatedProblem(IaobsRoll(), 0.3285);
+  std::mt19937_64 gen(22);
+  const DecayBox b = RandomBox(p, gen, 0.1);
+  const Interval nearest = DecayMarginEnclosure(p, b);
+  const ProofResult proof_nearest = ProveDecay(p);
+  const int saved = std::fegetround();
+  std::fesetround(FE_DOWNWARD);
+  const Interval downward = DecayMarginEnclosure(p, b);
+  const ProofResult proof_downward = ProveDecay(p);
+  const int after = std::fegetround();
+  std::fesetround(saved);
+  EXPECT_EQ(after, FE_DOWNWARD);
+  EXPECT_EQ(downward.lower(), nearest.lower());
+  EXPECT_EQ(downward.upper(), nearest.upper());
+  EXPECT_EQ(proof_downward.evaluated, proof_nearest.evaluated);
+  EXPECT_TRUE(proof_downward.Proved());
+}
+
+TEST(IntervalProofTest, RootAscentRefutesAFalseStepAtOnce) {
+  // GIVEN values just beyond what the exact V' allows: rho 1.7405 (sup F = +5.3e-4) and
+  // M 0.07324 (sup F = +1.7e-5), whose corner-and-centre points all have F < 0 down to the
+  // 200k-box cap (so each ran the whole budget before the ascent)
+  for (const DecayProblem& p : {RollAt(1.7404921875, 0.1875), RollAt(0.3285, 0.0732421875)}) {
+    // WHEN proved THEN the root box is refuted by a point whose rigorous enclosure is > 0
+    const ProofResult r = ProveDecay(p);
+    ASSERT_TRUE(r.counterexample.has_value()) << "rho " << p.rho << " M " << p.m;
+    EXPECT_EQ(r.evaluated, 1u);
+    EXPECT_GT(r.counterexample->interval_lower, 0.0);
+    const DecayPoint& x = r.counterexample->point;
+    EXPECT_GT(DecayMarginOriginal(p, x, std::copysign(p.xi, x[2]), -std::copysign(p.r_d, x[3])), 0.0);
+    EXPECT_EQ(r.counterexample->value, DecayMarginPoint(p, x));  // reported in the default mode
+  }
+  // AND just inside (M 0.07335, sup F = -9e-5) nothing is refuted
+  EXPECT_FALSE(ProveDecay(RollAt(0.3285, 0.07335), ProofLimits{60, 20000, 1e-12}).counterexample.has_value());
+}
+
+TEST(IntervalProofTest, StepBudgetIsInProportionToTheDistanceFromTheLastClosingValue) {
+  const SearchBudget rule;  // relative 1e-3, floor 1/64
+  // GIVEN last closing value 1 (scale 1e-3) WHEN the candidate is 1e-3 or more away THEN the
+  // full budget
+  EXPECT_EQ(StepBudget(200000, 1.001, 1.0, rule), 200000u);
+  EXPECT_EQ(StepBudget(200000, 0.5, 1.0, rule), 200000u);
+  // WHEN closer THEN in proportion (exact binary fractions: 2^-11 of 2^-10 is half)
+  const SearchBudget binary{0x1p-10, true, 1.0 / 64};
+  EXPECT_EQ(StepBudget(200000, 1.0 + 0x1p-11, 1.0, binary), 100000u);
+  EXPECT_EQ(StepBudget(200000, 1.0 - 0x1p-12, 1.0, binary), 50000u);
+  // AND never below the floor, nor below one box
+  EXPECT_EQ(StepBudget(200000, 1.0 + 0x1p-30, 1.0, rule), 3125u);  // 200000 / 64
+  EXPECT_EQ(StepBudget(200000, 1.0, 1.0, rule), 3125u);
+  EXPECT_EQ(StepBudget(10, 1.0 + 0x1p-30, 1.0, rule), 1u);
+  // AND it is relative to the closing value: the same distance is far from 0.01, near 100
+  EXPECT_EQ(StepBudget(1000, 0.0101, 0.01, rule), 1000u);
+  EXPECT_EQ(StepBudget(1000, 100.0001, 100.0, rule), 16u);  // ceil(1000 / 64)
+  // WHEN the last closing value is 0 (relative scale 0) THEN the full budget
+  EXPECT_EQ(StepBudget(200000, 1e-9, 0.0, rule), 200000u);
+  // WHEN absolute THEN the tolerance itself is the scale
+  const SearchBudget absolute{0x1p-2, false, 1.0 / 64};
+  EXPECT_EQ(StepBudget(1024, 0x1p-3, 0.0, absolute), 512u);
+  // AND Full() never truncates
+  EXPECT_EQ(StepBudget(200000, 1.0 + 1e-15, 1.0, SearchBudget::Full()), 200000u);
+  // AND the budget never shrinks as the distance grows
+  std::size_t last = 0;
+  for (double d = 1e-9; d < 1e-2; d *= 1.3) {
+    const std::size_t b = StepBudget(200000, 1.0 + d, 1.0, rule);
+    EXPECT_GE(b, last) << d;
+    last = b;
+  }
+  // AND a rule out of range is refused
+  EXPECT_THROW(StepBudget(10, 1.0, 0.5, SearchBudget{1e-3, true, 0.0}), std::invalid_argument);
+  EXPECT_THROW(StepBudget(10, 1.0, 0.5, SearchBudget{1e-3, true, 1.5}), std::invalid_argument);
+  EXPECT_THROW(StepBudget(10, 1.0, 0.5, SearchBudget{-1.0, true, 0.5}), std::invalid_argument);
+  EXPECT_THROW(StepBudget(10, 1.0, 0.5, SearchBudget{std::nan(""), true, 0.5}), std::invalid_argument);
+}
+
+/// The steps follow the rule and the result states its closing value and open bracket.
+void ExpectConsistent(const ProofSearch& s, double safe, double bold, const ProofLimits& lim, const SearchBudget& rule) {
+  ASSERT_FALSE(s.steps.empty());
+  EXPECT_EQ(s.steps.front().value, safe);
+  EXPECT_EQ(s.steps.front().budget, lim.max_boxes);  // the safe end: the full budget
+  double good = safe;
+  double nearest_open = bold;
+  std::optional<double> refuted;
+  for (std::size_t i = 1; i < s.steps.size(); ++i) {
+    const SearchStep& st = s.steps[i];
+    EXPECT_EQ(st.budget, StepBudget(lim.max_boxes, st.value, good, rule)) << i;
+    EXPECT_LE(st.evaluated, st.budget);
+    if (st.outcome == StepOutcome::kStoppedAtBudget) EXPECT_EQ(st.evaluated, st.budget);
+    if (st.outcome == StepOutcome::kProved) {
+      good = st.value;
+    } else {
+      nearest_open = st.value;
+      if (st.outcome == StepOutcome::kRefuted) refuted = st.value;
+    }
+  }
+  EXPECT_EQ(s.value, good);
+  EXPECT_EQ(s.open_lo, std::min(good, nearest_open));
+  EXPECT_EQ(s.open_hi, std::max(good, nearest_open));
+  EXPECT_EQ(s.refuted, refuted);
+  EXPECT_TRUE(s.at_value.Proved());
+}
+
+/// a and b agree to 3 significant digits: they differ by less than one unit of b's third
+/// significant digit, which a relative difference below 1e-3 ensures for every leading digit.
+/// (Equal %.3g strings would be stricter only by luck: 0.07401 and 0.07406 print as 0.074 and
+/// 0.0741.)
+::testing::AssertionResult SameToThreeDigits(double a, double b) {
+  if (std::abs(a - b) < 1e-3 * std::abs(b)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << a << " vs " << b << ": relative difference " << std::abs(a - b) / std::abs(b);
+}
+
+TEST(IntervalProofTest, EarlyStoppingSearchesCloseWhereTheFullBudgetOnesDo) {
+  // GIVEN the IAOBS roll problem with a 20,000-box cap and 14 bisections of rho in [0, 20]
+  // and of M in [0, 0.1875]: fine enough that the last steps lie within 0.1% of the closing
+  // value, where the rule truncates them
+  ProofLimits lim;
+  lim.max_boxes = 20000;
+  const SearchBudget rule;
+  const DecayProblem p = StatedProblem(IaobsRoll(), 0.3285);
+  struct Case {
+    const char* name;
+    ProofSearch early, full;
+    double safe, bold;
+  };
+  Case cases[] = {
+      {"rho", LargestClosingRho(p, 0.0, 20.0, 14, lim, rule), LargestClosingRho(p, 0.0, 20.0, 14, lim, SearchBudget::Full()),
+       0.0, 20.0},
+      {"M", SmallestClosingM(p, 0.0, p.m, 14, lim, rule), SmallestClosingM(p, 0.0, p.m, 14, lim, SearchBudget::Full()),
+       p.m, 0.0},
+  };
+  for (const Case& c : cases) {
+    std::size_t early_boxes = 0, full_boxes = 0, truncated = 0;
+    for (const auto& st : c.early.steps) {
+      early_boxes += st.evaluated;
+      truncated += st.budget < lim.max_boxes;
+    }
+    for (const auto& st : c.full.steps) full_boxes += st.evaluated;
+    std::cout << c.name << ": early " << c.early.value << " [" << c.early.open_lo << ", " << c.early.open_hi << "] in "
+              << early_boxes << " enclosures (" << truncated << " steps truncated); full " << c.full.value << " in "
+              << full_boxes << "\n";
+    // THEN the rule did truncate steps (else the comparison below says nothing)
+    EXPECT_GT(truncated, 0u) << c.name;
+    // AND the closing values agree to 3 significant digits, within the rule's bound 2 x 1e-3
+    // of the value, and the early one is never bolder (it is still a proved value)
+    EXPECT_TRUE(SameToThreeDigits(c.early.value, c.full.value)) << c.name;
+    EXPECT_TRUE(CompareNear(c.early.value, c.full.value, 2e-3, 0.0)) << c.name;
+    if (c.safe < c.bold) EXPECT_LE(c.early.value, c.full.value);
+    else EXPECT_GE(c.early.value, c.full.value);
+    // AND both results state their steps, closing value and open bracket consistently
+    ExpectConsistent(c.early, c.safe, c.bold, lim, rule);
+    ExpectConsistent(c.full, c.safe, c.bold, lim, SearchBudget::Full());
+  }
+}
+
+TEST(IntervalProofTest, TheIssuesBracketScaledRuleLosesTheThirdDigit) {
+  // GIVEN the issue's example scale, the initial bracket (tolerance = |rho_hi - rho_lo|,
+  // absolute), with a floor of 1/4: every step after the first is truncated
+  ProofLimits lim;
+  lim.max_boxes = 20000;
+  const DecayProblem p = StatedProblem(IaobsRoll(), 0.3285);
+  const ProofSearch full = LargestClosingRho(p, 0.0, 20.0, 14, lim, SearchBudget::Full());
+  const ProofSearch bracket = LargestClosingRho(p, 0.0, 20.0, 14, lim, SearchBudget{20.0, false, 0.25});
+  std::cout << "rho: full budget " << full.value << ", bracket-scaled " << bracket.value << "\n";
+  // THEN its closing value is proved but falls short of the full-budget one by more than
+  // the relative rule's bound (why verify/interval_proof.h scales by the closing value)
+  EXPECT_TRUE(bracket.at_value.Proved());
+  EXPECT_LT(bracket.value, full.value * (1.0 - 2e-3));
 }
 
 }  // namespace
