@@ -9,10 +9,14 @@ target_link_libraries(tricert_bench_closed_loop PRIVATE tricert_verify benchmark
 target_compile_definitions(tricert_bench_closed_loop PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_closed_loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# The interval proof of the decay inequality (issue 4 item 7): proof time and boxes per second
-# for the IAOBS roll channel, against a plain-double point evaluation in the same run.
+# The interval proof of the decay inequality (issue 4 item 7, issue 10 item 3): tricert prove
+# end to end for paper_case1 roll, proof time and boxes per second, the enclosure and cos/sin
+# with the double-precision interval against the MPFR one, and a plain-double point
+# evaluation, all in the same run. Interval code: -frounding-math (doc 02 s2).
 add_executable(tricert_bench_proof bench_proof.cc)
 target_link_libraries(tricert_bench_proof PRIVATE tricert_verify benchmark::benchmark)
+target_compile_definitions(tricert_bench_proof PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_options(tricert_bench_proof PRIVATE -frounding-math)
 set_target_properties(tricert_bench_proof PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # The attainable moment set (doc 02 s4): hull build time and margin queries per second.

@@ -1,16 +1,29 @@
 /// @file
 /// The interval proof of V' + rho V - M <= 0 for the IAOBS roll channel (doc 02 s2; issue 4
-/// item 7), on the stated box (kb 0.35, |e1| <= 0.95 kb, |e2|, |dtilde|, |ef| <= 1,
-/// xi = r_d = 0.5, M = 0.1875):
+/// item 7, issue 10 item 3), on the stated box (kb 0.35, |e1| <= 0.95 kb, |e2|, |dtilde|,
+/// |ef| <= 1, xi = r_d = 0.5, M = 0.1875):
 ///
-///   prove/paper_rho      the whole branch and bound at the paper's rho 0.3285
-///   prove/rho_1.7        the same just below the largest closing rho (~1.73): the hard case
-///   enclosure            one MPFR-rounded enclosure of the box's maximum over the whole box
-///   point (baseline)     one plain-double evaluation of the same maximum at a point: what a
-///                        sampling check would pay per sample, measured in the same run
+///   prove/paper_case1_roll  tricert prove's pipeline end to end (verify::ProveChannel on
+///                           scenarios/paper_case1.toml, roll): the main proof, the largest-rho
+///                           and smallest-M searches (early-stopping steps), the continuous
+///                           flight and the certificates; counters: the searches' enclosures
+///                           and closing values
+///   prove/paper_rho         the whole branch and bound at the paper's rho 0.3285
+///   prove/rho_1.7           the same just below the largest closing rho (~1.73): the hard case
+///   enclosure               one enclosure of the box's maximum over the whole box as the proof
+///                           computes it (UpwardInterval, double cos/sin; one rounding scope per
+///                           call here, one per proof in ProveDecay)
+///   enclosure/mpfr          the same expression on the MPFR-rounded Interval (MPFR cos/sin, the
+///                           mode switched per operation): the path before issue 10
+///   cos_sin/double          cos and sin of an interval of the proof's range, double precision,
+///                           inside one UpwardRoundingScope (as in a proof)
+///   cos_sin/mpfr            the same on the MPFR-rounded Interval
+///   point (baseline)        one plain-double evaluation of the same maximum at a point: what a
+///                           sampling check would pay per sample, measured in the same run
 ///
 /// items_processed = enclosures (boxes evaluated), so the "items_per_second" column is boxes
-/// per second. At the end: the enclosure / point ratio (the price of rigour per evaluation).
+/// per second. At the end, from the medians (or the single runs): MPFR / double for the
+/// enclosure and for cos+sin, and enclosure / point (the price of rigour per evaluation).
 ///
 ///   build/tricert_bench_proof --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -20,7 +33,9 @@
 #include <map>
 #include <string>
 
+#include "sim/scenario.h"
 #include "verify/interval_proof.h"
+#include "verify/prove.h"
 
 namespace {
 
@@ -50,12 +65,76 @@ void Prove(benchmark::State& state, double rho) {
 void BM_ProvePaperRho(benchmark::State& s) { Prove(s, 0.3285); }
 void BM_ProveRho17(benchmark::State& s) { Prove(s, 1.7); }
 
-void BM_Enclosure(benchmark::State& state) {
-  const v::DecayProblem p = Stated(0.3285);
+void BM_ProveChannelRoll(benchmark::State& state) {
+  const tricert::sim::Scenario s = tricert::sim::LoadScenario(TRICERT_SOURCE_DIR "/scenarios/paper_case1.toml");
+  v::ProveRequest q;
+  q.channel = "roll";
+  std::size_t evaluated = 0;
+  double rho = 0.0, m = 0.0, search_seconds = 0.0;
+  for (auto _ : state) {
+    const v::ChannelProof c = v::ProveChannel(s, q);
+    benchmark::DoNotOptimize(c.verdict);
+    evaluated += c.proof.evaluated;
+    for (const v::ProofSearch* search : {&c.rho_search, &c.m_search}) {
+      for (const auto& st : search->steps) {
+        evaluated += st.evaluated;
+        search_seconds += st.seconds;
+      }
+    }
+    rho = c.rho_search.value;
+    m = c.m_search.value;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<std::int64_t>(evaluated));
+  state.counters["boxes"] = static_cast<double>(evaluated) / n;
+  state.counters["search_s"] = search_seconds / n;
+  state.counters["largest_rho"] = rho;
+  state.counters["smallest_M"] = m;
+}
+
+v::DecayBox WholeBox() {
   v::DecayBox box;
   box.lo = {0.0, 0.0, -1.0, -1.0};
   box.hi = {0.3325, 1.0, 1.0, 1.0};
+  return box;
+}
+
+void BM_Enclosure(benchmark::State& state) {
+  const v::DecayProblem p = Stated(0.3285);
+  const v::DecayBox box = WholeBox();
   for (auto _ : state) benchmark::DoNotOptimize(v::DecayMarginEnclosure(p, box));
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_EnclosureMpfr(benchmark::State& state) {
+  const v::DecayProblem p = Stated(0.3285);
+  const v::DecayBox box = WholeBox();
+  for (auto _ : state) benchmark::DoNotOptimize(v::DecayMarginEnclosureMpfr(p, box));
+  state.SetItemsProcessed(state.iterations());
+}
+
+/// s over a sixteenth of the proof's e1 range and 2 s: the arguments of one box's cos and sin.
+constexpr double kS = 0.7;
+constexpr double kW = 0.05;
+
+void BM_CosSinDouble(benchmark::State& state) {
+  const tricert::UpwardRoundingScope upward;
+  tricert::UpwardInterval s(kS, kS + kW);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(tricert::Cos(s));
+    benchmark::DoNotOptimize(tricert::Sin(2.0 * s));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_CosSinMpfr(benchmark::State& state) {
+  tricert::Interval s(kS, kS + kW);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(boost::numeric::cos(s));
+    benchmark::DoNotOptimize(boost::numeric::sin(2.0 * s));
+  }
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -69,13 +148,17 @@ void BM_PointBaseline(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+BENCHMARK(BM_ProveChannelRoll)->Name("prove/paper_case1_roll")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ProvePaperRho)->Name("prove/paper_rho")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProveRho17)->Name("prove/rho_1.7")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Enclosure)->Name("enclosure");
+BENCHMARK(BM_EnclosureMpfr)->Name("enclosure/mpfr");
+BENCHMARK(BM_CosSinDouble)->Name("cos_sin/double");
+BENCHMARK(BM_CosSinMpfr)->Name("cos_sin/mpfr");
 BENCHMARK(BM_PointBaseline)->Name("point_baseline");
 
-/// The console output plus, at the end, enclosure / point from the medians (or the single
-/// runs): both are in nanoseconds per evaluation.
+/// The console output plus, at the end, the ratios from the medians (or the single runs):
+/// all in nanoseconds per evaluation.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -87,13 +170,17 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    if (ns_.count("enclosure") && ns_.count("point_baseline") && ns_["point_baseline"] > 0) {
-      std::printf("enclosure / point baseline: %.1f (%.0f ns vs %.1f ns per evaluation)\n",
-                  ns_["enclosure"] / ns_["point_baseline"], ns_["enclosure"], ns_["point_baseline"]);
-    }
+    Ratio("enclosure, MPFR / double", "enclosure/mpfr", "enclosure");
+    Ratio("cos+sin, MPFR / double", "cos_sin/mpfr", "cos_sin/double");
+    Ratio("enclosure / point baseline", "enclosure", "point_baseline");
   }
 
  private:
+  void Ratio(const char* what, const std::string& num, const std::string& den) {
+    if (ns_.count(num) && ns_.count(den) && ns_[den] > 0) {
+      std::printf("%s: %.1f (%.1f ns vs %.1f ns per evaluation)\n", what, ns_[num] / ns_[den], ns_[num], ns_[den]);
+    }
+  }
   std::map<std::string, double> ns_;
 };
 
