@@ -488,6 +488,19 @@ TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
   EXPECT_GT(j["result"]["proved_boxes"].get<int>(), 0);
   EXPECT_GT(j["largest_closing_rho"].get<double>(), j["problem"]["paper_rho"].get<double>());
   EXPECT_TRUE(j["counterexample"].is_null());
+  // AND each search states its closing value, the bracket still open above (below) it and
+  // its steps, the first (the safe end) with the full box budget
+  for (const char* key : {"rho_search", "m_search"}) {
+    const auto& search = j[key];
+    ASSERT_TRUE(search["open"].is_array()) << key;
+    EXPECT_EQ(search["steps"].size(), 5u) << key;  // the safe end and 4 bisections
+    EXPECT_EQ(search["steps"][0]["budget"], 200000) << key;
+    EXPECT_LE(search["open"][0].get<double>(), search["open"][1].get<double>()) << key;
+  }
+  EXPECT_EQ(j["rho_search"]["closing"], j["largest_closing_rho"]);
+  EXPECT_EQ(j["rho_search"]["open"][0], j["largest_closing_rho"]);
+  EXPECT_EQ(j["m_search"]["closing"], j["smallest_closing_m"]);
+  EXPECT_EQ(j["m_search"]["open"][1], j["smallest_closing_m"]);
   // WHEN rho is set to 3 c_a THEN a counterexample is reported and the exit code is 1
   const CliRun bad = Tricert({"prove", kCase1, "--channel", "roll", "--rho", "22.3", "--search-iterations", "2", "--out", (dir / "bad").string()}, dir);
   EXPECT_EQ(bad.exit_code, 1) << Describe(bad);
