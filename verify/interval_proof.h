@@ -102,11 +102,12 @@ struct ProofResult {
 
 /// The branch and bound of doc 02 s2. F is even in e1 and in (e2, dtilde, ef) jointly, so
 /// only e1 >= 0, e2 >= 0 is searched. Before branching, a coordinate ascent of the plain F
-/// from the root's centre and the centres of its four (dtilde, ef) sign orthants looks for
-/// a counterexample (F is concave in each orthant for the gains of interest, so a false
-/// inequality is usually refuted at once instead of after the whole box budget); every
-/// counterexample is confirmed by a rigorous point enclosure with lower end > 0, so this
-/// changes how fast a false inequality is refuted, never what is proved.
+/// in each of the root's four (dtilde, ef) sign orthants, from its centre and kept inside
+/// it, looks for a counterexample (F is concave in each orthant for the gains of interest,
+/// so a false inequality is refuted at once instead of after the whole box budget, which
+/// the centre-and-corner points of each box missed for values just beyond the boundary);
+/// every counterexample is confirmed by a rigorous point enclosure with lower end > 0, so
+/// this changes how fast a false inequality is refuted, never what is proved.
 /// Stops at the first counterexample (the unexplored boxes count as inconclusive).
 ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits = {});
 
@@ -125,15 +126,15 @@ ProofResult ProveDecay(const DecayProblem& p, const ProofLimits& limits = {});
 ///
 /// (the full budget when scale is 0, e.g. while g = 0). Every step with |c - g| >= scale keeps
 /// the full budget, so the closing value differs from the full-budget search's by less than
-/// 2 scale (relative default 1e-3: 0.2% of it, the third significant digit), and it stops at
-/// the first truncated step that could have closed. The safe end (the first proof of a
-/// search) and ProveChannel's main proof at the paper's (rho, M) keep the full budget.
+/// 2 scale (relative default 1e-3: 0.2% of it, the third significant digit); the bound is
+/// set by the first truncated step that would have closed. The safe end (the first proof of
+/// a search) and ProveChannel's main proof at the paper's (rho, M) keep the full budget.
 /// The example scale, the initial bracket (tolerance = |bold - safe|, relative =
 /// false), bounds nothing: every step after the first few is cut to the floor, including
 /// those that would close. Measured on paper_case1 roll (200k boxes, 12 bisections): floor
 /// 0.05, 0.25, 0.5 gave rho 1.68, 1.72, 1.72 and M 0.0745, 0.0737, 0.0736 where the full
-/// budget gives 1.73 and 0.0735; this rule (relative 1e-3) gives 1.73 and 0.0735 on all six
-/// channels. At 12 bisections the rho steps never come within 0.1% of the closing value (the
+/// budget gives 1.73 and 0.0735; this rule (relative 1e-3) keeps the full budget's closing
+/// values to 3 digits on all six channels of paper_case1. At 12 bisections the rho steps never come within 0.1% of the closing value (the
 /// rule keeps all their budgets) and only the M search's last step is cut; the time goes
 /// down mostly by the cheaper boxes and the root ascent (ProveDecay).
 struct SearchBudget {
@@ -153,7 +154,7 @@ enum class StepOutcome {
   kProved,          ///< every box proved
   kRefuted,         ///< a counterexample: the inequality is false at this value
   kStoppedAtBudget, ///< boxes left when the step's budget ran out
-  kInconclusive,    ///< boxes left at the depth limit (no budget would close them)
+  kInconclusive,    ///< boxes left at the depth limit (a larger budget would not split them)
 };
 
 struct SearchStep {
