@@ -267,7 +267,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   trim->add_option("--airspeed", v.airspeeds, "Level-flight airspeeds [m/s], each finite and > 0 (default 15 18 22 25)");
 
   double rho_value = 0.0, m_value = 0.0;
-  auto* prv = app.add_subcommand("prove", "Interval proof of the decay inequality V' + rho V - M <= 0 for one channel (rigorous, MPFR-rounded)");
+  auto* prv = app.add_subcommand("prove", "Interval proof of the decay inequality V' + rho V - M <= 0 for one channel (rigorous: directed rounding, cos/sin with a proven error bound)");
   prv->add_option("scenario", v.file, "Scenario TOML file")->required();
   prv->add_option("--channel", v.prove.channel, "altitude | x | y | roll | pitch | yaw (default roll)");
   prv->add_option("--gains", v.prove.gains, "Gain set name (default: the scenario's default_gains)");
