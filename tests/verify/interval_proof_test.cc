@@ -357,7 +357,9 @@ void ExpectConsistent(const ProofSearch& s, double safe, double bold, const Proo
     const SearchStep& st = s.steps[i];
     EXPECT_EQ(st.budget, StepBudget(lim.max_boxes, st.value, good, rule)) << i;
     EXPECT_LE(st.evaluated, st.budget);
-    if (st.outcome == StepOutcome::kStoppedAtBudget) EXPECT_EQ(st.evaluated, st.budget);
+    if (st.outcome == StepOutcome::kStoppedAtBudget) {
+      EXPECT_EQ(st.evaluated, st.budget);
+    }
     if (st.outcome == StepOutcome::kProved) {
       good = st.value;
     } else {
@@ -416,8 +418,11 @@ TEST(IntervalProofTest, EarlyStoppingSearchesCloseWhereTheFullBudgetOnesDo) {
     // of the value, and the early one is never bolder (it is still a proved value)
     EXPECT_TRUE(SameToThreeDigits(c.early.value, c.full.value)) << c.name;
     EXPECT_TRUE(CompareNear(c.early.value, c.full.value, 2e-3, 0.0)) << c.name;
-    if (c.safe < c.bold) EXPECT_LE(c.early.value, c.full.value);
-    else EXPECT_GE(c.early.value, c.full.value);
+    if (c.safe < c.bold) {
+      EXPECT_LE(c.early.value, c.full.value);
+    } else {
+      EXPECT_GE(c.early.value, c.full.value);
+    }
     // AND both results state their steps, closing value and open bracket consistently
     ExpectConsistent(c.early, c.safe, c.bold, lim, rule);
     ExpectConsistent(c.full, c.safe, c.bold, lim, SearchBudget::Full());
