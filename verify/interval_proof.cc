@@ -264,7 +264,7 @@ void BranchAndBound(const DecayProblem& p, const DecayBox& root, const ProofLimi
   };
   std::vector<DecayBox> stack{root};
   auto leaf = [&](const DecayBox& b, BoxStatus st, double upper) {
-    r.boxes.push_back({b, st, upper});
+    if (limits.keep_leaves) r.boxes.push_back({b, st, upper});
     if (st == BoxStatus::kProved) ++r.proved;
     if (st == BoxStatus::kRefuted) ++r.refuted;
     if (st == BoxStatus::kInconclusive) ++r.inconclusive;
@@ -389,6 +389,8 @@ ProofSearch Bisect(DecayProblem p, double DecayProblem::*field, double safe, dou
     p.*field = value;
     ProofLimits step = limits;
     step.max_boxes = budget;
+    step.keep_leaves = false;  // only the counts are reported; the leaves of a 200k-box step
+                               // are ~9 MB of first-touch pages
     ProofResult r = ProveDecay(p, step);
     out.steps.push_back({value, budget, r.evaluated, OutcomeOf(r), r.seconds});
     if (r.counterexample) out.refuted = value;  // each later step lies nearer the closing value

@@ -69,6 +69,7 @@ struct ProofLimits {
   int max_depth{60};
   std::size_t max_boxes{200000};  ///< enclosures evaluated
   double refute_margin{1e-12};    ///< a point value must exceed this to be a counterexample
+  bool keep_leaves{true};         ///< fill ProofResult::boxes (false: the counts only)
 };
 
 enum class BoxStatus { kProved, kRefuted, kInconclusive };
@@ -179,7 +180,7 @@ struct ProofSearch {
   /// the true boundary lies between the closing value and it.
   std::optional<double> refuted;
   std::vector<SearchStep> steps;  ///< the safe end first, then each bisection step
-  ProofResult at_value;           ///< the proof at `value`
+  ProofResult at_value;           ///< the proof at `value` (counts only: its leaves are not kept)
 };
 
 /// The largest rho in [rho_lo, rho_hi] the proof closes for at p.m (rho_lo tried first).
