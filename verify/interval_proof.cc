@@ -231,7 +231,7 @@ std::pair<double, DecayPoint> AscentCandidate(const DecayProblem& p, const Decay
       const bool upper = (orthant >> (i - 2)) & 1;
       if (upper) part.lo[i] = std::max(b.lo[i], 0.0);
       else part.hi[i] = std::min(b.hi[i], 0.0);
-      if (part.lo[i] > part.hi[i]) part.lo[i] = part.hi[i] = upper ? b.lo[i] : b.hi[i];  // the box misses it
+      if (part.lo[i] > part.hi[i]) part.lo[i] = part.hi[i] = upper ? b.hi[i] : b.lo[i];  // missed: its nearest face
     }
     DecayPoint centre{};
     for (int i = 0; i < 4; ++i) centre[i] = 0.5 * (part.lo[i] + part.hi[i]);
@@ -296,7 +296,10 @@ void BranchAndBound(const DecayProblem& p, const DecayBox& root, const ProofLimi
         continue;
       }
     }
-    // Split the widest dimension, widths relative to the initial box.
+    // Split the widest dimension, widths relative to the initial box. (This runs rounded
+    // upward too: a split point or a tie between equal relative widths can fall one ulp
+    // otherwise than in the default mode, so a tree may differ from the MPFR path's by a few
+    // percent of its boxes; both halves share the split point, so the box stays covered.)
     int dim = -1;
     double widest = 0.0;
     for (int i = 0; i < 4; ++i) {
