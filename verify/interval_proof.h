@@ -97,7 +97,7 @@ struct ProofResult {
   std::optional<Counterexample> counterexample;
   double seconds{0.0};
   double boxes_per_second{0.0};
-  std::vector<BoxRecord> boxes;  ///< the leaves
+  std::vector<BoxRecord> boxes;  ///< the leaves (none kept when ProofLimits::keep_leaves is false)
   bool Proved() const { return refuted == 0 && inconclusive == 0; }
 };
 
