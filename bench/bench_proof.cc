@@ -9,7 +9,12 @@
 ///                           flight and the certificates; counters: the searches' enclosures
 ///                           and closing values
 ///   prove/paper_rho         the whole branch and bound at the paper's rho 0.3285
-///   prove/rho_1.7           the same just below the largest closing rho (~1.73): the hard case
+///   prove/rho_1.7           the same just below the largest closing rho (~1.73): the hard case.
+///                           Both keep their leaves (ProofLimits::keep_leaves, as the main proof
+///                           does; search steps do not): on this VM the first-touch page faults
+///                           of that ~1 MB vector, given back to the OS by glibc's free at every
+///                           iteration, dominate rho_1.7 (measured 7.5 ms, 1.4 ms with
+///                           MALLOC_TRIM_THRESHOLD_=134217728 MALLOC_TOP_PAD_=67108864)
 ///   enclosure               one enclosure of the box's maximum over the whole box as the proof
 ///                           computes it (UpwardInterval, double cos/sin; one rounding scope per
 ///                           call here, one per proof in ProveDecay)
