@@ -72,6 +72,7 @@ std::string FlightText(const sim::Scenario& s, const verify::CheckedFlight& f) {
   std::string o = Fmt("%s  gains %s  mode %s  seed %llu  (%s, %ld steps, %ld rhs, %.3f s wall)\n", s.name.c_str(),
                       r.gains.c_str(), sim::ModeName(r.mode), static_cast<unsigned long long>(r.seed),
                       r.integrator.c_str(), r.stats.steps, r.stats.rhs_evals, r.wall_time_s);
+  if (r.method_choice) o += "  integrator chosen (continuous_method = \"auto\"): " + r.method_choice->reason + "\n";
   o += Fmt("  %-9s %10s %12s %10s %12s %12s\n", "channel", "max|e|/kb", "meas max/kb", "rms", "rms steady", "obs rms");
   const auto cell = [](const std::optional<double>& v) { return v ? Fmt("%12.4g", *v) : Fmt("%12s", "no samples"); };
   for (int i = 0; i < r.num_channels; ++i) {

@@ -282,6 +282,26 @@ json ResultJson(const sim::Scenario& s, const verify::CheckedFlight& f) {
                       {"error_test_failures", r.stats.error_test_failures},
                       {"solver_failures", r.stats.solver_failures},
                       {"restarts", r.stats.restarts}};
+  // The method the scenario asked for; with "auto", the stiffness test that chose r.method.
+  j["integration"]["configured_method"] =
+      r.mode == sim::Mode::kContinuous ? s.integration.continuous_method : s.integration.sampled_method;
+  if (r.method_choice) {
+    const sim::MethodChoice& c = *r.method_choice;
+    auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    j["integration"]["method_choice"] = {
+        {"rule", "auto (sim/stiffness.h): stiff (BDF) when rho(J(t0)) x sample_period_s > threshold; else ERK "
+                 "Dormand-Prince when the loop restarts at every sample (held noise), else Adams"},
+        {"spectral_radius_1_s", finite(c.estimate.spectral_radius_1_s)},
+        {"slowest_1_s", c.estimate.slowest_1_s},
+        {"stiffness_index", finite(c.stiffness_index)},
+        {"threshold", c.threshold},
+        {"stiff", c.stiff},
+        {"restarts_every_sample", c.restarts_every_sample},
+        {"eigenvalues_converged", c.estimate.converged},
+        {"probe_rhs_evals", c.estimate.rhs_evals},
+        {"method", c.method},
+        {"reason", c.reason}};
+  }
   if (f.budget) j["integration_budget"] = BudgetJson(*f.budget, r.num_channels);
   if (f.attainability) j["attainability"] = AttainabilityJson(*f.attainability);
   j["wall_time_s"] = r.wall_time_s;

@@ -439,13 +439,14 @@ class ArkodeErk final : public SundialsBase {
     Check(ERKStepSStolerances(mem_, opt.rtol, opt.atol), "ERKStepSStolerances");
     Check(ERKStepSetTableNum(mem_, id), "ERKStepSetTableNum");
     Check(ERKStepSetMaxNumSteps(mem_, opt.max_steps), "ERKStepSetMaxNumSteps");
-    // Lagrange, not the default Hermite interpolant: Simulate always stops at the sample
-    // instant, where ERKStep still "interpolates" over the last few ulps to tstop; Hermite
-    // needs f at the new point for that, one RHS call per sample that the restart then
-    // discards. Case 1: 9650 -> 8450 RHS calls, 1.48 -> 1.44 ms per flight, trajectory
-    // identical. (Dense output, stop = false, would use the Lagrange polynomial through the
-    // last steps; Simulate does not use it with ERK.)
-    Check(ERKStepSetInterpolantType(mem_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+    // Without dense output (the sampled-data mode): Lagrange, not the default Hermite
+    // interpolant. Simulate always stops at the sample instant, where ERKStep still
+    // "interpolates" over the last few ulps to tstop; Hermite needs f at the new point for
+    // that, one RHS call per sample that the restart then discards. Case 1: 9650 -> 8450
+    // RHS calls, 1.48 -> 1.44 ms per flight, trajectory identical. With dense output (the
+    // continuous mode, which steps past samples and interpolates there) the default
+    // Hermite interpolant of the method's order.
+    if (!opt.dense_output) Check(ERKStepSetInterpolantType(mem_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
   }
   ~ArkodeErk() override { ERKStepFree(&mem_); }
   void Restart(double t, const double* y) override {

@@ -40,6 +40,10 @@ struct IntegratorOptions {
   /// same arithmetic in the same order, so bit-identical results, 2-4x faster flights with
   /// Debian's unoptimised libsundials. Off only to test that identity.
   bool optimized_vector_kernels{true};
+  /// ARKODE ERK: the caller asks for y at instants it may step past (tout < tstop), so the
+  /// interpolant must be accurate between steps (Hermite). false: every AdvanceTo ends at
+  /// its tstop (the sampled-data mode), where the cheapest interpolant serves.
+  bool dense_output{true};
 };
 
 class Integrator {

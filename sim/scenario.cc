@@ -320,9 +320,9 @@ Scenario Read(ConfigReader& root) {
   if (auto t = root.OptTable("integration")) {
     auto& in = s.integration;
     in.mode = t->Choice("mode", "sampled", {"continuous", "sampled"}) == "continuous" ? Mode::kContinuous : Mode::kSampled;
-    in.continuous_method = t->Choice("continuous_method", "bdf", {"bdf", "adams"});
-    in.sampled_method = t->Choice("sampled_method", "dormand_prince",
-                                  {"dormand_prince", "bogacki_shampine", "cash_karp", "fehlberg", "verner"});
+    // Names are checked by ValidateOrThrow(IntegrationConfig); Load() adds the position.
+    in.continuous_method = t->String("continuous_method", in.continuous_method);
+    in.sampled_method = t->String("sampled_method", in.sampled_method);
     in.rtol = t->Number("rtol", in.rtol);
     in.atol = t->Number("atol", in.atol);
     in.sample_period_s = t->Number("sample_period_s", in.sample_period_s);
@@ -482,9 +482,8 @@ bool IsMultiple(double t, double dt) {
 // ---- Validation: one function per config struct; field paths are the file's (doc 00). ----
 
 void ValidateOrThrow(const IntegrationConfig& in, std::string_view where) {
-  CheckChoice(where, "continuous_method", in.continuous_method, {"bdf", "adams"});
-  CheckChoice(where, "sampled_method", in.sampled_method,
-              {"dormand_prince", "bogacki_shampine", "cash_karp", "fehlberg", "verner"});
+  CheckChoice(where, "continuous_method", in.continuous_method, kContinuousMethods);
+  CheckChoice(where, "sampled_method", in.sampled_method, kErkTables);
   Check(where, "rtol", in.rtol, Range::Open(0, 1));
   Check(where, "atol", in.atol, Range::Positive());
   Check(where, "sample_period_s", in.sample_period_s, Range::Open(0, 1), "s");

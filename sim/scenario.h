@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string>
@@ -25,10 +26,23 @@ namespace tricert::sim {
 enum class Mode { kContinuous, kSampled };
 const char* ModeName(Mode m);
 
+/// ARKODE's explicit Runge-Kutta tables by name (sim/integrators.h MakeArkodeErk).
+inline const std::initializer_list<std::string_view> kErkTables = {
+    "dormand_prince", "bogacki_shampine", "cash_karp", "fehlberg", "verner"};
+/// The accepted values of IntegrationConfig::continuous_method.
+inline const std::initializer_list<std::string_view> kContinuousMethods = {
+    "auto", "bdf", "adams", "dormand_prince", "bogacki_shampine", "cash_karp", "fehlberg", "verner"};
+/// True for a CVODE method name ("bdf", "adams"), false for an ERK table.
+inline bool IsCvodeMethod(std::string_view m) { return m == "bdf" || m == "adams"; }
+
 struct IntegrationConfig {
   Mode mode{Mode::kSampled};
-  std::string continuous_method{"bdf"};          ///< CVODE: "bdf" | "adams"
-  std::string sampled_method{"dormand_prince"};  ///< ARKODE ERK table (see integrators.h)
+  /// Continuous mode: "auto" (the stiffness test of sim/stiffness.h chooses "bdf" for a
+  /// stiff loop, else "adams", or "dormand_prince" when the loop restarts at every sample),
+  /// CVODE "bdf" (default) | "adams", or an ARKODE ERK table (kErkTables). A named method
+  /// is flown as named.
+  std::string continuous_method{"bdf"};
+  std::string sampled_method{"dormand_prince"};  ///< ARKODE ERK table (kErkTables, integrators.h)
   double rtol{1e-8};                             ///< (0, 1)
   double atol{1e-10};                            ///< > 0
   double sample_period_s{0.01};  ///< control period = recording period [s], > 0

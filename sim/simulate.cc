@@ -15,8 +15,14 @@ IntegratorFactory SundialsFactory() {
     opt.deadline = std::chrono::steady_clock::now() +
                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                        std::chrono::duration<double>(cfg.max_wall_s));
-    return cfg.mode == Mode::kContinuous ? MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt)
-                                         : MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+    if (cfg.mode == Mode::kSampled) {
+      opt.dense_output = false;  // stops at every sample, never interpolates between
+      return MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+    }
+    // Continuous: Simulate resolved "auto" before (sim/stiffness.h); an ERK table is flown by
+    // ARKODE with dense output at the samples it steps past.
+    if (IsCvodeMethod(cfg.continuous_method)) return MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt);
+    return MakeArkodeErk(rhs, n, t0, y0, cfg.continuous_method, opt);
   };
 }
 
@@ -213,6 +219,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       std::vector<double> cstate(static_cast<std::size_t>(ctrl.num_states()));
       ctrl.InitialState(loop.Measure(0, plant.ControlView(x.data())), loop.ReferenceAt(0.0), cstate.data());
       auto& sys = sampled_sys;
+      r.method = cfg.sampled_method;
       integ = factory(sys, np, 0.0, x.data(), cfg);
       r.integrator = integ->name();
       for (std::int64_t k = 0; k < n_samples; ++k) {
@@ -239,6 +246,15 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       const std::vector<double> x0 = plant.InitialState();
       std::copy(x0.begin(), x0.end(), z.begin());
       ctrl.InitialState(loop.Measure(0, plant.ControlView(x0.data())), loop.ReferenceAt(0.0), z.data() + np);
+      loop.set_segment(0);
+      if (cfg.continuous_method == "auto") {
+        // The measured stiffness test (sim/stiffness.h) on the loop as it starts; the
+        // choice is the flight's method, and the budget's tightened rerun flies it too.
+        const StiffnessEstimate est = EstimateStiffness(continuous_sys, loop.continuous_size(), 0.0, z.data());
+        r.method_choice = ChooseContinuousMethod(est, dt, /*restarts_every_sample=*/scenario.noise.Any());
+        cfg.continuous_method = r.method_choice->method;
+      }
+      r.method = cfg.continuous_method;
       integ = factory(continuous_sys, loop.continuous_size(), 0.0, z.data(), cfg);
       r.integrator = integ->name();
       // Held noise jumps at every sample, the tilt rate at the schedule's ends: restart there

@@ -17,6 +17,7 @@
 #include "sim/closed_loop.h"
 #include "sim/integrators.h"
 #include "sim/scenario.h"
+#include "sim/stiffness.h"
 #include "sim/transition_stats.h"
 
 namespace tricert::sim {
@@ -70,7 +71,12 @@ struct SimulationResult {
   std::string gains;
   Mode mode{Mode::kSampled};
   std::uint64_t seed{0};
-  std::string integrator;
+  std::string integrator;             ///< the integrator's name ("CVODE adams")
+  /// The [integration] method flown: sampled_method, or continuous_method with "auto"
+  /// resolved ("bdf", "adams", "dormand_prince"): what a rerun must name to fly the same.
+  std::string method;
+  /// continuous_method = "auto": the stiffness test and the rule that chose `method`.
+  std::optional<MethodChoice> method_choice;
   IntegratorStats stats;
   bool integration_ok{true};
   std::string integration_message;   ///< SUNDIALS' message on failure

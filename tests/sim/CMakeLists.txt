@@ -3,3 +3,4 @@ tricert_add_test(sim_simulate_test SOURCES simulate_test.cc LIBS tricert_verify 
 tricert_add_test(sim_scenario_test SOURCES scenario_test.cc LIBS tricert_sim)
 tricert_add_test(sim_integrators_test SOURCES integrators_test.cc LIBS tricert_sim)
 tricert_add_test(sim_host_plant_test SOURCES host_plant_test.cc LIBS tricert_sim)
+tricert_add_test(sim_stiffness_test SOURCES stiffness_test.cc LIBS tricert_sim)

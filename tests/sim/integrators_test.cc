@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ostream>
@@ -48,6 +49,7 @@ TEST_P(IntegratorAccuracyTest, TracksTheExactSolutionAcrossRestarts) {
   IntegratorOptions opt;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
+  opt.dense_output = false;  // every interval ends at its stop time (as the sampled mode)
   auto integ = GetParam().cvode ? MakeCvode(f, 2, 0.0, y0, GetParam().name, opt)
                                 : MakeArkodeErk(f, 2, 0.0, y0, GetParam().name, opt);
   // WHEN it advances to t = 5 in 0.1 s intervals, restarting at each (as the sampled mode)
@@ -72,6 +74,30 @@ INSTANTIATE_TEST_SUITE_P(Methods, IntegratorAccuracyTest,
                                            Method{"erk_dormand_prince", false, "dormand_prince"},
                                            Method{"erk_cash_karp", false, "cash_karp"}),
                          [](const auto& info) { return std::string(info.param.label); });
+
+TEST_P(IntegratorAccuracyTest, InterpolatesBetweenItsStepsWithDenseOutput) {
+  // GIVEN the oscillator at rtol 1e-10 with dense output and no stop time (the continuous
+  // mode without restarts: the integrator steps past the outputs and interpolates there)
+  Oscillator f;
+  const double y0[2] = {1.0, 0.0};
+  IntegratorOptions opt;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  auto integ = GetParam().cvode ? MakeCvode(f, 2, 0.0, y0, GetParam().name, opt)
+                                : MakeArkodeErk(f, 2, 0.0, y0, GetParam().name, opt);
+  double y[2] = {1.0, 0.0};
+  double worst = 0.0;
+  // WHEN asked for y every 1 ms up to t = 5
+  for (int k = 1; k <= 5000; ++k) {
+    const double t = 0.001 * k;
+    integ->AdvanceTo(t, y, HUGE_VAL);
+    worst = std::max({worst, std::abs(y[0] - std::cos(t)), std::abs(y[1] + std::sin(t))});
+  }
+  // THEN every output is on the exact solution to a small multiple of rtol, and far fewer
+  // steps than outputs were taken (it interpolated)
+  EXPECT_TRUE(CompareNear(worst, 0.0, 0.0, 1e-7));
+  EXPECT_LT(integ->stats().steps, 2500);
+}
 
 TEST(IntegratorTest, FailureCarriesSundialsMessageAndTime) {
   // GIVEN an integrator allowed a single step per call
@@ -106,8 +132,12 @@ IntegratorFactory LibraryKernelsFactory() {
   return [](OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg) {
     IntegratorOptions opt{cfg.rtol, cfg.atol, static_cast<long>(cfg.max_steps)};
     opt.optimized_vector_kernels = false;
-    return cfg.mode == Mode::kContinuous ? MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt)
-                                         : MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+    if (cfg.mode == Mode::kSampled) {
+      opt.dense_output = false;
+      return MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+    }
+    return IsCvodeMethod(cfg.continuous_method) ? MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt)
+                                                : MakeArkodeErk(rhs, n, t0, y0, cfg.continuous_method, opt);
   };
 }
 
@@ -148,7 +178,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(KernelCase{"case1_sampled", "scenarios/paper_case1.toml", Mode::kSampled, "bdf"},
                       KernelCase{"case1_bdf", "scenarios/paper_case1.toml", Mode::kContinuous, "bdf"},
                       KernelCase{"case1_adams", "scenarios/paper_case1.toml", Mode::kContinuous, "adams"},
-                      KernelCase{"case2_sampled", "scenarios/paper_case2.toml", Mode::kSampled, "bdf"}),
+                      KernelCase{"case2_sampled", "scenarios/paper_case2.toml", Mode::kSampled, "bdf"},
+                      KernelCase{"case2_erk", "scenarios/paper_case2.toml", Mode::kContinuous, "dormand_prince"},
+                      KernelCase{"case1_erk_dense", "scenarios/paper_case1.toml", Mode::kContinuous, "verner"}),
     [](const auto& info) { return std::string(info.param.label); });
 
 }  // namespace
