@@ -313,6 +313,11 @@ class SundialsBase : public Integrator {
     auto* me = static_cast<SundialsBase*>(self);
     // NV_DATA_S, not N_VGetArrayPointer: every vector here is serial (clones of y_), and the
     // generic call goes through two unoptimised library functions (2% of an ERK flight).
+    // Past the deadline every call fails, not only the one that found it: SUNDIALS 6.4's
+    // fixed-point solver (CVODE Adams) reports a failed evaluation as a convergence failure,
+    // which CVODE retries with a smaller step, so a single failure would be stepped around
+    // (the 1 ms limit of a 50 ms Adams flight let it finish).
+    if (me->deadline_hit_) return -1;
     if (me->deadline_ && (++me->calls_ & 255u) == 0 && std::chrono::steady_clock::now() > *me->deadline_) {
       me->deadline_hit_ = true;
       return -1;  // unrecoverable: the integrator stops and reports it

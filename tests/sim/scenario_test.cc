@@ -573,16 +573,22 @@ TEST(HostileScenarioTest, ARecordThatWouldNotFitIsRefusedBeforeTheFlight) {
 }
 
 TEST(HostileScenarioTest, AFlightPastItsWallClockLimitStopsAndSaysWhy) {
-  // GIVEN the full-vehicle circle in continuous mode (BDF, about 0.2 s) with a 1 ms limit
+  // GIVEN the full-vehicle circle in continuous mode (Adams as "auto" chooses, about 50 ms;
+  // BDF 0.2 s; ERK 0.1 s) with a 1 ms limit
   Scenario s = LoadScenario(kSourceDir + "/scenarios/paper_case1_full_hover.toml");
   s.integration.max_wall_s = 1e-3;
-  RunOptions o;
-  o.mode = Mode::kContinuous;
-  const SimulationResult r = Simulate(s, o);
-  // THEN the integration stops, and its message names the limit
-  EXPECT_FALSE(r.integration_ok);
-  EXPECT_LT(r.t_end, s.duration_s);
-  EXPECT_NE(r.integration_message.find("integration.max_wall_s"), std::string::npos) << r.integration_message;
+  for (const char* method : {"auto", "adams", "bdf", "dormand_prince"}) {
+    s.integration.continuous_method = method;
+    RunOptions o;
+    o.mode = Mode::kContinuous;
+    const SimulationResult r = Simulate(s, o);
+    // THEN the integration stops, and its message names the limit (CVODE Adams too, whose
+    // fixed-point solver would step around a single failed evaluation)
+    EXPECT_FALSE(r.integration_ok) << method;
+    EXPECT_LT(r.t_end, s.duration_s) << method;
+    EXPECT_NE(r.integration_message.find("integration.max_wall_s"), std::string::npos) << method << ": "
+                                                                                        << r.integration_message;
+  }
 }
 
 }  // namespace
