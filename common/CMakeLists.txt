@@ -1,5 +1,6 @@
-add_library(tricert_common config_reader.cc validate.cc rng.cc atomic_file.cc output_folder.cc interrupt.cc)
-target_link_libraries(tricert_common PRIVATE tomlplusplus::tomlplusplus)
+find_package(Threads REQUIRED)  # parallel.cc: the checks beside a flight run at once
+add_library(tricert_common config_reader.cc validate.cc rng.cc atomic_file.cc output_folder.cc interrupt.cc parallel.cc)
+target_link_libraries(tricert_common PUBLIC Threads::Threads PRIVATE tomlplusplus::tomlplusplus)
 
 # The rigorous interval type (common/interval.h): the decay proof's and, in test builds,
 # the controller scalar list's. MPFR gives its transcendental bounds (doc 02 s2).

@@ -37,11 +37,11 @@ inline bool IsCvodeMethod(std::string_view m) { return m == "bdf" || m == "adams
 
 struct IntegrationConfig {
   Mode mode{Mode::kSampled};
-  /// Continuous mode: "auto" (the stiffness test of sim/stiffness.h chooses "bdf" for a
-  /// stiff loop, else "adams", or "dormand_prince" when the loop restarts at every sample),
-  /// CVODE "bdf" (default) | "adams", or an ARKODE ERK table (kErkTables). A named method
-  /// is flown as named.
-  std::string continuous_method{"bdf"};
+  /// Continuous mode: "auto" (default: the stiffness test of sim/stiffness.h chooses "bdf"
+  /// for a stiff loop, else "adams", or "dormand_prince" when the loop restarts at every
+  /// sample), CVODE "bdf" | "adams", or an ARKODE ERK table (kErkTables). A named method is
+  /// flown as named.
+  std::string continuous_method{"auto"};
   std::string sampled_method{"dormand_prince"};  ///< ARKODE ERK table (kErkTables, integrators.h)
   double rtol{1e-8};                             ///< (0, 1)
   double atol{1e-10};                            ///< > 0

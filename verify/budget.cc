@@ -4,14 +4,20 @@
 #include <cmath>
 
 #include "common/config_reader.h"
+#include "common/parallel.h"
 #include "model/control_plant.h"
 #include "verify/barrier.h"
 
 namespace tricert::verify {
 
-std::string SecondMethod(const sim::IntegrationConfig& cfg, sim::Mode mode) {
-  if (mode == sim::Mode::kContinuous) return cfg.continuous_method == "bdf" ? "adams" : "bdf";
-  return cfg.sampled_method == "dormand_prince" ? "verner" : "dormand_prince";
+std::string SecondMethod(sim::Mode mode, const std::string& configured, const std::string& flown) {
+  if (mode == sim::Mode::kSampled || !(sim::IsCvodeMethod(flown) || flown == "auto")) {
+    return flown == "dormand_prince" ? "verner" : "dormand_prince";
+  }
+  if (configured != "auto") return flown == "bdf" ? "adams" : "bdf";
+  // "auto" chose by the loop's stiffness: keep to a method that suits it.
+  if (flown == "adams") return "dormand_prince";
+  return flown == "bdf" ? "adams" : "bdf";  // (flown "auto": the nominal never started)
 }
 
 namespace {
@@ -83,31 +89,57 @@ bool RobustCrossing(const sim::Scenario& sc, const sim::SimulationResult& nomina
 
 }  // namespace
 
-IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const sim::RunOptions& options,
-                                         const sim::SimulationResult& nominal, bool other_mode,
-                                         const sim::IntegratorFactory& factory) {
-  IntegrationBudget b;
-  b.tighten = scenario.integration.budget_tighten;
-  b.factor = scenario.integration.budget_factor;
+BudgetReruns::BudgetReruns(const sim::Scenario& scenario, const sim::RunOptions& options,
+                           const sim::SimulationResult& nominal, bool other_mode,
+                           const sim::IntegratorFactory& factory)
+    : scenario_(scenario),
+      options_(options),
+      nominal_(nominal),
+      factory_(factory),
+      other_mode_(other_mode),
+      tight_(scenario),
+      second_(scenario),
+      other_options_(options) {
   const sim::IntegrationConfig& cfg = scenario.integration;
+  const bool continuous = nominal.mode == sim::Mode::kContinuous;
+  const std::string& configured = continuous ? cfg.continuous_method : cfg.sampled_method;
+  const std::string& flown = nominal.method.empty() ? configured : nominal.method;
+  // The tightened rerun flies the nominal's method ("auto" as it resolved), the second one
+  // another (SecondMethod), both at the nominal's mode, seed and gains.
+  tight_.integration.rtol = cfg.rtol / cfg.budget_tighten;
+  tight_.integration.atol = cfg.atol / cfg.budget_tighten;
+  (continuous ? tight_.integration.continuous_method : tight_.integration.sampled_method) = flown;
+  (continuous ? second_.integration.continuous_method : second_.integration.sampled_method) =
+      SecondMethod(nominal.mode, configured, flown);
+  other_options_.mode = continuous ? sim::Mode::kSampled : sim::Mode::kContinuous;
+}
 
-  sim::Scenario tight = scenario;
-  tight.integration.rtol = cfg.rtol / b.tighten;
-  tight.integration.atol = cfg.atol / b.tighten;
-  const sim::SimulationResult rt = Rerun(tight, options, nominal, factory);
-  b.tightened = Compare("tightened", nominal, rt, tight.integration.rtol, tight.integration.atol);
+std::vector<std::function<void()>> BudgetReruns::Tasks() {
+  std::vector<std::function<void()>> t = {[this] { tightened_ = Rerun(tight_, options_, nominal_, factory_); },
+                                          [this] { second_method_ = Rerun(second_, options_, nominal_, factory_); }};
+  if (other_mode_) t.push_back([this] { other_ = Rerun(scenario_, other_options_, nominal_, factory_); });
+  return t;
+}
 
-  sim::Scenario second = scenario;
-  (nominal.mode == sim::Mode::kContinuous ? second.integration.continuous_method : second.integration.sampled_method) =
-      SecondMethod(cfg, nominal.mode);
-  const sim::SimulationResult rs = Rerun(second, options, nominal, factory);
+IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const sim::RunOptions& options,
+                                         const sim::SimulationResult& nominal, const BudgetOptions& budget,
+                                         const sim::IntegratorFactory& factory) {
+  BudgetReruns reruns(scenario, options, nominal, budget.other_mode, factory);
+  RunAll(reruns.Tasks(), ThreadCount(budget.threads));
+  return reruns.Finish();
+}
+
+IntegrationBudget BudgetReruns::Finish() const {
+  const sim::Scenario& scenario = scenario_;
+  const sim::SimulationResult& nominal = nominal_;
+  const sim::SimulationResult &rt = tightened_, &rs = second_method_;
+  const sim::IntegrationConfig& cfg = scenario.integration;
+  IntegrationBudget b;
+  b.tighten = cfg.budget_tighten;
+  b.factor = cfg.budget_factor;
+  b.tightened = Compare("tightened", nominal, rt, tight_.integration.rtol, tight_.integration.atol);
   b.second_method = Compare("second_method", nominal, rs, cfg.rtol, cfg.atol);
-
-  if (other_mode) {
-    sim::RunOptions om = options;
-    om.mode = nominal.mode == sim::Mode::kContinuous ? sim::Mode::kSampled : sim::Mode::kContinuous;
-    b.other_mode = Compare("other_mode", nominal, Rerun(scenario, om, nominal, factory), cfg.rtol, cfg.atol);
-  }
+  if (other_mode_) b.other_mode = Compare("other_mode", nominal, other_, cfg.rtol, cfg.atol);
 
   const int n = nominal.num_channels;
   for (int i = 0; i < n; ++i) {

@@ -1,10 +1,14 @@
 #include "verify/check_flight.h"
 
 #include <algorithm>
+#include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "controller/gains.h"
 #include "controller/status.h"
 #include "model/control_plant.h"
@@ -229,11 +233,23 @@ CheckedFlight CheckFlight(const sim::Scenario& scenario, const sim::RunOptions& 
     }
   };
   interrupted();
-  f.envelopes = MonitorFlightEnvelopes(scenario, r);
-  if (check.integration_budget) f.budget = CheckIntegrationBudget(scenario, o, r, check.compare_modes);
+  // The checks read only the nominal record and each writes only its own result, so they
+  // run at once when cores are free (common/parallel.h), the longest first: the
+  // attainability check, the budget's reruns (tightened, second method, other mode), the
+  // envelopes. Whatever the thread count, the results are the same bit for bit.
+  std::optional<BudgetReruns> reruns;
+  std::vector<std::function<void()>> tasks;
+  if (check.attainability && !r.samples.empty()) {
+    tasks.push_back([&] { f.attainability = CheckFlightAttainability(scenario, r); });
+  }
+  if (check.integration_budget) {
+    reruns.emplace(scenario, o, r, check.compare_modes);
+    for (auto& t : reruns->Tasks()) tasks.push_back(std::move(t));
+  }
+  tasks.push_back([&] { f.envelopes = MonitorFlightEnvelopes(scenario, r); });
+  RunAll(tasks, ThreadCount(check.threads));
   interrupted();
-  if (check.attainability && !r.samples.empty()) f.attainability = CheckFlightAttainability(scenario, r);
-  interrupted();
+  if (reruns) f.budget = reruns->Finish();
 
   f.requirements = BarrierRequirements(scenario, r, f.budget ? &*f.budget : nullptr);
   if (!scenario.IsPid(r.gains)) AddLyapunovAndGains(scenario, f, &f.requirements);

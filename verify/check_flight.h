@@ -3,8 +3,9 @@
 /// The one checked-flight pipeline (doc 00, doc 02): every command that flies a scenario
 /// (`simulate`, `run`, `compare`, and later campaigns and reports) calls CheckFlight, which
 /// flies it (sim::Simulate), runs the checks beside it (the Lyapunov envelopes, the
-/// integration error budget, the attainable moment set), states each requirement with its
-/// verdict, and decides the flight's verdict once from the requirements the user selected.
+/// integration error budget, the attainable moment set; at once, on the free cores:
+/// CheckOptions::threads), states each requirement with its verdict, and decides the
+/// flight's verdict once from the requirements the user selected.
 ///
 /// Requirement ids (CH = altitude, x, y, roll, pitch, yaw; doc 02 s5):
 ///   BLF-CH      the true |e1| stayed below kb (the paper's Theorem 1: the errors never leave
@@ -37,7 +38,14 @@ namespace tricert::verify {
 
 struct CheckOptions {
   bool integration_budget{true};  ///< rerun tightened and with a second method (doc 02 s3)
-  bool compare_modes{true};       ///< also fly the other mode (reported, not in the verdict)
+  /// Also fly the other mode (continuous vs sampled) and report the difference: a model
+  /// difference, not in the verdict; off unless asked for (`--compare-modes`).
+  bool compare_modes{false};
+  /// The checks beside the flight (the budget's reruns, the envelopes, the attainability
+  /// check: each reads only the nominal record) run at once on up to this many threads:
+  /// 0 = std::thread::hardware_concurrency(), 1 = one after another. The results are
+  /// bit-identical whatever the count.
+  int threads{0};
   bool attainability{true};       ///< commanded moments against the attainable set
   RequirementFilter require;      ///< which requirements decide (default all)
 };

@@ -275,6 +275,42 @@ TEST(ScenarioTest, UnknownDefaultGainSetNamesFieldLineAndKnownSets) {
                               "[gains.NAME] tables: IAOBS, BS")) << msg;
 }
 
+TEST(ScenarioTest, ContinuousMethodIsAutoByDefaultAndAnUnknownOneIsRefusedWithItsPosition) {
+  // GIVEN Case 1 as shipped ("auto") and without the field
+  std::string text = ReadText(kCase1);
+  EXPECT_EQ(LoadScenario(kCase1).integration.continuous_method, "auto");
+  Place place;
+  std::string without = text;
+  ASSERT_TRUE(EditOnce(&without, "continuous_method = \"auto\"", "", &place));
+  // THEN the default is "auto" too, and every named method is accepted
+  EXPECT_EQ(LoadScenarioFromString(without, "no_method.toml").integration.continuous_method, "auto");
+  for (const char* m : {"bdf", "adams", "dormand_prince", "verner"}) {
+    std::string named = text;
+    ASSERT_TRUE(EditOnce(&named, "continuous_method = \"auto\"", std::string("continuous_method = \"") + m + "\"",
+                         &place));
+    EXPECT_EQ(LoadScenarioFromString(named, "named.toml").integration.continuous_method, m);
+  }
+  // WHEN an unknown name is given THEN the validator's error names the field, the value and
+  // the accepted values, and the reader adds the value's line:column
+  ASSERT_TRUE(EditOnce(&text, "continuous_method = \"auto\"", "continuous_method = \"rk4\"", &place, "\"rk4\""));
+  const std::string msg = LoadError(text, "bad_method.toml");
+  const std::string where = "bad_method.toml:" + std::to_string(place.line) + ":" + std::to_string(place.column) + ": ";
+  EXPECT_TRUE(Contains(msg, where + "integration.continuous_method = \"rk4\": expected one of \"auto\", \"bdf\", "
+                                    "\"adams\", \"dormand_prince\", \"bogacki_shampine\", \"cash_karp\", "
+                                    "\"fehlberg\", \"verner\""));
+  // AND a scenario built in C++ gets the same check (ValidateOrThrow), without a position
+  Scenario s = LoadScenario(kCase1);
+  s.integration.continuous_method = "Adams";
+  try {
+    ValidateOrThrow(s);
+    ADD_FAILURE() << "\"Adams\" (capitalised) was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.info().field, "integration.continuous_method");
+    EXPECT_EQ(e.info().value, "\"Adams\"");
+    EXPECT_EQ(e.info().position, "");
+  }
+}
+
 TEST(ScenarioTest, DefaultGainSetIsTheFirstInTheFile) {
   // GIVEN Case 1 without default_gains (scenarios/README.md: "default: the first")
   std::string text = ReadText(kCase1);

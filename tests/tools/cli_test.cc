@@ -268,8 +268,41 @@ TEST(CliTest, SimulateContinuousMode) {
   EXPECT_EQ(j["verdict"], "pass");
   EXPECT_EQ(j["mode"], "continuous");
   EXPECT_EQ(j["gains"], "BS");
-  EXPECT_EQ(j["integration"]["method"], "CVODE bdf");
+  // AND continuous_method = "auto" found the loop not stiff and chose Adams, saying why
+  EXPECT_EQ(j["integration"]["method"], "CVODE adams");
+  EXPECT_EQ(j["integration"]["configured_method"], "auto");
+  const auto& choice = j["integration"]["method_choice"];
+  EXPECT_EQ(choice["method"], "adams");
+  EXPECT_EQ(choice["stiff"], false);
+  EXPECT_LT(choice["stiffness_index"].get<double>(), choice["threshold"].get<double>());
+  EXPECT_NE(choice["reason"].get<std::string>().find("not stiff"), std::string::npos) << choice.dump();
+  EXPECT_NE(r.out.find("integrator chosen"), std::string::npos) << Describe(r);
   EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST(CliTest, TheOtherModeIsComparedOnlyWithCompareModes) {
+  const fs::path dir = FreshDir();
+  // GIVEN Case 1, the barriers deciding WHEN flown without and with --compare-modes
+  const CliRun plain = Tricert({"simulate", kCase1, "--require", "BLF", "--out", (dir / "plain").string()}, dir);
+  const CliRun both =
+      Tricert({"simulate", kCase1, "--require", "BLF", "--compare-modes", "--out", (dir / "both").string()}, dir);
+  ASSERT_EQ(plain.exit_code, 0) << Describe(plain);
+  ASSERT_EQ(both.exit_code, 0) << Describe(both);
+  // THEN only the second result has the other mode's comparison, and the verdict is the same
+  const auto a = nlohmann::json::parse(ReadText(dir / "plain" / "result.json"));
+  const auto b = nlohmann::json::parse(ReadText(dir / "both" / "result.json"));
+  EXPECT_FALSE(a["integration_budget"].contains("other_mode")) << a["integration_budget"].dump();
+  ASSERT_TRUE(b["integration_budget"].contains("other_mode")) << b["integration_budget"].dump();
+  EXPECT_EQ(b["integration_budget"]["other_mode"]["mode"], "continuous");
+  EXPECT_TRUE(a["integration_budget"].contains("tightened"));
+  EXPECT_TRUE(a["integration_budget"].contains("second_method"));
+  EXPECT_EQ(a["verdict"], b["verdict"]);
+  EXPECT_EQ(a["integration_budget"]["decisive"], b["integration_budget"]["decisive"]);
+  // AND run and compare take the flag too (and --help lists it)
+  const CliRun help = Tricert({"run", "--help"}, dir);
+  EXPECT_NE(help.out.find("--compare-modes"), std::string::npos) << Describe(help);
+  const CliRun cmp_help = Tricert({"compare", "--help"}, dir);
+  EXPECT_NE(cmp_help.out.find("--compare-modes"), std::string::npos) << Describe(cmp_help);
 }
 
 TEST(CliTest, SeedOptionOverridesTheFilesSeed) {

@@ -7,6 +7,10 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "reports/run_writer.h"
+#include "reports/verdict.h"
 #include "tests/common/files.h"
 
 namespace tricert::verify {
@@ -91,6 +95,34 @@ TEST(CheckFlightTest, TheBarrierVerdictIsTheWorstBlfAndCrossingsAreFailures) {
   EXPECT_EQ(Find(f, "BLF-pitch")->verdict, Verdict::kFail);
   EXPECT_EQ(BarrierVerdict(f), Verdict::kFail);
   EXPECT_EQ(f.verdict, Verdict::kFail);
+}
+
+
+TEST(CheckFlightTest, TheChecksAtOnceGiveTheSameOutputsBitForBitAsOneAfterAnother) {
+  // GIVEN Case 1 with every check and the other mode: five tasks beside the flight (the
+  // attainability check, three reruns, the envelopes)
+  const sim::Scenario s = sim::LoadScenario(kCase1);
+  CheckOptions c;
+  c.compare_modes = true;
+  // WHEN checked one task after another and on two threads
+  c.threads = 1;
+  const CheckedFlight one = CheckFlight(s, Sampled("IAOBS"), c);
+  c.threads = 2;
+  const CheckedFlight two = CheckFlight(s, Sampled("IAOBS"), c);
+  // THEN result.json (every number at 17 digits: the budget, the envelopes, the
+  // attainability margins, the requirements and reasons) and trajectory.csv are the same,
+  // apart from the wall time
+  ASSERT_TRUE(one.budget && one.budget->other_mode && one.attainability);
+  auto a = reports::ResultJson(s, one), b = reports::ResultJson(s, two);
+  a.erase("wall_time_s");
+  b.erase("wall_time_s");
+  EXPECT_EQ(a.dump(), b.dump());
+  auto va = reports::VerdictJson(s, one), vb = reports::VerdictJson(s, two);
+  va["run"].erase("wall_time_s");
+  vb["run"].erase("wall_time_s");
+  EXPECT_EQ(va.dump(), vb.dump());
+  EXPECT_TRUE(reports::TrajectoryCsv(s, one) == reports::TrajectoryCsv(s, two));
+  EXPECT_EQ(one.verdict, two.verdict);
 }
 
 }  // namespace

@@ -234,6 +234,9 @@ Invocation Parse(const std::vector<std::string>& args) {
   std::string require = "all", seed_text, memory_text;
   const std::string memory_help =
       "Memory a flight with its checks may use, bytes or with K, M, G (default 4G); larger is refused before it flies";
+  const std::string compare_help =
+      "Also fly each flight in the other mode (continuous vs sampled) and report the difference in result.json "
+      "(integration_budget.other_mode); a model difference, not in the verdict (default off)";
   const std::string require_help =
       "Requirements that decide the verdict and the exit code, comma-separated: BLF, LYAP, GAIN (or BLF-roll, ...), "
       "INT-BUDGET, ALLOC, ATTAIN, TRANS, or all (default all)";
@@ -246,6 +249,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   sim_cmd->add_option("--seed", seed_text, "Noise seed, an integer in [0, 2^63 - 1] (default: the scenario's)");
   sim_cmd->add_option("--require", require, require_help);
   sim_cmd->add_option("--max-memory", memory_text, memory_help);
+  sim_cmd->add_flag("--compare-modes", v.check.compare_modes, compare_help);
   sim_cmd->add_option("--out", v.out, "Output folder for trajectory.csv, result.json and verdict.json")->required();
 
   auto* chk = app.add_subcommand("check-gains", "Check the paper's decay-rate conditions per channel");
@@ -260,6 +264,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   auto* from = cmp->add_option("--from", v.window_start_s, "Metrics from this time [s], before the flight's end (default: the whole flight)");
   cmp->add_option("--require", require, require_help);
   cmp->add_option("--max-memory", memory_text, memory_help);
+  cmp->add_flag("--compare-modes", v.check.compare_modes, compare_help);
   cmp->add_option("--out", v.out, "Output folder: compare.csv, compare.json, one folder per controller")->required();
 
   auto* trim = app.add_subcommand("trim", "Hover trim and level-flight trims of the scenario's full vehicle, or which limit binds");
@@ -290,6 +295,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   run->add_option("scenarios", v.files, "Scenario TOML files")->required();
   run->add_option("--require", require, require_help);
   run->add_option("--max-memory", memory_text, memory_help);
+  run->add_flag("--compare-modes", v.check.compare_modes, compare_help);
   run->add_option("--out", v.out, "Output folder (one subfolder per run, plus summary.json)")->required();
   run->add_flag("--strict", v.strict, "Exit 1 unless every run passes");
 
@@ -325,7 +331,6 @@ Invocation Parse(const std::vector<std::string>& args) {
   if (!boxes_text.empty()) v.prove.max_boxes = ParseUnsigned("--max-boxes", boxes_text, 1000000000ULL);
   if (!iterations_text.empty()) v.prove.search_iterations = static_cast<int>(ParseUnsigned("--search-iterations", iterations_text, 60));
   v.check.require = verify::RequirementFilter::Parse(require);
-  if (v.command == "compare") v.check.compare_modes = false;  // a comparison of controllers, one mode
   return v;
 }
 
