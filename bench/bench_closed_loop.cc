@@ -19,7 +19,8 @@
 /// restarts, err (max |plant state difference| over all samples against a reference flight of
 /// the same mode at rtol 1e-12, atol 1e-14, computed once at start-up, also printed to stderr)
 /// and rtf (real-time factor: flight seconds per wall second). At the end: ARKODE / Odeint
-/// from the medians.
+/// from the medians. Paired/...: ARKODE and the equal-accuracy Odeint row flown back to back
+/// in each iteration (BM_Paired): the ratio to quote on a shared machine.
 ///
 ///   build-h3/tricert_bench_closed_loop --benchmark_repetitions=5
 ///       --benchmark_report_aggregates_only=true [--scenario=FILE]   (one line)
@@ -31,6 +32,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <unistd.h>
 #include <map>
 #include <memory>
@@ -274,6 +276,50 @@ void BM_Flight(benchmark::State& state, const Setup* st, const Method* m, bool r
   state.counters["rtf"] = benchmark::Counter(s.duration_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+/// CPU time of the calling thread [s].
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// ARKODE and the equal-accuracy Odeint peer flown back to back in every iteration, each
+/// timed on the thread's CPU clock: on a shared machine whose speed drifts from second to
+/// second (other builds, frequency), the two benchmarks above are measured at different
+/// moments and their ratio wanders (1.2 to 2.3 in one afternoon); a pair shares the moment.
+/// Counters: arkode_ms, odeint_ms (the mean per flight), ratio (of the sums) and
+/// ratio_median (the median of the per-pair ratios).
+void BM_Paired(benchmark::State& state, const Setup* st, const Method* ark, const Method* peer) {
+  const v::Scenario sa = ScenarioFor(st->scenario, *ark), sp = ScenarioFor(st->scenario, *peer);
+  const auto fa = FactoryFor(*ark), fp = FactoryFor(*peer);
+  double ta = 0, tp = 0;
+  std::vector<double> ratios;
+  // One record alive at a time, as in BM_Flight: two (1.7 MB for Case 1) freed together
+  // let glibc trim the heap, and every flight then paid ~2 ms of page faults (this VM).
+  const auto timed = [](const v::Scenario& s, const v::IntegratorFactory& f) {
+    const double t0 = ThreadCpuSeconds();
+    auto r = Fly(s, f, true);
+    const double t1 = ThreadCpuSeconds();
+    benchmark::DoNotOptimize(r);
+    return t1 - t0;
+  };
+  for (auto _ : state) {
+    const double a = timed(sa, fa);
+    const double p = timed(sp, fp);
+    ta += a;
+    tp += p;
+    ratios.push_back(a / p);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["arkode_ms"] = 1e3 * ta / n;
+  state.counters["odeint_ms"] = 1e3 * tp / n;
+  state.counters["ratio"] = ta / tp;
+  state.counters["ratio_median"] = ratios.empty() ? 0.0 : ratios[ratios.size() / 2];
+  state.counters["err_arkode"] = st->err.at(ark->name);
+  state.counters["err_odeint"] = st->err.at(peer->name);
+}
+
 /// The console output plus, at the end, ARKODE / each Odeint row from the medians (or the
 /// single runs without --benchmark_repetitions), in real and in CPU time.
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -347,6 +393,18 @@ int main(int argc, char** argv) {
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
     }
+  }
+  // The pair: ARKODE against the equal-accuracy peer (the last Odeint row MakeSetup added).
+  const Method* ark = nullptr;
+  const Method* equal = nullptr;
+  for (const auto& m : setup.methods) {
+    if (m.name == kArkode) ark = &m;
+    if (m.odeint && m.rtol > 0) equal = &m;
+  }
+  if (ark != nullptr && equal != nullptr) {
+    benchmark::RegisterBenchmark(("Paired/" + ark->name + "_vs_" + equal->name).c_str(), BM_Paired, &setup, ark, equal)
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(2.0);
   }
   RatioReporter reporter(color ? benchmark::ConsoleReporter::OO_ColorTabular : benchmark::ConsoleReporter::OO_Tabular,
                          peers);

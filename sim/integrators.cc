@@ -435,7 +435,7 @@ class ArkodeErk final : public SundialsBase {
  public:
   ArkodeErk(OdeRhs& rhs, int n, double t0, const double* y0, const std::string& table,
             const IntegratorOptions& opt)
-      : SundialsBase(rhs, n, y0, opt), table_(table) {
+      : SundialsBase(rhs, n, y0, opt), table_(table), rtol_(opt.rtol), atol_(opt.atol) {
     const ARKODE_ERKTableID id = TableId(table);
     mem_ = ERKStepCreate(&Rhs, t0, y_, ctx_);
     if (mem_ == nullptr) throw SimulationError("ERKStepCreate failed");
@@ -451,7 +451,20 @@ class ArkodeErk final : public SundialsBase {
     // RHS calls, 1.48 -> 1.44 ms per flight, trajectory identical. With dense output (the
     // continuous mode, which steps past samples and interpolates there) the default
     // Hermite interpolant of the method's order.
-    if (!opt.dense_output) Check(ERKStepSetInterpolantType(mem_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+    //
+    // Degree 0 (issue 10): at the stop time ERKStep "interpolates" over those few ulps of
+    // time (tstop - t <= 4 u h) between the last two solutions; the constant interpolant
+    // returns the last solution itself, which differs from the linear one by |y'| 4 u h,
+    // below the last bit of y here, and saves per restart the zeroing of 5 history vectors
+    // (N_VConstVectorArray) and per stop the basis and combination (arkGetDky, LBasis).
+    if (!opt.dense_output) {
+      Check(ERKStepSetInterpolantType(mem_, ARK_INTERP_LAGRANGE), "ERKStepSetInterpolantType");
+      Check(ERKStepSetInterpolantDegree(mem_, 0), "ERKStepSetInterpolantDegree");
+    }
+    // The error weights in one pass (issue 10): ARKODE's arkEwtSetSS makes four calls into
+    // the library's unoptimised generic vector layer (N_VAbs, N_VScale, N_VAddConst, N_VInv)
+    // at every step and restart; ErrorWeights does the same arithmetic in the same order.
+    if (opt.optimized_vector_kernels) Check(ERKStepWFtolerances(mem_, &ErrorWeights), "ERKStepWFtolerances");
   }
   ~ArkodeErk() override { ERKStepFree(&mem_); }
   void Restart(double t, const double* y) override {
@@ -466,6 +479,7 @@ class ArkodeErk final : public SundialsBase {
     if (ERKStepGetCurrentStep(mem_, &h) == 0 && h > 0) ERKStepSetInitStep(mem_, h);
     std::memcpy(N_VGetArrayPointer(y_), y, sizeof(double) * n_);
     Check(ERKStepReset(mem_, t, y_), "ERKStepReset");
+    tstop_ = std::nan("");  // the reset cleared ARKODE's stop time: AdvanceTo sets it again
     restarts_ += 1;
   }
   void AdvanceTo(double tout, double* y, double tstop) override {
@@ -489,7 +503,23 @@ class ArkodeErk final : public SundialsBase {
   std::string name() const override { return "ARKODE ERK " + table_; }
 
  private:
+  /// ewt_i = 1 / (rtol |y_i| + atol), exactly arkEwtSetSS's (fabs, times rtol, plus atol,
+  /// reciprocal; no contraction); like it, -1 only when atol = 0 leaves a weight <= 0.
+  static int ErrorWeights(N_Vector y, N_Vector w, void* self) {
+    const auto* me = static_cast<const ArkodeErk*>(self);
+    const sunindextype n = NV_LENGTH_S(y);
+    const sunrealtype* yd = NV_DATA_S(y);
+    sunrealtype* wd = NV_DATA_S(w);
+    for (sunindextype i = 0; i < n; ++i) {
+      const sunrealtype d = me->rtol_ * std::fabs(yd[i]) + me->atol_;
+      if (me->atol_ == 0.0 && d <= 0.0) return -1;
+      wd[i] = 1.0 / d;
+    }
+    return 0;
+  }
+
   std::string table_;
+  double rtol_{0}, atol_{0};
   void* mem_{nullptr};
   long restarts_{0};
 };

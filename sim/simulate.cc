@@ -109,9 +109,10 @@ class Monitor {
 
 /// Builds the recorded sample at (t, x) from the controller's output there and the input
 /// held from there.
+/// `xdot` is the caller's scratch for the plant's derivative (no allocation per sample).
 Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double t,
                   const double* x, const controller::ControllerOutput<double>& out,
-                  const HeldInput& u) {
+                  const HeldInput& u, std::vector<double>& xdot) {
   Sample s;
   s.t = t;
   const auto& plant = loop.plant();
@@ -119,7 +120,7 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   const auto& sc = loop.scenario();
   const int n = sc.NumChannels();
   s.d_injected = sc.disturbance.At(t);
-  std::vector<double> xdot(static_cast<std::size_t>(plant.size()));
+  xdot.resize(static_cast<std::size_t>(plant.size()));
   plant.Derivative(t, x, u, s.d_injected, loop.segment_t(), xdot.data());
   const model::PlantState rate = plant.ControlViewRate(x, xdot.data());
   for (int i = 0; i < n; ++i) {
@@ -210,6 +211,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   ClosedLoop::SampledPlant sampled_sys(loop);
   ClosedLoop::ContinuousSystem continuous_sys(loop);
   std::unique_ptr<Integrator> integ;
+  std::vector<double> xdot_scratch;  // MakeSample's, kept across the samples
 
   try {
     const HostPlant& plant = loop.plant();
@@ -229,7 +231,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         sys.held_input = loop.Hold(k, tk, x.data(), y, &out);
         ctrl.Advance(dt, out, cstate.data());
         loop.set_segment(k);
-        mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input), dt);
+        mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input, xdot_scratch), dt);
         if (stop_at(tk)) break;
         if (k > 0) integ->Restart(tk, x.data());
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
@@ -239,7 +241,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
         auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
         const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
-        mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last), 0.0);
+        mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last, xdot_scratch), 0.0);
       }
     } else {
       std::vector<double> z(static_cast<std::size_t>(loop.continuous_size()));
@@ -276,7 +278,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         const auto y = loop.Measure(k, plant.ControlView(z.data()));
         auto out = ctrl.CalcOutput(y, loop.ReferenceAt(tk), z.data() + np);
         const HeldInput u = loop.Hold(k, tk, z.data(), y, &out);
-        mon.Add(MakeSample(loop, a, tk, z.data(), out, u), weight);
+        mon.Add(MakeSample(loop, a, tk, z.data(), out, u, xdot_scratch), weight);
       };
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
