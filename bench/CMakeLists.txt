@@ -19,3 +19,11 @@ set_target_properties(tricert_bench_proof PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_executable(tricert_bench_attainability bench_attainability.cc)
 target_link_libraries(tricert_bench_attainability PRIVATE tricert_attainability benchmark::benchmark)
 set_target_properties(tricert_bench_attainability PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# A checked flight against its nominal flight (issue 10): sim::Simulate vs verify::CheckFlight
+# with every check, without the attainability check, and with the budget's reruns one after
+# another, for paper_case1, paper_case2 and paper_case1_full_hover; the ratios at the end.
+add_executable(tricert_bench_checked_flight bench_checked_flight.cc)
+target_link_libraries(tricert_bench_checked_flight PRIVATE tricert_verify benchmark::benchmark)
+target_compile_definitions(tricert_bench_checked_flight PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(tricert_bench_checked_flight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
