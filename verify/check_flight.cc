@@ -237,16 +237,23 @@ CheckedFlight CheckFlight(const sim::Scenario& scenario, const sim::RunOptions& 
   // run at once when cores are free (common/parallel.h), the longest first: the
   // attainability check, the budget's reruns (tightened, second method, other mode), the
   // envelopes. Whatever the thread count, the results are the same bit for bit.
+  // (The reruns poll the cancel flag at every sample; a check not yet started when it is
+  // set is skipped, and the interruption is reported below.)
+  const auto cancelled = [&o] { return o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed); };
   std::optional<BudgetReruns> reruns;
   std::vector<std::function<void()>> tasks;
   if (check.attainability && !r.samples.empty()) {
-    tasks.push_back([&] { f.attainability = CheckFlightAttainability(scenario, r); });
+    tasks.push_back([&] {
+      if (!cancelled()) f.attainability = CheckFlightAttainability(scenario, r);
+    });
   }
   if (check.integration_budget) {
     reruns.emplace(scenario, o, r, check.compare_modes);
     for (auto& t : reruns->Tasks()) tasks.push_back(std::move(t));
   }
-  tasks.push_back([&] { f.envelopes = MonitorFlightEnvelopes(scenario, r); });
+  tasks.push_back([&] {
+    if (!cancelled()) f.envelopes = MonitorFlightEnvelopes(scenario, r);
+  });
   RunAll(tasks, ThreadCount(check.threads));
   interrupted();
   if (reruns) f.budget = reruns->Finish();
