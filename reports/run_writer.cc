@@ -193,7 +193,7 @@ json BudgetJson(const verify::IntegrationBudget& b, int n) {
     json e1 = json::object();
     for (int i = 0; i < n; ++i) e1[ChannelName(i)] = finite(c.max_e1_diff[i]);
     return json{{"integrator", c.integrator}, {"mode", sim::ModeName(c.mode)}, {"rtol", c.rtol}, {"atol", c.atol},
-                {"ok", c.ok}, {"message", c.message}, {"barrier_crossed", c.crossed}, {"t_compared_s", c.t_compared},
+                {"flown", c.flown}, {"ok", c.ok}, {"message", c.message}, {"barrier_crossed", c.crossed}, {"t_compared_s", c.t_compared},
                 {"max_state_diff", finite(c.max_state_diff)}, {"max_e1_diff", e1}};
   };
   json ch = json::object();

@@ -192,7 +192,8 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
 
   Monitor mon(scenario, &r);
   mon.keep_ = options.record;
-  // The flight stops once it has diverged (it has failed already) or when cancelled.
+  // The flight stops once it has diverged (it has failed already), when cancelled, or when
+  // its caller stops it.
   const auto stop_at = [&](double tk) {
     if (mon.Diverged()) {
       r.diverged_at_s = tk;
@@ -200,6 +201,10 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
     }
     if (Cancelled(options)) {
       r.interrupted = true;
+      return true;
+    }
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      r.stopped = true;
       return true;
     }
     return false;
@@ -237,7 +242,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
-      if (!r.diverged_at_s && !r.interrupted) {
+      if (!r.diverged_at_s && !r.interrupted && !r.stopped) {
         const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
         auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
         const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
@@ -288,7 +293,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         integ->AdvanceTo(time_of(k + 1), z.data(), next_jump_after(k));
         t_reached = time_of(k + 1);
       }
-      if (!r.diverged_at_s && !r.interrupted) record(n_samples, t_reached, 0.0);
+      if (!r.diverged_at_s && !r.interrupted && !r.stopped) record(n_samples, t_reached, 0.0);
     }
   } catch (const SimulationError& e) {
     r.integration_ok = false;

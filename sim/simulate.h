@@ -86,6 +86,8 @@ struct SimulationResult {
   std::optional<double> diverged_at_s;
   /// RunOptions::cancel was set: the flight stopped at t_end (SIGINT/SIGTERM).
   bool interrupted{false};
+  /// RunOptions::stop was set: the caller no longer needed the flight; it stopped at t_end.
+  bool stopped{false};
   int num_channels{6};
   std::array<ChannelSummary, 6> channels{};
   double peak_thrust_N{0};
@@ -129,6 +131,10 @@ struct RunOptions {
   bool record{true};                 ///< keep every sample (false: summaries only)
   /// Polled at every sample: once set, the flight stops and says so (result.interrupted).
   const std::atomic<bool>* cancel{nullptr};
+  /// Polled likewise: once set, the flight stops (result.stopped), not as an interruption
+  /// but because its caller found it moot (verify/budget.h: a tightened rerun whose
+  /// second-method sibling could not cover the flight).
+  const std::atomic<bool>* stop{nullptr};
   /// A recorded flight whose record would exceed this is refused before it starts
   /// (ConfigError naming the sample period and the duration).
   std::size_t max_memory_bytes{kDefaultMaxMemoryBytes};

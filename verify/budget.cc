@@ -62,6 +62,14 @@ sim::SimulationResult Rerun(const sim::Scenario& sc, const sim::RunOptions& o, c
   return sim::Simulate(sc, ro, factory);
 }
 
+/// True if `rerun` integrated without failure over the nominal's whole record: the condition
+/// under which the budget is checked (Finish: ok and t_compared >= the nominal's last t).
+bool Covers(const sim::SimulationResult& nominal, const sim::SimulationResult& rerun) {
+  if (!rerun.integration_ok || nominal.samples.empty() || rerun.samples.empty()) return false;
+  const std::size_t n = std::min(nominal.samples.size(), rerun.samples.size());
+  return nominal.samples[n - 1].t >= nominal.samples.back().t;
+}
+
 /// True if some channel crossed its barrier by more than factor x the largest e1
 /// difference of the reruns up to that instant (a crossing the integration error cannot
 /// explain).
@@ -115,8 +123,17 @@ BudgetReruns::BudgetReruns(const sim::Scenario& scenario, const sim::RunOptions&
 }
 
 std::vector<std::function<void()>> BudgetReruns::Tasks() {
-  std::vector<std::function<void()>> t = {[this] { tightened_ = Rerun(tight_, options_, nominal_, factory_); },
-                                          [this] { second_method_ = Rerun(second_, options_, nominal_, factory_); }};
+  std::vector<std::function<void()>> t = {
+      [this] {
+        second_method_ = Rerun(second_, options_, nominal_, factory_);
+        if (!Covers(nominal_, second_method_)) tightened_moot_.store(true);
+      },
+      [this] {
+        if (tightened_moot_.load()) return;  // not needed: not started
+        sim::RunOptions o = options_;
+        o.stop = &tightened_moot_;
+        tightened_ = Rerun(tight_, o, nominal_, factory_);
+      }};
   if (other_mode_) t.push_back([this] { other_ = Rerun(scenario_, other_options_, nominal_, factory_); });
   return t;
 }
@@ -137,7 +154,20 @@ IntegrationBudget BudgetReruns::Finish() const {
   IntegrationBudget b;
   b.tighten = cfg.budget_tighten;
   b.factor = cfg.budget_factor;
-  b.tightened = Compare("tightened", nominal, rt, tight_.integration.rtol, tight_.integration.atol);
+  const bool moot = tightened_moot_.load();
+  if (moot) {  // whatever it gave (if it ran at all), it could not make the budget checked
+    b.tightened.label = "tightened";
+    b.tightened.integrator = nominal.integrator;  // the same method
+    b.tightened.mode = nominal.mode;
+    b.tightened.rtol = tight_.integration.rtol;
+    b.tightened.atol = tight_.integration.atol;
+    b.tightened.flown = false;
+    b.tightened.ok = false;
+    b.tightened.message = "not needed: the second-method rerun did not cover the flight, so the budget is not "
+                          "checked whatever this rerun gives; not flown to its end";
+  } else {
+    b.tightened = Compare("tightened", nominal, rt, tight_.integration.rtol, tight_.integration.atol);
+  }
   b.second_method = Compare("second_method", nominal, rs, cfg.rtol, cfg.atol);
   if (other_mode_) b.other_mode = Compare("other_mode", nominal, other_, cfg.rtol, cfg.atol);
 
@@ -167,9 +197,10 @@ IntegrationBudget BudgetReruns::Finish() const {
   if (!b.checked) {
     b.decisive = false;
     b.summary = "integration error budget not checked: a rerun (" +
-                std::string(!b.tightened.ok ? "tightened: " + b.tightened.message
+                std::string(b.tightened.flown && !b.tightened.ok ? "tightened: " + b.tightened.message
                             : !b.second_method.ok ? "second method: " + b.second_method.message
-                                                  : "shorter record") + ") did not cover the flight";
+                                                  : "shorter record") + ") did not cover the flight" +
+                (moot ? "; the tightened rerun was not needed and not flown to its end" : "");
   } else if (AnyBarrierCrossed(nominal)) {
     // A failure stands if it is beyond the integration error (a crossing by more than
     // factor x the e1 difference so far), or if both reruns fail too: an unstable flight

@@ -22,6 +22,7 @@
 /// budget is bit-identical whatever the thread count.
 
 #include <array>
+#include <atomic>
 #include <functional>
 #include <optional>
 #include <string>
@@ -37,6 +38,9 @@ struct RerunComparison {
   std::string integrator;  ///< its method name
   sim::Mode mode{sim::Mode::kSampled};
   double rtol{0}, atol{0};
+  /// false: not needed, so not flown to its end (its numbers are 0): the tightened rerun
+  /// when the second-method rerun could not cover the flight (BudgetReruns).
+  bool flown{true};
   bool ok{true};            ///< integrated over the compared span without failure
   std::string message;      ///< SUNDIALS' message if not
   bool crossed{false};      ///< some channel of the rerun reached its barrier
@@ -60,8 +64,16 @@ struct IntegrationBudget {
 
 /// The budget in two steps, so that a caller can fly the reruns beside other work
 /// (CheckFlight does, with the envelopes and the attainability check): Tasks() are the
-/// independent reruns (each writes only its own record), Finish() compares once all ran.
-/// The tightened rerun flies the nominal's method, the second one SecondMethod's.
+/// reruns (each writes only its own record), Finish() compares once all ran. The tightened
+/// rerun flies the nominal's method, the second one SecondMethod's.
+///
+/// The second-method rerun gates the tightened one: if it does not cover the flight (an
+/// integration failure, or a record shorter than the nominal's), the budget is not checked
+/// whatever the tightened rerun gives, so that one is moot: not started, or stopped
+/// (RunOptions::stop) if it runs beside, and reported as not flown (RerunComparison::flown).
+/// The outcome depends only on the second rerun, never on which ended first, so the budget
+/// stays bit-identical whatever the thread count. (The full-vehicle BS circle flown with
+/// BDF: its 100x tighter rerun took 20 s to fail at 8.49 s where Adams had failed at 7.35 s.)
 class BudgetReruns {
  public:
   /// Keeps references to `scenario` and `nominal`: they must outlive this object.
@@ -70,7 +82,8 @@ class BudgetReruns {
   BudgetReruns(const BudgetReruns&) = delete;  // the tasks refer to this object
   BudgetReruns& operator=(const BudgetReruns&) = delete;
 
-  /// The reruns, the longest first (tightened, second method, other mode if asked for).
+  /// The reruns: second method, tightened, other mode if asked for (the second first: it
+  /// gates the tightened one, and it is the cheaper of the two).
   std::vector<std::function<void()>> Tasks();
   /// The comparisons and the decision, once every task has run.
   IntegrationBudget Finish() const;
@@ -84,6 +97,7 @@ class BudgetReruns {
   sim::Scenario tight_, second_;
   sim::RunOptions other_options_;
   sim::SimulationResult tightened_, second_method_, other_;
+  std::atomic<bool> tightened_moot_{false};  ///< set by the second rerun's task
 };
 
 struct BudgetOptions {

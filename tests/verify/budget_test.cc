@@ -11,6 +11,7 @@
 #include <atomic>
 #include <bit>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -185,9 +186,10 @@ TEST(BudgetTest, TheOtherModeIsFlownOnlyWhenAskedFor) {
 bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 ::testing::AssertionResult SameRerun(const RerunComparison& a, const RerunComparison& b) {
-  bool same = a.label == b.label && a.integrator == b.integrator && a.mode == b.mode && SameBits(a.rtol, b.rtol) &&
-              SameBits(a.atol, b.atol) && a.ok == b.ok && a.message == b.message && a.crossed == b.crossed &&
-              SameBits(a.t_compared, b.t_compared) && SameBits(a.max_state_diff, b.max_state_diff);
+  bool same = a.label == b.label && a.flown == b.flown && a.integrator == b.integrator && a.mode == b.mode &&
+              SameBits(a.rtol, b.rtol) && SameBits(a.atol, b.atol) && a.ok == b.ok && a.message == b.message &&
+              a.crossed == b.crossed && SameBits(a.t_compared, b.t_compared) &&
+              SameBits(a.max_state_diff, b.max_state_diff);
   for (int i = 0; i < 6; ++i) same = same && SameBits(a.max_e1_diff[i], b.max_e1_diff[i]);
   if (same) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << a.label << ": " << a.integrator << " max state diff " << a.max_state_diff
@@ -238,8 +240,8 @@ TEST(BudgetTest, RerunsFlownAtOnceAreBitIdenticalToOneAfterAnother) {
 }
 
 TEST(BudgetTest, ARerunsExceptionReachesTheCallerAfterTheOthersEnd) {
-  // GIVEN an integrator factory that refuses the tightened tolerances (as a failing
-  // allocation would: not a SimulationError, which a flight reports instead of throwing)
+  // GIVEN an integrator factory that refuses the second method (as a failing allocation
+  // would: not a SimulationError, which a flight reports instead of throwing)
   const sim::Scenario s = sim::LoadScenario(kCase1);
   const sim::SimulationResult nominal = sim::Simulate(s, Opts(sim::Mode::kSampled));
   std::atomic<int> built{0};
@@ -247,7 +249,7 @@ TEST(BudgetTest, ARerunsExceptionReachesTheCallerAfterTheOthersEnd) {
   const sim::IntegratorFactory refusing = [&](sim::OdeRhs& rhs, int n, double t0, const double* y0,
                                               const sim::IntegrationConfig& cfg) {
     built.fetch_add(1);
-    if (cfg.rtol < s.integration.rtol) throw std::runtime_error("no integrator for the tightened rerun");
+    if (cfg.sampled_method == "verner") throw std::runtime_error("no integrator for the second-method rerun");
     return sundials(rhs, n, t0, y0, cfg);
   };
   for (const int threads : {1, 2}) {
@@ -259,10 +261,10 @@ TEST(BudgetTest, ARerunsExceptionReachesTheCallerAfterTheOthersEnd) {
       CheckIntegrationBudget(s, Opts(sim::Mode::kSampled), nominal, bo, refusing);
       ADD_FAILURE() << "no exception with " << threads << " threads";
     } catch (const std::runtime_error& e) {
-      EXPECT_EQ(std::string(e.what()), "no integrator for the tightened rerun");
+      EXPECT_EQ(std::string(e.what()), "no integrator for the second-method rerun");
     }
-    // (one after another, the second rerun is not started once the first threw; at once,
-    // it may have started before and then ran to its end)
+    // (one after another, the tightened rerun is not started once the second threw; at
+    // once, it may have started before and then ran to its end)
     if (threads == 1) EXPECT_EQ(built.load(), 1);
     EXPECT_GE(built.load(), 1);
     EXPECT_LE(built.load(), 2);
@@ -290,6 +292,51 @@ TEST(BudgetTest, ACancelledBudgetStopsItsReruns) {
     ASSERT_TRUE(b.other_mode.has_value());
     EXPECT_EQ(b.other_mode->t_compared, 0.0);
   }
+}
+
+
+TEST(BudgetTest, ASecondMethodThatCannotCoverTheFlightMakesTheTightenedRerunMoot) {
+  // GIVEN Case 1 and an integrator factory under which the second method (Verner) gives up
+  // in its first interval (one step per interval): the budget cannot be checked
+  const sim::Scenario s = sim::LoadScenario(kCase1);
+  const sim::SimulationResult nominal = sim::Simulate(s, Opts(sim::Mode::kSampled));
+  std::atomic<int> tightened_built{0};
+  const sim::IntegratorFactory sundials = sim::SundialsFactory();
+  const sim::IntegratorFactory factory = [&](sim::OdeRhs& rhs, int n, double t0, const double* y0,
+                                             const sim::IntegrationConfig& cfg) {
+    sim::IntegrationConfig c = cfg;
+    if (cfg.sampled_method == "verner") c.max_steps = 1;
+    if (cfg.rtol < s.integration.rtol) tightened_built.fetch_add(1);
+    return sundials(rhs, n, t0, y0, c);
+  };
+  std::optional<IntegrationBudget> sequential;
+  for (const int threads : {1, 2}) {
+    tightened_built = 0;
+    BudgetOptions bo;
+    bo.threads = threads;
+    // WHEN the budget runs
+    const IntegrationBudget b = CheckIntegrationBudget(s, Opts(sim::Mode::kSampled), nominal, bo, factory);
+    // THEN it is not checked, says why, and the tightened rerun is reported as not flown
+    EXPECT_FALSE(b.checked);
+    EXPECT_FALSE(b.decisive);
+    EXPECT_FALSE(b.second_method.ok);
+    EXPECT_FALSE(b.tightened.flown);
+    EXPECT_EQ(b.tightened.t_compared, 0.0);
+    EXPECT_EQ(b.tightened.integrator, nominal.integrator);
+    EXPECT_NE(b.summary.find("second method: ARKODE ERKStep failed"), std::string::npos) << b.summary;
+    EXPECT_NE(b.summary.find("not flown to its end"), std::string::npos) << b.summary;
+    // AND one rerun after another, the tightened one was not even started
+    if (threads == 1) EXPECT_EQ(tightened_built.load(), 0);
+    // AND the budget is the same, bit for bit, whether it was stopped, finished or skipped
+    if (!sequential) {
+      sequential = b;
+    } else {
+      EXPECT_TRUE(SameBudget(b, *sequential));
+    }
+  }
+  // AND the flight's barriers are inconclusive, as for any budget that is not checked
+  const auto q = BarrierRequirements(s, nominal, &*sequential);
+  for (const Requirement& r : q) EXPECT_EQ(r.verdict, Verdict::kInconclusive) << r.id;
 }
 
 }  // namespace
