@@ -15,8 +15,14 @@ IntegratorFactory SundialsFactory() {
     opt.deadline = std::chrono::steady_clock::now() +
                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                        std::chrono::duration<double>(cfg.max_wall_s));
-    return cfg.mode == Mode::kContinuous ? MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt)
-                                         : MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+    if (cfg.mode == Mode::kSampled) {
+      opt.dense_output = false;  // stops at every sample, never interpolates between
+      return MakeArkodeErk(rhs, n, t0, y0, cfg.sampled_method, opt);
+    }
+    // Continuous: Simulate resolved "auto" before (sim/stiffness.h); an ERK table is flown by
+    // ARKODE with dense output at the samples it steps past.
+    if (IsCvodeMethod(cfg.continuous_method)) return MakeCvode(rhs, n, t0, y0, cfg.continuous_method, opt);
+    return MakeArkodeErk(rhs, n, t0, y0, cfg.continuous_method, opt);
   };
 }
 
@@ -103,9 +109,10 @@ class Monitor {
 
 /// Builds the recorded sample at (t, x) from the controller's output there and the input
 /// held from there.
+/// `xdot` is the caller's scratch for the plant's derivative (no allocation per sample).
 Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double t,
                   const double* x, const controller::ControllerOutput<double>& out,
-                  const HeldInput& u) {
+                  const HeldInput& u, std::vector<double>& xdot) {
   Sample s;
   s.t = t;
   const auto& plant = loop.plant();
@@ -113,7 +120,7 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   const auto& sc = loop.scenario();
   const int n = sc.NumChannels();
   s.d_injected = sc.disturbance.At(t);
-  std::vector<double> xdot(static_cast<std::size_t>(plant.size()));
+  xdot.resize(static_cast<std::size_t>(plant.size()));
   plant.Derivative(t, x, u, s.d_injected, loop.segment_t(), xdot.data());
   const model::PlantState rate = plant.ControlViewRate(x, xdot.data());
   for (int i = 0; i < n; ++i) {
@@ -185,7 +192,8 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
 
   Monitor mon(scenario, &r);
   mon.keep_ = options.record;
-  // The flight stops once it has diverged (it has failed already) or when cancelled.
+  // The flight stops once it has diverged (it has failed already), when cancelled, or when
+  // its caller stops it.
   const auto stop_at = [&](double tk) {
     if (mon.Diverged()) {
       r.diverged_at_s = tk;
@@ -193,6 +201,10 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
     }
     if (Cancelled(options)) {
       r.interrupted = true;
+      return true;
+    }
+    if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
+      r.stopped = true;
       return true;
     }
     return false;
@@ -204,6 +216,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   ClosedLoop::SampledPlant sampled_sys(loop);
   ClosedLoop::ContinuousSystem continuous_sys(loop);
   std::unique_ptr<Integrator> integ;
+  std::vector<double> xdot_scratch;  // MakeSample's, kept across the samples
 
   try {
     const HostPlant& plant = loop.plant();
@@ -213,6 +226,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       std::vector<double> cstate(static_cast<std::size_t>(ctrl.num_states()));
       ctrl.InitialState(loop.Measure(0, plant.ControlView(x.data())), loop.ReferenceAt(0.0), cstate.data());
       auto& sys = sampled_sys;
+      r.method = cfg.sampled_method;
       integ = factory(sys, np, 0.0, x.data(), cfg);
       r.integrator = integ->name();
       for (std::int64_t k = 0; k < n_samples; ++k) {
@@ -222,23 +236,32 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         sys.held_input = loop.Hold(k, tk, x.data(), y, &out);
         ctrl.Advance(dt, out, cstate.data());
         loop.set_segment(k);
-        mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input), dt);
+        mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input, xdot_scratch), dt);
         if (stop_at(tk)) break;
         if (k > 0) integ->Restart(tk, x.data());
         integ->AdvanceTo(time_of(k + 1), x.data(), time_of(k + 1));
         t_reached = time_of(k + 1);
       }
-      if (!r.diverged_at_s && !r.interrupted) {
+      if (!r.diverged_at_s && !r.interrupted && !r.stopped) {
         const auto y = loop.Measure(n_samples, plant.ControlView(x.data()));
         auto out = ctrl.CalcOutput(y, loop.ReferenceAt(t_reached), cstate.data());
         const HeldInput last = loop.Hold(n_samples, t_reached, x.data(), y, &out);
-        mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last), 0.0);
+        mon.Add(MakeSample(loop, a, t_reached, x.data(), out, last, xdot_scratch), 0.0);
       }
     } else {
       std::vector<double> z(static_cast<std::size_t>(loop.continuous_size()));
       const std::vector<double> x0 = plant.InitialState();
       std::copy(x0.begin(), x0.end(), z.begin());
       ctrl.InitialState(loop.Measure(0, plant.ControlView(x0.data())), loop.ReferenceAt(0.0), z.data() + np);
+      loop.set_segment(0);
+      if (cfg.continuous_method == "auto") {
+        // The measured stiffness test (sim/stiffness.h) on the loop as it starts; the
+        // choice is the flight's method, and the budget's tightened rerun flies it too.
+        const StiffnessEstimate est = EstimateStiffness(continuous_sys, loop.continuous_size(), 0.0, z.data());
+        r.method_choice = ChooseContinuousMethod(est, dt, /*restarts_every_sample=*/scenario.noise.Any());
+        cfg.continuous_method = r.method_choice->method;
+      }
+      r.method = cfg.continuous_method;
       integ = factory(continuous_sys, loop.continuous_size(), 0.0, z.data(), cfg);
       r.integrator = integ->name();
       // Held noise jumps at every sample, the tilt rate at the schedule's ends: restart there
@@ -260,7 +283,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         const auto y = loop.Measure(k, plant.ControlView(z.data()));
         auto out = ctrl.CalcOutput(y, loop.ReferenceAt(tk), z.data() + np);
         const HeldInput u = loop.Hold(k, tk, z.data(), y, &out);
-        mon.Add(MakeSample(loop, a, tk, z.data(), out, u), weight);
+        mon.Add(MakeSample(loop, a, tk, z.data(), out, u, xdot_scratch), weight);
       };
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
@@ -270,7 +293,7 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         integ->AdvanceTo(time_of(k + 1), z.data(), next_jump_after(k));
         t_reached = time_of(k + 1);
       }
-      if (!r.diverged_at_s && !r.interrupted) record(n_samples, t_reached, 0.0);
+      if (!r.diverged_at_s && !r.interrupted && !r.stopped) record(n_samples, t_reached, 0.0);
     }
   } catch (const SimulationError& e) {
     r.integration_ok = false;

@@ -17,6 +17,7 @@
 #include "sim/closed_loop.h"
 #include "sim/integrators.h"
 #include "sim/scenario.h"
+#include "sim/stiffness.h"
 #include "sim/transition_stats.h"
 
 namespace tricert::sim {
@@ -70,7 +71,12 @@ struct SimulationResult {
   std::string gains;
   Mode mode{Mode::kSampled};
   std::uint64_t seed{0};
-  std::string integrator;
+  std::string integrator;             ///< the integrator's name ("CVODE adams")
+  /// The [integration] method flown: sampled_method, or continuous_method with "auto"
+  /// resolved ("bdf", "adams", "dormand_prince"): what a rerun must name to fly the same.
+  std::string method;
+  /// continuous_method = "auto": the stiffness test and the rule that chose `method`.
+  std::optional<MethodChoice> method_choice;
   IntegratorStats stats;
   bool integration_ok{true};
   std::string integration_message;   ///< SUNDIALS' message on failure
@@ -80,6 +86,8 @@ struct SimulationResult {
   std::optional<double> diverged_at_s;
   /// RunOptions::cancel was set: the flight stopped at t_end (SIGINT/SIGTERM).
   bool interrupted{false};
+  /// RunOptions::stop was set: the caller no longer needed the flight; it stopped at t_end.
+  bool stopped{false};
   int num_channels{6};
   std::array<ChannelSummary, 6> channels{};
   double peak_thrust_N{0};
@@ -123,6 +131,10 @@ struct RunOptions {
   bool record{true};                 ///< keep every sample (false: summaries only)
   /// Polled at every sample: once set, the flight stops and says so (result.interrupted).
   const std::atomic<bool>* cancel{nullptr};
+  /// Polled likewise: once set, the flight stops (result.stopped), not as an interruption
+  /// but because its caller found it moot (verify/budget.h: a tightened rerun whose
+  /// second-method sibling could not cover the flight).
+  const std::atomic<bool>* stop{nullptr};
   /// A recorded flight whose record would exceed this is refused before it starts
   /// (ConfigError naming the sample period and the duration).
   std::size_t max_memory_bytes{kDefaultMaxMemoryBytes};

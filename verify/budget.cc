@@ -4,14 +4,20 @@
 #include <cmath>
 
 #include "common/config_reader.h"
+#include "common/parallel.h"
 #include "model/control_plant.h"
 #include "verify/barrier.h"
 
 namespace tricert::verify {
 
-std::string SecondMethod(const sim::IntegrationConfig& cfg, sim::Mode mode) {
-  if (mode == sim::Mode::kContinuous) return cfg.continuous_method == "bdf" ? "adams" : "bdf";
-  return cfg.sampled_method == "dormand_prince" ? "verner" : "dormand_prince";
+std::string SecondMethod(sim::Mode mode, const std::string& configured, const std::string& flown) {
+  if (mode == sim::Mode::kSampled || !(sim::IsCvodeMethod(flown) || flown == "auto")) {
+    return flown == "dormand_prince" ? "verner" : "dormand_prince";
+  }
+  if (configured != "auto") return flown == "bdf" ? "adams" : "bdf";
+  // "auto" chose by the loop's stiffness: keep to a method that suits it.
+  if (flown == "adams") return "dormand_prince";
+  return flown == "bdf" ? "adams" : "bdf";  // (flown "auto": the nominal never started)
 }
 
 namespace {
@@ -56,6 +62,14 @@ sim::SimulationResult Rerun(const sim::Scenario& sc, const sim::RunOptions& o, c
   return sim::Simulate(sc, ro, factory);
 }
 
+/// True if `rerun` integrated without failure over the nominal's whole record: the condition
+/// under which the budget is checked (Finish: ok and t_compared >= the nominal's last t).
+bool Covers(const sim::SimulationResult& nominal, const sim::SimulationResult& rerun) {
+  if (!rerun.integration_ok || nominal.samples.empty() || rerun.samples.empty()) return false;
+  const std::size_t n = std::min(nominal.samples.size(), rerun.samples.size());
+  return nominal.samples[n - 1].t >= nominal.samples.back().t;
+}
+
 /// True if some channel crossed its barrier by more than factor x the largest e1
 /// difference of the reruns up to that instant (a crossing the integration error cannot
 /// explain).
@@ -83,31 +97,79 @@ bool RobustCrossing(const sim::Scenario& sc, const sim::SimulationResult& nomina
 
 }  // namespace
 
-IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const sim::RunOptions& options,
-                                         const sim::SimulationResult& nominal, bool other_mode,
-                                         const sim::IntegratorFactory& factory) {
-  IntegrationBudget b;
-  b.tighten = scenario.integration.budget_tighten;
-  b.factor = scenario.integration.budget_factor;
+BudgetReruns::BudgetReruns(const sim::Scenario& scenario, const sim::RunOptions& options,
+                           const sim::SimulationResult& nominal, bool other_mode,
+                           const sim::IntegratorFactory& factory)
+    : scenario_(scenario),
+      options_(options),
+      nominal_(nominal),
+      factory_(factory),
+      other_mode_(other_mode),
+      tight_(scenario),
+      second_(scenario),
+      other_options_(options) {
   const sim::IntegrationConfig& cfg = scenario.integration;
+  const bool continuous = nominal.mode == sim::Mode::kContinuous;
+  const std::string& configured = continuous ? cfg.continuous_method : cfg.sampled_method;
+  const std::string& flown = nominal.method.empty() ? configured : nominal.method;
+  // The tightened rerun flies the nominal's method ("auto" as it resolved), the second one
+  // another (SecondMethod), both at the nominal's mode, seed and gains.
+  tight_.integration.rtol = cfg.rtol / cfg.budget_tighten;
+  tight_.integration.atol = cfg.atol / cfg.budget_tighten;
+  (continuous ? tight_.integration.continuous_method : tight_.integration.sampled_method) = flown;
+  (continuous ? second_.integration.continuous_method : second_.integration.sampled_method) =
+      SecondMethod(nominal.mode, configured, flown);
+  other_options_.mode = continuous ? sim::Mode::kSampled : sim::Mode::kContinuous;
+}
 
-  sim::Scenario tight = scenario;
-  tight.integration.rtol = cfg.rtol / b.tighten;
-  tight.integration.atol = cfg.atol / b.tighten;
-  const sim::SimulationResult rt = Rerun(tight, options, nominal, factory);
-  b.tightened = Compare("tightened", nominal, rt, tight.integration.rtol, tight.integration.atol);
+std::vector<std::function<void()>> BudgetReruns::Tasks() {
+  std::vector<std::function<void()>> t = {
+      [this] {
+        second_method_ = Rerun(second_, options_, nominal_, factory_);
+        if (!Covers(nominal_, second_method_)) tightened_moot_.store(true);
+      },
+      [this] {
+        if (tightened_moot_.load()) return;  // not needed: not started
+        sim::RunOptions o = options_;
+        o.stop = &tightened_moot_;
+        tightened_ = Rerun(tight_, o, nominal_, factory_);
+      }};
+  if (other_mode_) t.push_back([this] { other_ = Rerun(scenario_, other_options_, nominal_, factory_); });
+  return t;
+}
 
-  sim::Scenario second = scenario;
-  (nominal.mode == sim::Mode::kContinuous ? second.integration.continuous_method : second.integration.sampled_method) =
-      SecondMethod(cfg, nominal.mode);
-  const sim::SimulationResult rs = Rerun(second, options, nominal, factory);
-  b.second_method = Compare("second_method", nominal, rs, cfg.rtol, cfg.atol);
+IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const sim::RunOptions& options,
+                                         const sim::SimulationResult& nominal, const BudgetOptions& budget,
+                                         const sim::IntegratorFactory& factory) {
+  BudgetReruns reruns(scenario, options, nominal, budget.other_mode, factory);
+  RunAll(reruns.Tasks(), ThreadCount(budget.threads));
+  return reruns.Finish();
+}
 
-  if (other_mode) {
-    sim::RunOptions om = options;
-    om.mode = nominal.mode == sim::Mode::kContinuous ? sim::Mode::kSampled : sim::Mode::kContinuous;
-    b.other_mode = Compare("other_mode", nominal, Rerun(scenario, om, nominal, factory), cfg.rtol, cfg.atol);
+IntegrationBudget BudgetReruns::Finish() const {
+  const sim::Scenario& scenario = scenario_;
+  const sim::SimulationResult& nominal = nominal_;
+  const sim::SimulationResult &rt = tightened_, &rs = second_method_;
+  const sim::IntegrationConfig& cfg = scenario.integration;
+  IntegrationBudget b;
+  b.tighten = cfg.budget_tighten;
+  b.factor = cfg.budget_factor;
+  const bool moot = tightened_moot_.load();
+  if (moot) {  // whatever it gave (if it ran at all), it could not make the budget checked
+    b.tightened.label = "tightened";
+    b.tightened.integrator = nominal.integrator;  // the same method
+    b.tightened.mode = nominal.mode;
+    b.tightened.rtol = tight_.integration.rtol;
+    b.tightened.atol = tight_.integration.atol;
+    b.tightened.flown = false;
+    b.tightened.ok = false;
+    b.tightened.message = "not needed: the second-method rerun did not cover the flight, so the budget is not "
+                          "checked whatever this rerun gives; not flown to its end";
+  } else {
+    b.tightened = Compare("tightened", nominal, rt, tight_.integration.rtol, tight_.integration.atol);
   }
+  b.second_method = Compare("second_method", nominal, rs, cfg.rtol, cfg.atol);
+  if (other_mode_) b.other_mode = Compare("other_mode", nominal, other_, cfg.rtol, cfg.atol);
 
   const int n = nominal.num_channels;
   for (int i = 0; i < n; ++i) {
@@ -135,9 +197,10 @@ IntegrationBudget CheckIntegrationBudget(const sim::Scenario& scenario, const si
   if (!b.checked) {
     b.decisive = false;
     b.summary = "integration error budget not checked: a rerun (" +
-                std::string(!b.tightened.ok ? "tightened: " + b.tightened.message
+                std::string(b.tightened.flown && !b.tightened.ok ? "tightened: " + b.tightened.message
                             : !b.second_method.ok ? "second method: " + b.second_method.message
-                                                  : "shorter record") + ") did not cover the flight";
+                                                  : "shorter record") + ") did not cover the flight" +
+                (moot ? "; the tightened rerun was not needed and not flown to its end" : "");
   } else if (AnyBarrierCrossed(nominal)) {
     // A failure stands if it is beyond the integration error (a crossing by more than
     // factor x the e1 difference so far), or if both reruns fail too: an unstable flight
