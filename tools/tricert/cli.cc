@@ -185,6 +185,11 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
   std::mutex m;
   std::size_t next = 0, printed = 0;
   bool stop = false;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(jobs == 0 ? cores : jobs, n));
+  // (the cores shared out: a flight's own checks run at once on what its worker leaves)
+  verify::CheckOptions per_flight = check;
+  if (workers > 1 && per_flight.threads == 0) per_flight.threads = static_cast<int>(std::max(1u, cores / workers));
   const auto worker = [&] {
     for (;;) {
       std::size_t k = 0;
@@ -198,7 +203,7 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
       std::exception_ptr error;
       try {
         const sim::Scenario& s = *flights[k].first;
-        WrittenFlight w = FlyAndWrite(s, flights[k].second, check, dirs[k]);
+        WrittenFlight w = FlyAndWrite(s, flights[k].second, per_flight, dirs[k]);
         entry = reports::MakeRunEntry(s, w.flight, dirs[k]);
         text = std::move(w.text);
       } catch (...) {
@@ -216,7 +221,6 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
       }
     }
   };
-  const unsigned workers = static_cast<unsigned>(std::min<std::size_t>(jobs == 0 ? std::max(1u, std::thread::hardware_concurrency()) : jobs, n));
   std::vector<std::thread> pool;
   for (unsigned i = 1; i < workers; ++i) pool.emplace_back(worker);
   worker();
