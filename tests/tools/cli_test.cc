@@ -656,8 +656,10 @@ TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
 TEST(CliTest, SigintEndsAFlightCleanlyAndWritesNothing) {
   const fs::path dir = FreshDir();
   const fs::path out = dir / "flight";
-  // GIVEN a long flight (the full-vehicle circle with its budget reruns, about 2 s)
-  const pid_t pid = Spawn({"simulate", "scenarios/paper_case1_full_hover.toml", "--out", out.string()});
+  // GIVEN a long flight (Case 1 on the full vehicle, BS, continuous: CVODE BDF at its step
+  // limit with its budget reruns, about 6 s)
+  const pid_t pid = Spawn({"simulate", "scenarios/paper_case1_full.toml", "--mode", "continuous", "--gains", "BS",
+                           "--out", out.string()});
   ::usleep(300000);
   // WHEN interrupted THEN it exits 128 + SIGINT, writes no folder and leaves no temporary
   ::kill(pid, SIGINT);
