@@ -197,10 +197,11 @@ struct AttainabilityQuery {
 
 struct TrajectoryCheckOptions {
   AttainabilityOptions set{};
-  /// A set built at an earlier sample serves a later one while its HausdorffBound to the
-  /// sample's operating point is at most reuse_fraction x |margin|: the sign of the margin is
-  /// then certain and its value known to within that fraction. Otherwise a set is built at
-  /// the sample. In [0, 1): 0 builds a set at every change of the operating point.
+  /// A set made for an earlier sample serves a later one while it bounds that sample's
+  /// margin (HausdorffBound, else the tighter MarginInterval) to within reuse_fraction x
+  /// |margin|: the sign of the margin is then certain and its value known to within that
+  /// fraction. Otherwise the sample gets a set of its own (transported from a nearby one,
+  /// else built). In [0, 1): 0 makes a set at every change of the operating point.
   double reuse_fraction{0.25};
   /// The reported worst margin is one computed on its sample's own set, and no sample's
   /// margin can be lower than it by more than this [N m] (samples whose interval reaches
@@ -220,8 +221,9 @@ struct AttainabilitySample {
   double t_s{0.0};
   double margin_Nm{0.0};
   /// The margin at the sample's own operating point lies in margin_Nm +- this [N m] (0 when
-  /// the set was built at the sample or at the same operating point): the HausdorffBound of
-  /// the reused set; always below |margin_Nm|, so the sign is that of the sample's own set.
+  /// the set was made at the sample or at the same operating point; else the half-width of
+  /// the reused set's bound, margin_Nm its centre); at most reuse_fraction x |margin_Nm|, so
+  /// the sign is that of the sample's own set.
   double margin_bound_Nm{0.0};
   bool set_built{false};
   bool set_empty{false};
@@ -237,7 +239,7 @@ struct TrajectoryAttainability {
   double worst_margin_t_s{0.0};  ///< its time (the first, on a tie)
   std::optional<double> first_outside_s;  ///< first t with margin < 0
   double time_empty_s{0.0};  ///< part of time_outside_s where the thrust was unattainable
-  std::size_t sets_built{0};
+  std::size_t sets_built{0};  ///< sets made (built by CGAL or transported)
   std::size_t sets_transported{0};  ///< of sets_built, those made by Transport (no CGAL hull)
   std::size_t samples_bounded{0};  ///< samples whose margin_bound_Nm > 0
 };
