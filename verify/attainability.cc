@@ -237,7 +237,9 @@ struct Generator {
 template <typename Add>
 void Generator::Deltas(const OperatingPoint& op, Add&& add) const {
   const double ac = op.collective_tilt_rad;
-  const auto [d_lo, d_hi] = DeltaWindow(config, ac);
+  // (named, not a structured binding: a lambda below captures them, which clang 14 refuses)
+  const std::pair<double, double> window = DeltaWindow(config, ac);
+  const double d_lo = window.first, d_hi = window.second;
   if (options.fixed_delta_rad) {
     add(0, *options.fixed_delta_rad);
   } else if (d_hi - d_lo > 0.0) {
