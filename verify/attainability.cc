@@ -487,9 +487,13 @@ void AttainableMomentSet::Impl::BuildHull3(const std::vector<Vec3>& points) {
   // of flat_tol of their planes: a set all of whose vertices lie within 2 flat_tol of the
   // plane of an earlier one (the same side out) is that facet, merged into it; otherwise
   // the facet would be counted twice in the volume.
-  std::vector<std::vector<std::size_t>> merged;
-  std::vector<std::pair<Vec3, Vec3>> planes;  // a point and the unit normal of each merged set
-  for (std::vector<std::size_t>& on : sets) {
+  // The plane of a set's best-spread triple: p its first vertex, q the farthest from p, r
+  // the farthest from the line pq (first on ties: deterministic); the unit normal outward;
+  // nothing for a needle (no three vertices spanning more than flat_tol).
+  struct Plane {
+    Vec3 p, pq, n;
+  };
+  const auto plane_of = [&](const std::vector<std::size_t>& on) -> std::optional<Plane> {
     const Vec3& p = verts[on.front()];
     std::size_t qi = on.front(), ri = on.front();
     double best = -1.0;
@@ -503,9 +507,18 @@ void AttainableMomentSet::Impl::BuildHull3(const std::vector<Vec3>& points) {
       const double d = Norm(Cross(pq, Sub(verts[i], p)));
       if (d > best) best = d, ri = i;
     }
-    if (!(best > flat_tol)) continue;  // a needle
+    if (!(best > flat_tol)) return std::nullopt;
     Vec3 n = Unit(Cross(pq, Sub(verts[ri], p)));
     if (Dot(n, Sub(p, centroid)) < 0.0) n = Scale(-1.0, n);
+    return Plane{p, pq, n};
+  };
+  std::vector<std::vector<std::size_t>> merged;
+  std::vector<std::pair<Vec3, Vec3>> planes;  // a point and the unit normal of each merged set
+  for (std::vector<std::size_t>& on : sets) {
+    const std::optional<Plane> plane = plane_of(on);
+    if (!plane) continue;  // a needle
+    const Vec3& p = plane->p;
+    const Vec3& n = plane->n;
     std::size_t j = 0;
     for (; j < merged.size(); ++j) {
       if (Dot(n, planes[j].second) <= 0.0) continue;
@@ -525,24 +538,11 @@ void AttainableMomentSet::Impl::BuildHull3(const std::vector<Vec3>& points) {
   }
 
   for (const std::vector<std::size_t>& on : merged) {
-    // The plane of the set's best-spread triple: p its first vertex, q the farthest from p,
-    // r the farthest from the line pq (first on ties: deterministic).
-    const Vec3& p = verts[on.front()];
-    std::size_t qi = on.front(), ri = on.front();
-    double best = -1.0;
-    for (const std::size_t i : on) {
-      const double d = Norm(Sub(verts[i], p));
-      if (d > best) best = d, qi = i;
-    }
-    const Vec3 pq = Unit(Sub(verts[qi], p));
-    best = -1.0;
-    for (const std::size_t i : on) {
-      const double d = Norm(Cross(pq, Sub(verts[i], p)));
-      if (d > best) best = d, ri = i;
-    }
-    if (!(best > flat_tol)) continue;  // a needle
-    Vec3 n = Unit(Cross(pq, Sub(verts[ri], p)));
-    if (Dot(n, Sub(p, centroid)) < 0.0) n = Scale(-1.0, n);
+    const std::optional<Plane> plane = plane_of(on);  // (a merged set's own, all its vertices)
+    if (!plane) continue;
+    const Vec3& p = plane->p;
+    const Vec3& pq = plane->pq;
+    const Vec3& n = plane->n;
     AddFacet(n, verts);
     // Its area (CGAL's 2D hull of the vertex set in the plane, which drops any vertex inside
     // the facet or on an edge; shoelace formula) for the volume, a sum of pyramids from the

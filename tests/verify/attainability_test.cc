@@ -17,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/errors.h"
@@ -622,6 +623,17 @@ std::vector<AttainabilityQuery> RandomTrajectory(std::uint64_t seed, int n, doub
   return q;
 }
 
+/// Operating points a (uniform over tilt [0, 100] deg, thrust 30-140 N, airspeed 0-25 m/s)
+/// and b near it: each moved by up to 10^x of its range, x uniform in [lo, hi] (draw k of rng).
+std::pair<OperatingPoint, OperatingPoint> NearbyPair(const CounterRng& rng, std::uint64_t k, double lo, double hi) {
+  const double scale = std::pow(10.0, lo + (hi - lo) * rng.Uniform(k, 0));
+  const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
+  const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
+                         a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
+                         std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+  return {a, b};
+}
+
 TEST(AttainableMomentSetTest, HausdorffBoundHoldsTheSupportFunctions) {
   // GIVEN pairs of operating points near each other across the envelope (steps of 0.1 %
   // to 3 % of the range), and the sets built at both
@@ -629,11 +641,7 @@ TEST(AttainableMomentSetTest, HausdorffBoundHoldsTheSupportFunctions) {
   const CounterRng rng(2026, 53);
   int compared = 0;
   for (std::uint64_t k = 0; k < 200; ++k) {
-    const double scale = std::pow(10.0, -3.0 + 1.5 * rng.Uniform(k, 0));
-    const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
-    const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
-                           a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
-                           std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+    const auto [a, b] = NearbyPair(rng, k, -3.0, -1.5);
     const AttainableMomentSet sa(c, a), sb(c, b);
     // WHEN the bound is computed from the first set to the second operating point
     const double eps = sa.HausdorffBound(b);
@@ -671,11 +679,7 @@ TEST(AttainableMomentSetTest, MarginIntervalHoldsTheBuiltSetsMargin) {
   const CounterRng rng(2026, 61);
   int tighter = 0, compared = 0;
   for (std::uint64_t k = 0; k < 150; ++k) {
-    const double scale = std::pow(10.0, -4.0 + 2.0 * rng.Uniform(k, 0));
-    const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
-    const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
-                           a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
-                           std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+    const auto [a, b] = NearbyPair(rng, k, -4.0, -2.0);
     const AttainableMomentSet sa(c, a), sb(c, b);
     if (sa.Dimension() != 3 || sb.IsEmpty()) continue;
     const double eps = sa.HausdorffBound(b);
@@ -706,11 +710,7 @@ TEST(AttainableMomentSetTest, ATransportedSetIsTheBuiltOne) {
   const CounterRng rng(2026, 59);
   int transported = 0;
   for (std::uint64_t k = 0; k < 200; ++k) {
-    const double scale = std::pow(10.0, -4.0 + 2.0 * rng.Uniform(k, 0));
-    const OperatingPoint a{100 * kDeg * rng.Uniform(k, 1), 30.0 + 110.0 * rng.Uniform(k, 2), 25.0 * rng.Uniform(k, 3)};
-    const OperatingPoint b{std::clamp(a.collective_tilt_rad + scale * 100 * kDeg * (2 * rng.Uniform(k, 4) - 1), 0.0, 100 * kDeg),
-                           a.thrust_N + scale * 110.0 * (2 * rng.Uniform(k, 5) - 1),
-                           std::clamp(a.airspeed_m_s + scale * 25.0 * (2 * rng.Uniform(k, 6) - 1), 0.0, 25.0)};
+    const auto [a, b] = NearbyPair(rng, k, -4.0, -2.0);
     const AttainableMomentSet sa(c, a), sb(c, b);
     // WHEN the first is transported to the second operating point
     const std::optional<AttainableMomentSet> t = sa.Transport(b);
