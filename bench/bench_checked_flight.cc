@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/console_color.h"
 #include "sim/scenario.h"
 #include "sim/simulate.h"
 #include "verify/check_flight.h"
@@ -121,11 +122,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool color = isatty(fileno(stdout)) != 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--benchmark_color=", 0) == 0) color = a.substr(18) == "true" || a.substr(18) == "yes" || a.substr(18) == "1" || (a.substr(18) == "auto" && color);
-  }
+  const bool color = tricert::bench::ConsoleColor(argc, argv);  // before Initialize consumes the flag
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 

@@ -41,6 +41,7 @@
 
 #include "common/errors.h"
 #include "sim/integrators.h"
+#include "bench/console_color.h"
 #include "sim/scenario.h"
 #include "sim/simulate.h"
 
@@ -363,12 +364,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Colour as Google Benchmark would choose it for its own console reporter.
-  bool color = isatty(fileno(stdout)) != 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--benchmark_color=", 0) == 0) color = a.substr(18) == "true" || a.substr(18) == "yes" || a.substr(18) == "1" || (a.substr(18) == "auto" && color);
-  }
+  const bool color = tricert::bench::ConsoleColor(argc, argv);  // before Initialize consumes the flag
   benchmark::Initialize(&argc, argv);
   std::string path = TRICERT_SOURCE_DIR "/scenarios/paper_case1.toml";
   int rest = 1;
