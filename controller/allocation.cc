@@ -225,6 +225,8 @@ ControlAllocator<T>::ControlAllocator(const AllocationConfig& c) {
   finite_limit_ = Cast<T>(Traits::kInputLimit);
   newton_delta_cap_ = Cast<T>(std::numbers::pi / 3.0);
   auth_min_ = Cast<T>(Traits::kGuardFloor);
+  half_pi_margin_ = Cast<T>(0.5 * std::numbers::pi - 1e-3);
+  along_collective_ = c.front_pair == FrontPairRule::kAlongCollective;
   newton_iterations_ = c.newton_iterations;
   passes_ = c.desaturation_passes;
 }
@@ -507,6 +509,47 @@ typename ControlAllocator<T>::Rotors ControlAllocator<T>::FrozenDeltaSolve(
 }
 
 template <typename T>
+bool ControlAllocator<T>::AlignFrontPair(const T& ca, const T& sa,
+                                         std::array<T, 3>* thrust,
+                                         std::array<T, 2>* tilt) const noexcept {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  using std::tan;
+  std::array<T, 2> v, h;
+  for (int i = 0; i < 2; ++i) {
+    v[i] = (*thrust)[i] * cos((*tilt)[i]);
+    h[i] = (*thrust)[i] * sin((*tilt)[i]);
+  }
+  // A rotor tilted past 90 deg (V_i < 0): the equal-offset solution stands.
+  if (IsLess(v[0], T(0)) || IsLess(v[1], T(0))) return false;
+  // Q_0 + Q_1 + 2 s cos(a_c) = 0; cos(a_c) >= front_cos_guard here.
+  const T target = (T(v[0] + v[1]) * sa - T(h[0] + h[1]) * ca) / (T(2) * ca);
+  // The interval of s that keeps both tilts in the servo range and both rotors at or below
+  // T_max (V_i >= 0 keeps a tilt in [-90, 90] deg; at V_i = 0 the rotor pushes along +-x_b),
+  // widened to contain 0 (the equal-offset solution, feasible up to round-off).
+  T lo(0), hi(0);
+  for (int i = 0; i < 2; ++i) {
+    const T r = sqrt(Max(T(t_max_ * t_max_ - v[i] * v[i]), T(0)));
+    T h_lo = -r, h_hi = r;
+    if (IsLess(T(-half_pi_margin_), tilt_min_)) h_lo = Max(h_lo, T(v[i] * tan(tilt_min_)));
+    if (IsLess(tilt_max_, half_pi_margin_)) h_hi = Min(h_hi, T(v[i] * tan(tilt_max_)));
+    lo = i == 0 ? T(h_lo - h[i]) : Max(lo, T(h_lo - h[i]));
+    hi = i == 0 ? T(h_hi - h[i]) : Min(hi, T(h_hi - h[i]));
+  }
+  bool clamped = false;
+  const T s = Clamp(target, Min(lo, T(0)), Max(hi, T(0)), &clamped);
+  for (int i = 0; i < 2; ++i) {
+    const T hs = h[i] + s;
+    (*thrust)[i] = Min(T(sqrt(v[i] * v[i] + hs * hs)), t_max_);
+    (*tilt)[i] = Clamp(T(atan2(hs, v[i])), tilt_min_, tilt_max_);
+  }
+  // Left over: a force across the collective of more than the thrust tolerance.
+  return !clamped || !IsLess(tol_t_, Abs(T(T(2) * ca * (target - s))));
+}
+
+template <typename T>
 AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) const noexcept {
   using std::cos;
   using std::sin;
@@ -661,19 +704,26 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
     }
   }
 
-  // 4. Outputs, clamped to their limits (removes round-off and any unconverged remainder).
-  for (int i = 0; i < 3; ++i) {
-    const T t = Clamp(x.thrust_N[i], T(0), t_max_);
-    out.rotor_speed_rad_s[i] = Clamp(T(sqrt(t * inv_kf_)), T(0), w_max_);
-    if (!IsLess(t, T(t_max_ - tol_t_))) status |= kRotorAtMax;
-    if (!IsLess(tol_t_, t)) status |= kRotorAtZero;
-  }
+  // 4. Outputs, clamped to their limits (removes round-off and any unconverged remainder),
+  // then the front pair's redundant degree of freedom (file comment).
+  std::array<T, 3> thrust;
+  for (int i = 0; i < 3; ++i) thrust[i] = Clamp(x.thrust_N[i], T(0), t_max_);
   const T delta = Clamp(x.delta, d_lo, d_hi);
+  out.tilt_rad = {Clamp(T(ac + delta), tilt_min_, tilt_max_),
+                  Clamp(T(ac - delta), tilt_min_, tilt_max_)};
+  // Each tilt's own offset window (d_lo, d_hi is the window both a_c +- delta satisfy).
+  out.delta_rad = delta;
   if (!IsLess(delta, T(d_hi - tol_angle_)) || !IsLess(T(d_lo + tol_angle_), delta)) {
     status |= kTiltDiffAtLimit;
   }
-  out.tilt_rad = {Clamp(T(ac + delta), tilt_min_, tilt_max_),
-                  Clamp(T(ac - delta), tilt_min_, tilt_max_)};
+  if (along_collective_ && !fixed_wing && !AlignFrontPair(ca, sa, &thrust, &out.tilt_rad)) {
+    status |= kFrontPairForceLeft;
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.rotor_speed_rad_s[i] = Clamp(T(sqrt(thrust[i] * inv_kf_)), T(0), w_max_);
+    if (!IsLess(thrust[i], T(t_max_ - tol_t_))) status |= kRotorAtMax;
+    if (!IsLess(tol_t_, thrust[i])) status |= kRotorAtZero;
+  }
   out.elevon_rad = {Clamp(T(de + da), T(-e_max_), e_max_), Clamp(T(de - da), T(-e_max_), e_max_)};
   if (!IsLess(Abs(out.elevon_rad[0]), T(e_max_ - tol_angle_)) ||
       !IsLess(Abs(out.elevon_rad[1]), T(e_max_ - tol_angle_))) {

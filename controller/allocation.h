@@ -40,6 +40,23 @@
 /// 80-85, 0.9 % at 85-89.4 miss by more than 1 mN or 1 mN m), and the miss is reported as
 /// a shortfall like any other.
 ///
+/// The front pair's force. The map above sees the tilts only through V_0, V_1 and D, so
+/// H_0 and H_1 may move together, H_i -> H_i + s, with the thrust and the three moments
+/// unchanged: that is the pair's force along p = (cos a_c, 0, sin a_c), perpendicular to the
+/// collective direction, Q_0 + Q_1 with Q_i = H_i cos a_c - V_i sin a_c. The solve and the
+/// desaturation below work with equal and opposite offsets (a_c + delta, a_c - delta), which
+/// leaves Q_0 + Q_1 = (T_0 - T_1) sin(delta) (a_c = 0): with the rear cant's trim delta of
+/// 12.5 deg a roll moment Mx becomes a body x force of about 0.05 m/s^2 per N m, and with the
+/// cant's side force from pitch (T_2 sin g3: -0.045 m/s^2 per N m) it closes a loop pitch ->
+/// y -> roll -> x -> pitch through the position channels whose gain grows as w^4 (measured
+/// at hover trim: the linearised closed loop of paper_case1_full_hover had a pair at
+/// +2.09 +- 9.3i 1/s with the observers fed the thrust axis; issue 11's note). So with
+/// front_pair = kAlongCollective (the default) the allocation then sets s so that Q_0 + Q_1 = 0,
+/// in closed form, s clamped into the interval that keeps each tilt within its offset limit
+/// and range and each rotor within T_max (s = 0, the equal-offset solution, is always in it):
+/// the thrust, the moments, the status of the solve and the attainable set (which the
+/// equal-offset family spans) are unchanged, only the parasitic force goes.
+///
 /// Blending with airspeed (chosen over a weighted pseudo-inverse because its effect can be
 /// stated in one line and tested): the elevons are asked for the share
 /// beta = clamp((Va - V_blend) / (V_trans - V_blend), 0, 1) of the roll and pitch demand
@@ -102,6 +119,9 @@ namespace tricert::controller {
 /// The plane of the rear rotor's cant: the plant's own enum (one definition).
 using RearCantPlane = model::RearCantPlane;
 
+/// How the allocation uses the front pair's redundant degree of freedom (AllocationConfig).
+enum class FrontPairRule { kAlongCollective, kEqualTilts };
+
 /// Host-side configuration of the allocation. Sources: "T2" = the paper's Table 2 (through
 /// model::VehicleParams); "doc01 sN"; "B&M E.2" = Beard & McLain, "Small Unmanned
 /// Aircraft" (2012), appendix E, Table E.2 (Aerosonde), the set model/aerodynamics.h uses.
@@ -143,6 +163,12 @@ struct AllocationConfig {
   /// +0.8 N m of yaw at the 15 deg delta limit, and cuts the thrust to zero at a_c = -20 deg
   /// (where delta cannot cancel the rear cant's yaw, zero yaw exists only at zero thrust).
   double yaw_thrust_band{0.15};
+
+  /// The front pair's redundant degree of freedom (file comment, "The front pair's
+  /// force"): kAlongCollective (default) keeps the pair's force along the collective
+  /// direction whenever the limits allow; kEqualTilts gives both the same offset from a_c
+  /// (a_c + delta, a_c - delta), which turns a roll demand into a force along x_b.
+  FrontPairRule front_pair{FrontPairRule::kAlongCollective};
 
   // Guards and numerics.
   /// Below this cos(a_c) the front rotors are taken as fixed-wing (no -z_b thrust that can
@@ -202,7 +228,12 @@ struct AllocationInput {
 template <typename T>
 struct AllocationOutput {
   std::array<T, 3> rotor_speed_rad_s{};  ///< w_0 (FL), w_1 (FR), w_2 (rear), in [0, w_max]
-  std::array<T, 2> tilt_rad{};           ///< a_0 = a_c + delta, a_1 = a_c - delta
+  /// Front tilts: a_c + delta, a_c - delta (kEqualTilts), or realigned from them with the
+  /// same V_i and D (kAlongCollective; file comment), each in [tilt_min, tilt_max].
+  std::array<T, 2> tilt_rad{};
+  /// The solve's differential delta [rad] within its window (the equal-offset tilts
+  /// a_c +- delta give the same thrust and moments as tilt_rad).
+  T delta_rad{0};
   std::array<T, 2> elevon_rad{};         ///< e_L, e_R, in [-elevon_max, elevon_max]
   /// Thrust along -z_b [N], Mx, My, Mz [N m] produced by the outputs above (the forward
   /// map CalcProducedWrench of this allocator, at the input's airspeed).
@@ -257,6 +288,11 @@ class ControlAllocator {
   T Violation(const Rotors& x, const T& d_lo, const T& d_hi) const noexcept;
   /// Yaw abandoned: delta frozen, the exactly linear (thrust, Mx, My) problem with the
   /// roll/pitch share scaled as needed and the thrust closest to the demand.
+  /// The front pair's redundant degree of freedom set by front_pair (file comment): the
+  /// clamped thrusts and tilts in, the same V_i and D out with Q_0 + Q_1 = 0 as far as the
+  /// servo range and T_max allow; false when a force across the collective is left.
+  bool AlignFrontPair(const T& ca, const T& sa, std::array<T, 3>* thrust,
+                      std::array<T, 2>* tilt) const noexcept;
   Rotors FrozenDeltaSolve(const std::array<T, 4>& demand, const std::array<T, 3>& surface,
                           const T& ac, const T& delta) const noexcept;
 
@@ -269,7 +305,9 @@ class ControlAllocator {
   T slack_t_, slack_angle_, tol_t_, tol_angle_, tol_shortfall_, det_min_, tiny_;
   T converged_residual_, angle_weight_, lp_slack_t_, lp_slack_angle_, rp_backoff_;
   T cap_thrust_, cap_moment_, cap_airspeed_, finite_limit_, newton_delta_cap_, auth_min_;
+  T half_pi_margin_;  ///< pi/2 - 1e-3: a tilt bound beyond it bounds H by T_max only
   int newton_iterations_, passes_;
+  bool along_collective_;
 };
 
 }  // namespace tricert::controller

@@ -160,12 +160,11 @@ class BlfController : private VehicleTerms<T> {
   /// The states advanced by dt (forward Euler of CalcStateDerivative) for an output.
   void Advance(const T& dt, const ControllerOutput<T>& out, ControllerState<T>* state) const noexcept;
 
-  /// Replaces the observers' known input (v_applied) by what the actuators were actually
-  /// asked to produce (doc 01 s6: the input as applied, not as commanded): the rotors'
-  /// total force in the body frame (FRD; on a tilt-rotor it is not along -z_b: the tilted
-  /// front rotors and the canted rear rotor push sideways and forward as the allocation
-  /// trades thrusts for moments), rotated to NED with the measured attitude, and the
-  /// achieved body moments. Cascade form only.
+  /// Replaces the observers' known input (v_applied) by the input as applied (doc 01 s6:
+  /// as applied, not as commanded): a force in the body frame (FRD), rotated to NED with the
+  /// measured attitude, and the body moments. The host gives the thrust the allocation
+  /// achieved along -z_b, which makes this (u1/m) ux, (u1/m) uy with the measured ux, uy
+  /// (sim::ObserverFeed; the rotors' whole force is its named alternative). Cascade form only.
   void SetAppliedInput(const Measurement<T>& y, const std::array<T, 3>& force_body_N,
                        const std::array<T, 3>& moment_Nm, ControllerOutput<T>* out) const noexcept;
 

@@ -66,6 +66,9 @@ enum AllocationStatusBit : std::uint32_t {
   /// A comparison could not be decided (interval scalars, common/scalars.h): a branch was
   /// guessed and the outputs are not an enclosure. Never set for double or float.
   kAllocationUndecided = 1u << 11,
+  /// front_pair = kAlongCollective: a tilt or a rotor limit left the front pair a force
+  /// across the collective direction (allocation.h, "The front pair's force").
+  kFrontPairForceLeft = 1u << 12,
 };
 
 /// The allocation fell short of a demand (any shortfall bit).
@@ -89,7 +92,7 @@ static_assert(NoOverlap({kBarrierClamped, kBarrierCrossed, kAttitudeRefSaturated
               "controller status flags overlap");
 static_assert(NoOverlap({kRotorAtMax, kRotorAtZero, kTiltDiffAtLimit, kElevonAtLimit, kThrustReduced,
                          kThrustRaised, kYawReduced, kRollPitchReduced, kFixedWingGuard,
-                         kCollectiveTiltClamped, kInputInvalid, kAllocationUndecided}),
+                         kCollectiveTiltClamped, kInputInvalid, kAllocationUndecided, kFrontPairForceLeft}),
               "allocation status flags overlap");
 
 }  // namespace tricert::controller

@@ -48,7 +48,7 @@ class ClosedLoop {
                  controller::ControllerOutput<double>* out) const {
     HeldInput h = plant_->Command(t, x, AppliedInput(k, *out));
     if (h.allocated) {
-      controller_->ApplyAchieved(y, h.commanded_force_body_N, h.commanded_moment_Nm, out);
+      controller_->ApplyAchieved(y, h.observer_force_body_N, h.observer_moment_Nm, out);
     }
     return h;
   }

@@ -46,6 +46,7 @@ class ControlOrientedPlant final : public HostPlant {
 /// manager's blend and transition airspeeds (one pair of speeds for both blends).
 controller::AllocationConfig AllocationFor(const Scenario& s) {
   controller::AllocationConfig c = controller::FromVehicle(s.vehicle);
+  c.front_pair = s.front_pair;
   if (s.transition) {
     c.blend_airspeed_m_s = s.transition->config.blend_airspeed_m_s;
     c.transition_airspeed_m_s = s.transition->config.transition_airspeed_m_s;
@@ -110,23 +111,7 @@ class FullVehicle final : public HostPlant {
     h.allocation_shortfall = out.shortfall;
     h.allocated = true;
     h.allocation_achieved = out.achieved;
-    // The rotors' force for the commanded actuators; the moments as the allocation achieved
-    // them (rotors and elevons).
-    h.commanded_force_body_N = model::CalcRotorWrench(s_.vehicle, h.actuators).force_N;
-    if (s_.transition && s_.full_options.aerodynamics) {
-      // With the transition manager the wing is a known term of the observers, so the
-      // elevons' own lift and drag (what the commanded surfaces add to the wing's) are part of
-      // the actuators' known force: otherwise the elevator's lift (cl_delta_e, up to 18 N at
-      // 18 m/s) is estimated as a disturbance of the altitude channel in fixed-wing flight.
-      const model::FullState xs = Full(x);
-      const auto air = plant_.AirspeedBody(xs, s_.wind_ned_m_s);
-      const model::Vec3 omega{xs[model::full_state::kP], xs[model::full_state::kQ], xs[model::full_state::kR]};
-      const auto with = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega,
-                                                h.actuators.elevon_rad[0], h.actuators.elevon_rad[1]);
-      const auto without = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega, 0.0, 0.0);
-      for (int i = 0; i < 3; ++i) h.commanded_force_body_N[i] += with.force_body_N[i] - without.force_body_N[i];
-    }
-    h.commanded_moment_Nm = {out.achieved[1], out.achieved[2], out.achieved[3]};
+    ObserverInput(x, u.tilt_commanded, out, &h);
     return h;
   }
 
@@ -167,6 +152,45 @@ class FullVehicle final : public HostPlant {
   }
 
  private:
+  /// The observers' known input (Scenario::observer_feed): the force and moments, in the
+  /// body frame, of the commanded or the present actuators.
+  void ObserverInput(const double* x, bool tilt_commanded, const controller::AllocationOutput<double>& out,
+                     HeldInput* h) const {
+    using namespace model::full_state;
+    controller::AllocationOutput<double> act = out;
+    std::array<double, 4> wrench = out.achieved;  // thrust along -z_b, Mx, My, Mz
+    if (s_.observer_feed.actuators == ObserverActuators::kMeasured) {
+      for (int i = 0; i < 3; ++i) act.rotor_speed_rad_s[i] = x[kRotor0 + i];
+      for (int i = 0; i < 2; ++i) act.tilt_rad[i] = x[kTilt0 + i];
+      for (int i = 0; i < 2; ++i) act.elevon_rad[i] = x[kElevonL + i];
+      wrench = allocator_.CalcProducedWrench(act, Airspeed(x));
+    }
+    model::ActuatorCommand a;
+    a.rotor_speed_rad_s = act.rotor_speed_rad_s;
+    a.tilt_rad = act.tilt_rad;
+    a.elevon_rad = act.elevon_rad;
+    const model::Vec3 rotors = model::CalcRotorWrench(s_.vehicle, a).force_N;
+    if (s_.observer_feed.force == ObserverForce::kRotorForce) {
+      h->observer_force_body_N = rotors;
+    } else {  // doc 01 s6: the controller's inputs only (u1 along -z_b; the commanded tilt's)
+      h->observer_force_body_N = {tilt_commanded ? rotors[0] : 0.0, 0.0, -wrench[0]};
+    }
+    if (s_.transition && s_.full_options.aerodynamics) {
+      // With the transition manager the wing is a known term of the observers, so the
+      // elevons' own lift and drag (what the commanded surfaces add to the wing's) are part of
+      // the actuators' known force: otherwise the elevator's lift (cl_delta_e, up to 18 N at
+      // 18 m/s) is estimated as a disturbance of the altitude channel in fixed-wing flight.
+      const model::FullState xs = Full(x);
+      const auto air = plant_.AirspeedBody(xs, s_.wind_ned_m_s);
+      const model::Vec3 omega{xs[kP], xs[kQ], xs[kR]};
+      const auto with = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega,
+                                                a.elevon_rad[0], a.elevon_rad[1]);
+      const auto without = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega, 0.0, 0.0);
+      for (int i = 0; i < 3; ++i) h->observer_force_body_N[i] += with.force_body_N[i] - without.force_body_N[i];
+    }
+    h->observer_moment_Nm = {wrench[1], wrench[2], wrench[3]};
+  }
+
   static model::FullState Full(const double* x) {
     model::FullState s;
     std::memcpy(s.data(), x, sizeof(s));

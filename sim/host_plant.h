@@ -28,10 +28,11 @@ struct HeldInput {
   /// to produce (thrust along -z_b [N], Mx, My, Mz [N m]).
   bool allocated{false};
   std::array<double, 4> allocation_achieved{};
-  /// The rotors' force (FRD) for the commanded actuators, with the forward and side
-  /// components a tilt-rotor's rotors produce, and the achieved moments.
-  std::array<double, 3> commanded_force_body_N{};
-  std::array<double, 3> commanded_moment_Nm{};
+  /// The observers' known input (Scenario::observer_feed, doc 01 s6): the force (FRD) and
+  /// the moments the controller is told its inputs produced, from the commanded (default)
+  /// or the present actuators; by default the thrust along -z_b only.
+  std::array<double, 3> observer_force_body_N{};
+  std::array<double, 3> observer_moment_Nm{};
   double collective_tilt_rad{0};      ///< the tilt the schedule commanded
 };
 

@@ -384,6 +384,24 @@ Scenario Read(ConfigReader& root) {
     c.moment_limit_Nm[2] = t->Number("yaw_moment_limit_Nm", c.moment_limit_Nm[2]);
     c.tilt_cos_guard = t->Number("tilt_cos_guard", c.tilt_cos_guard);
     c.thrust_floor_fraction = t->Number("thrust_floor_fraction", c.thrust_floor_fraction);
+    // The observers' known input on the full vehicle (ObserverFeed): a key given for
+    // another plant is refused here, with its position (ValidateOrThrow refuses a
+    // non-default value of a scenario built in C++).
+    for (const char* key : {"observer_force", "observer_actuators", "front_pair"}) {
+      if (s.full_vehicle || !t->Has(key)) continue;
+      try {
+        FailField("controller", key, t->String(key),
+                  "no controller." + std::string(key) + ": it applies to plant = \"full\" only");
+      } catch (const ConfigError& e) {
+        throw t->Locate(e);
+      }
+    }
+    s.observer_feed.force = t->Choice("observer_force", "thrust_axis", {"thrust_axis", "rotor_force"}) == "rotor_force"
+                                ? ObserverForce::kRotorForce : ObserverForce::kThrustAxis;
+    s.observer_feed.actuators = t->Choice("observer_actuators", "commanded", {"commanded", "measured"}) == "measured"
+                                    ? ObserverActuators::kMeasured : ObserverActuators::kCommanded;
+    s.front_pair = t->Choice("front_pair", "along_collective", {"along_collective", "equal_tilts"}) == "equal_tilts"
+                       ? controller::FrontPairRule::kEqualTilts : controller::FrontPairRule::kAlongCollective;
     t->Finish();
   }
   {
@@ -705,6 +723,10 @@ void ValidateOrThrow(const Scenario& s) {
     if (s.full_options.aerodynamics != defaults.aerodynamics || s.full_options.ideal_actuators != defaults.ideal_actuators ||
         s.full_options.inertia_rate_term != defaults.inertia_rate_term) {
       FailField("plant_options", "", "set", std::string("no [plant_options]: ") + why);
+    }
+    if (!(s.observer_feed == ObserverFeed{}) || s.front_pair != controller::FrontPairRule::kAlongCollective) {
+      FailField("controller", "observer_force", "set",
+                "no controller.observer_force, observer_actuators or front_pair: they apply to plant = \"full\" only");
     }
   }
   // The controller of each gain set, as it will fly (kb, damping and the [controller] table).

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "controller/allocation.h"
 #include "controller/blf_controller.h"
 #include "controller/pid_controller.h"
 #include "controller/transition_manager.h"
@@ -120,6 +121,31 @@ struct NoiseConfig {
   bool Any() const;
 };
 
+/// Full vehicle: the force the observers are told the actuators applied (their known input,
+/// doc 01 s6 "the input as applied, not as commanded").
+enum class ObserverForce {
+  /// doc 01 s6 (default): the controller's own inputs as the allocation achieved them, the
+  /// thrust u1 along -z_b (and, when the transition manager commands the tilt, the front
+  /// rotors' force along +x_b), rotated to NED with the measured attitude: (u1/m) ux,
+  /// (u1/m) uy. What no controller input commands (the rear cant's side force, the front
+  /// pair's forward and side components while it trades thrust for yaw) is left to the
+  /// observers to estimate and so to the law to cancel.
+  kThrustAxis,
+  /// The rotors' whole force in the body frame, cant and tilt components included: those
+  /// are then a known input the observers never estimate and the law never cancels.
+  kRotorForce,
+};
+/// Full vehicle: which actuator positions that force and the moments are computed from.
+enum class ObserverActuators {
+  kCommanded,  ///< default: the allocation's commands of this sample (the firmware's view)
+  kMeasured,   ///< the actuators' present (lagged) rotor speeds, tilts and elevons
+};
+struct ObserverFeed {
+  ObserverForce force{ObserverForce::kThrustAxis};
+  ObserverActuators actuators{ObserverActuators::kCommanded};
+  bool operator==(const ObserverFeed&) const = default;
+};
+
 struct GainSet {
   std::string name;
   std::string where;  ///< "file:line:col: " of its table, for messages
@@ -136,6 +162,11 @@ struct Scenario {
   std::array<double, 3> wind_ned_m_s{};  ///< steady wind (full vehicle) [m/s]
   /// Full vehicle: switch parts of the physics off to isolate a mechanism ([plant_options]).
   model::FullPlantOptions full_options;
+  /// Full vehicle: the observers' known input ([controller] observer_force, observer_actuators).
+  ObserverFeed observer_feed;
+  /// Full vehicle: the allocation's use of the front pair's redundant degree of freedom
+  /// ([controller] front_pair = "along_collective" | "equal_tilts"; controller/allocation.h).
+  controller::FrontPairRule front_pair{controller::FrontPairRule::kAlongCollective};
   double duration_s{12.0};
   std::uint64_t seed{1};
   IntegrationConfig integration;

@@ -78,8 +78,8 @@ TEST(HostPlantTest, FullVehicleCommandsGoThroughTheAllocation) {
   // commanded actuators has the demanded component along -z_b
   EXPECT_TRUE(h.allocated);
   EXPECT_TRUE(CompareNear(h.allocation_achieved[0], u.u1_N, 1e-9, 0.0));
-  for (int i = 0; i < 3; ++i) EXPECT_TRUE(CompareNear(h.commanded_moment_Nm[i], u.moment_Nm[i], 1e-9, 1e-9)) << i;
-  EXPECT_TRUE(CompareNear(-h.commanded_force_body_N[2], u.u1_N, 1e-9, 0.0));
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(CompareNear(h.observer_moment_Nm[i], u.moment_Nm[i], 1e-9, 1e-9)) << i;
+  EXPECT_TRUE(CompareNear(-h.observer_force_body_N[2], u.u1_N, 1e-9, 0.0));
   // AND the control-oriented plant passes the input through untouched
   Scenario c = LoadScenario(kSourceDir + "/scenarios/paper_case1.toml");
   const auto cp = MakeHostPlant(c);
