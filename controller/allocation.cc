@@ -227,6 +227,7 @@ ControlAllocator<T>::ControlAllocator(const AllocationConfig& c) {
   auth_min_ = Cast<T>(Traits::kGuardFloor);
   half_pi_margin_ = Cast<T>(0.5 * std::numbers::pi - 1e-3);
   along_collective_ = c.front_pair == FrontPairRule::kAlongCollective;
+  thrust_may_rise_ = c.airmode == Airmode::kRollPitch;
   newton_iterations_ = c.newton_iterations;
   passes_ = c.desaturation_passes;
 }
@@ -494,11 +495,14 @@ typename ControlAllocator<T>::Rotors ControlAllocator<T>::FrozenDeltaSolve(
                          (b[0][0] * b[1][1] - b[0][1] * b[1][0]) * inv}};
   // T_i = binv_i0 Z + s (binv_i1 Mx_rotor + binv_i2 My_rotor): maximise s, then the Z
   // closest to the demand. (s = 0, Z = 0, T = 0 is always feasible.)
-  std::array<LpRow<T>, 3> rows{};
+  std::array<LpRow<T>, 4> rows{};
   for (int i = 0; i < 3; ++i) {
     rows[i] = {T(0), T(binv[i][1] * share[0] + binv[i][2] * share[1]), binv[i][0], T(-lp_slack_t_),
                T(t_max_ + lp_slack_t_)};
   }
+  // The thrust, at most the demand unless airmode lets it rise (0 is always allowed).
+  rows[3] = {T(0), T(0), T(1), T(-cap_thrust_),
+             thrust_may_rise_ ? T(cap_thrust_) : Max(T(demand[0] + lp_slack_t_), T(0))};
   T s(0);
   if (!MaxFeasibleScale(rows, tiny_, &s)) s = T(0);
   const T z = ClosestFeasibleThrust(rows, s, tiny_, demand[0]);
@@ -636,8 +640,11 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
         // the thrust free (delta's row left out: yaw is not yet asked for), and the thrust
         // closest to the demand there. (Holding the yaw at zero rather than where it is
         // keeps the result independent of the path the passes took.)
-        std::array<LpRow<T>, 3> rp{};
+        // (Row 4: the thrust, at most the demand unless airmode lets it rise.)
+        const T z_cap = thrust_may_rise_ ? T(cap_thrust_) : T(dem[0] + lp_slack_t_);
+        std::array<LpRow<T>, 4> rp{};
         for (int i = 0; i < 3; ++i) rp[i] = {c[i], b[i], a[i], lo[i], hi[i]};
+        rp[3] = {T(0), T(0), T(1), T(-cap_thrust_), z_cap};
         T s_rp(0);
         const bool rp_ok = MaxFeasibleScale(rp, tiny_, &s_rp);
         // A reduced s_rp sits at a vertex where the feasible thrust is a single point;
@@ -650,7 +657,7 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
         for (int i = 0; i < 4; ++i) {
           yw[i] = {T(c[i] + b[i] * s_rp), T(e[i] * share[2]), a[i], lo[i], hi[i]};
         }
-        yw[4] = {T(0), T(0), T(1), T(z_rp - band), T(z_rp + band)};
+        yw[4] = {T(0), T(0), T(1), T(z_rp - band), Min(T(z_rp + band), z_cap)};
         T s_yaw(0);
         if (!rp_ok || !MaxFeasibleScale(yw, tiny_, &s_yaw)) {
           // No yaw share in [0, 1] fits this linearisation within the band, not even zero

@@ -70,11 +70,11 @@
 ///
 /// Saturation, with the STATED PRIORITY roll/pitch > yaw > thrust, yaw's claim on the thrust
 /// bounded (PX4's sequential desaturation, ControlAllocationSequentialDesaturation: roll and
-/// pitch with the thrust moving both ways as with MC_AIRMODE, then yaw, which may cut the
-/// thrust by up to 15 % of the range, MINIMUM_YAW_MARGIN; Durham 1993 for the attainable
-/// moment set): when a rotor would leave [0, w_max] or delta its range, first the thrust is
-/// lowered or raised with the moments kept: without limit for roll and pitch, within
-/// +-yaw_thrust_band x |demand| for yaw (both ways, unlike PX4's cut-only); if that does not
+/// pitch first, then yaw, which may cut the thrust by up to 15 % of the range,
+/// MINIMUM_YAW_MARGIN; Durham 1993 for the attainable moment set): when a rotor would leave
+/// [0, w_max] or delta its range, first the thrust is lowered (and, with airmode =
+/// kRollPitch as PX4's MC_AIRMODE = 1, also raised) with the moments kept: without limit for
+/// roll and pitch, within yaw_thrust_band x |demand| for yaw; if that does not
 /// do it, the rotors' yaw share is scaled down (toward zero yaw from the rotors); if roll
 /// and pitch cannot be kept at any thrust, the rotors' roll/pitch share is scaled down
 /// (direction kept; maximised with the rotors' yaw share at zero, which keeps the answer
@@ -118,6 +118,9 @@ namespace tricert::controller {
 
 /// The plane of the rear rotor's cant: the plant's own enum (one definition).
 using RearCantPlane = model::RearCantPlane;
+
+/// Whether the allocation may raise the thrust to keep the moments (AllocationConfig).
+enum class Airmode { kDisabled, kRollPitch };
 
 /// How the allocation uses the front pair's redundant degree of freedom (AllocationConfig).
 enum class FrontPairRule { kAlongCollective, kEqualTilts };
@@ -163,6 +166,14 @@ struct AllocationConfig {
   /// +0.8 N m of yaw at the 15 deg delta limit, and cuts the thrust to zero at a_c = -20 deg
   /// (where delta cannot cancel the rear cant's yaw, zero yaw exists only at zero thrust).
   double yaw_thrust_band{0.15};
+  /// May the thrust rise above the demand to keep roll and pitch (and yaw, within the
+  /// band)? kRollPitch: yes, both ways, as PX4's MC_AIRMODE = 1. kDisabled (default, PX4's
+  /// MC_AIRMODE default 0): the thrust is only lowered to make room, never raised, so a
+  /// saturated attitude demand cannot push the vehicle up out of its altitude barrier
+  /// (measured on paper_case1_full_hover at 100 Hz: raises of 40-60 N for 0.2 s took the
+  /// altitude error from -0.2 to +0.6 kb, then the altitude law cut the thrust and with it
+  /// every moment; issue 11's note).
+  Airmode airmode{Airmode::kDisabled};
 
   /// The front pair's redundant degree of freedom (file comment, "The front pair's
   /// force"): kAlongCollective (default) keeps the pair's force along the collective
@@ -307,7 +318,7 @@ class ControlAllocator {
   T cap_thrust_, cap_moment_, cap_airspeed_, finite_limit_, newton_delta_cap_, auth_min_;
   T half_pi_margin_;  ///< pi/2 - 1e-3: a tilt bound beyond it bounds H by T_max only
   int newton_iterations_, passes_;
-  bool along_collective_;
+  bool along_collective_, thrust_may_rise_;
 };
 
 }  // namespace tricert::controller

@@ -47,6 +47,7 @@ class ControlOrientedPlant final : public HostPlant {
 controller::AllocationConfig AllocationFor(const Scenario& s) {
   controller::AllocationConfig c = controller::FromVehicle(s.vehicle);
   c.front_pair = s.front_pair;
+  c.airmode = s.airmode;
   if (s.transition) {
     c.blend_airspeed_m_s = s.transition->config.blend_airspeed_m_s;
     c.transition_airspeed_m_s = s.transition->config.transition_airspeed_m_s;

@@ -387,7 +387,7 @@ Scenario Read(ConfigReader& root) {
     // The observers' known input on the full vehicle (ObserverFeed): a key given for
     // another plant is refused here, with its position (ValidateOrThrow refuses a
     // non-default value of a scenario built in C++).
-    for (const char* key : {"observer_force", "observer_actuators", "front_pair"}) {
+    for (const char* key : {"observer_force", "observer_actuators", "front_pair", "airmode"}) {
       if (s.full_vehicle || !t->Has(key)) continue;
       try {
         FailField("controller", key, t->String(key),
@@ -402,6 +402,8 @@ Scenario Read(ConfigReader& root) {
                                     ? ObserverActuators::kMeasured : ObserverActuators::kCommanded;
     s.front_pair = t->Choice("front_pair", "along_collective", {"along_collective", "equal_tilts"}) == "equal_tilts"
                        ? controller::FrontPairRule::kEqualTilts : controller::FrontPairRule::kAlongCollective;
+    s.airmode = t->Choice("airmode", "disabled", {"disabled", "roll_pitch"}) == "roll_pitch"
+                    ? controller::Airmode::kRollPitch : controller::Airmode::kDisabled;
     t->Finish();
   }
   {
@@ -724,9 +726,10 @@ void ValidateOrThrow(const Scenario& s) {
         s.full_options.inertia_rate_term != defaults.inertia_rate_term) {
       FailField("plant_options", "", "set", std::string("no [plant_options]: ") + why);
     }
-    if (!(s.observer_feed == ObserverFeed{}) || s.front_pair != controller::FrontPairRule::kAlongCollective) {
+    if (!(s.observer_feed == ObserverFeed{}) || s.front_pair != controller::FrontPairRule::kAlongCollective ||
+        s.airmode != controller::Airmode::kDisabled) {
       FailField("controller", "observer_force", "set",
-                "no controller.observer_force, observer_actuators or front_pair: they apply to plant = \"full\" only");
+                "no controller.observer_force, observer_actuators, front_pair or airmode: they apply to plant = \"full\" only");
     }
   }
   // The controller of each gain set, as it will fly (kb, damping and the [controller] table).

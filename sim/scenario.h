@@ -167,6 +167,9 @@ struct Scenario {
   /// Full vehicle: the allocation's use of the front pair's redundant degree of freedom
   /// ([controller] front_pair = "along_collective" | "equal_tilts"; controller/allocation.h).
   controller::FrontPairRule front_pair{controller::FrontPairRule::kAlongCollective};
+  /// Full vehicle: may the allocation raise the thrust to keep the moments ([controller]
+  /// airmode = "disabled" | "roll_pitch", PX4's MC_AIRMODE 0 | 1; controller/allocation.h).
+  controller::Airmode airmode{controller::Airmode::kDisabled};
   double duration_s{12.0};
   std::uint64_t seed{1};
   IntegrationConfig integration;
