@@ -129,27 +129,83 @@ bool Crossed(const SimulationResult& r) {
   return false;
 }
 
-TEST(FullVehicleFindingTest, ActuatorLagsAreWhatTheHoverCircleCannotAbsorbAt100Hz) {
-  // GIVEN Case 1's circle on the full vehicle with the tilt held in rotor mode (doc 01 s8
-  // expects it to stay inside every barrier)
-  const Scenario real = LoadScenario(kFullHover);
+/// The largest true |e1|/kb over every channel from t = t0 on (the flight's barrier use).
+double WorstUseFrom(const SimulationResult& r, const Scenario& s, double t0) {
+  double worst = 0.0;
+  for (const auto& smp : r.samples) {
+    if (smp.t < t0) continue;
+    for (int i = 0; i < r.num_channels; ++i) worst = std::max(worst, std::abs(smp.e1_true[i]) / s.kb[i]);
+  }
+  return worst;
+}
+
+/// The hover circle flown at a sample period (sampled-data) or continuously (period 0).
+SimulationResult FlyHoverCircle(const Scenario& base, double period_s, const std::string& gains = "IAOBS") {
+  Scenario s = base;
   RunOptions opt;
-  opt.mode = Mode::kSampled;
-  // WHEN the actuators are made ideal (infinite bandwidth; limits kept)
-  Scenario ideal = real;
-  ideal.full_options.ideal_actuators = true;
-  const auto ri = Simulate(ideal, opt);
-  // THEN every channel stays inside its barrier (measured: pitch 0.41, altitude 0.63 kb)
-  EXPECT_TRUE(ri.integration_ok);
-  EXPECT_FALSE(Crossed(ri));
-  // AND with the real rotor (16.7 ms) and tilt-servo (30 ms, 10.5 rad/s) lags at the 100 Hz
-  // sample rate the paper's attitude gains let roll and pitch oscillate until they leave
-  // their barriers (measured: first at 11.1 s, yaw; roll 1.66 kb, pitch 1.37 kb): this
-  // records the finding, and fails when a change of the loop makes it fly
-  const auto rr = Simulate(real, opt);
-  EXPECT_TRUE(Crossed(rr));
-  EXPECT_GT(rr.channels[model::kRoll].max_barrier_ratio, 1.0);
-  EXPECT_GT(*rr.channels[model::kRoll].first_violation_s, 6.0);  // flies the first 6 s
+  opt.gains = gains;
+  opt.mode = period_s > 0 ? Mode::kSampled : Mode::kContinuous;
+  if (period_s > 0) s.integration.sample_period_s = period_s;
+  return Simulate(s, opt);
+}
+
+TEST(FullVehicleFindingTest, TheHoverCircleStaysInsideAndItsBarrierUseFallsAsTheSampleRateRises) {
+  // GIVEN Case 1's circle on the full vehicle with the tilt held in rotor mode (doc 01 s8:
+  // "stays inside every barrier"; issue 11's targets)
+  const Scenario s = LoadScenario(kFullHover);
+  // WHEN IAOBS flies it sampled at 100, 200, 500 and 1000 Hz and continuously
+  double previous = HUGE_VAL;
+  for (const double period : {0.01, 0.005, 0.002, 0.001, 0.0}) {
+    const auto r = FlyHoverCircle(s, period);
+    ASSERT_TRUE(r.integration_ok) << period << ": " << r.integration_message;
+    // THEN no true error reaches its barrier, the worst use after the first second is at
+    // most 0.70 kb and the steady y RMS error (after 4 s) at most 0.1 m (measured: 0.51,
+    // 0.47, 0.46, 0.46, 0.46 kb, all on altitude; y RMS 0.054 m)
+    EXPECT_FALSE(Crossed(r)) << period;
+    const double worst = WorstUseFrom(r, s, 1.0);
+    EXPECT_LE(worst, 0.70) << period;
+    ASSERT_TRUE(r.channels[model::kY].rms_error_steady.has_value());
+    EXPECT_LE(*r.channels[model::kY].rms_error_steady, 0.1) << period;
+    // AND the barrier use does not grow as the rate rises (allowance 1e-3 kb: the
+    // integration tolerance's effect, measured below 1e-5 kb by the budget's reruns)
+    EXPECT_LE(worst, previous + 1e-3) << period;
+    previous = worst;
+  }
+}
+
+TEST(FullVehicleFindingTest, BsStaysInsideTheHoverCircleInContinuousMode) {
+  // GIVEN the same circle, WHEN the classic backstepping set flies it continuously
+  const Scenario s = LoadScenario(kFullHover);
+  const auto r = FlyHoverCircle(s, 0.0, "BS");
+  // THEN it stays inside every barrier (measured: worst 0.63 kb, the initial altitude error)
+  ASSERT_TRUE(r.integration_ok) << r.integration_message;
+  EXPECT_FALSE(Crossed(r));
+}
+
+TEST(FullVehicleFindingTest, EachReplacedMechanismBringsTheFailureBack) {
+  // GIVEN the hover circle, which the defaults fly inside every barrier
+  const Scenario s = LoadScenario(kFullHover);
+  // WHEN the front pair gets equal and opposite tilt offsets again: a roll moment then
+  // makes a body x force, which with the cant's side force from pitch closes the
+  // pitch -> y -> roll -> x -> pitch loop
+  Scenario equal = s;
+  equal.front_pair = controller::FrontPairRule::kEqualTilts;
+  // THEN the continuous loop leaves a barrier (measured: y 3.0 kb)
+  EXPECT_TRUE(Crossed(FlyHoverCircle(equal, 0.0)));
+  // AND WHEN the thrust may rise for roll and pitch (airmode roll_pitch), the 100 Hz loop
+  // leaves its altitude barrier and then every other (measured: yaw 10 kb by 3.5 s)
+  Scenario airmode = s;
+  airmode.airmode = controller::Airmode::kRollPitch;
+  EXPECT_TRUE(Crossed(FlyHoverCircle(airmode, 0.01)));
+  // AND WHEN the observers are told the rotors' whole force, the rear cant's side force is
+  // never estimated, so never cancelled: inside, but y rides 0.44 m off (doc 01 s6's
+  // definition gives 0.054 m)
+  Scenario rotor_force = s;
+  rotor_force.observer_feed.force = ObserverForce::kRotorForce;
+  const auto rf = FlyHoverCircle(rotor_force, 0.0);
+  EXPECT_FALSE(Crossed(rf));
+  ASSERT_TRUE(rf.channels[model::kY].rms_error_steady.has_value());
+  EXPECT_GT(*rf.channels[model::kY].rms_error_steady, 0.3);
 }
 
 TEST(FullVehicleFindingTest, ADivergingFlightStopsOnceItHasFailed) {

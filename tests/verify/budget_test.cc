@@ -122,10 +122,14 @@ TEST(BudgetTest, LooseningTheToleranceTurnsThePassInconclusive) {
 }
 
 TEST(BudgetTest, AFailureThatEveryRerunConfirmsStands) {
-  // GIVEN the full-vehicle hover circle at 100 Hz, which loses its attitude after ~11 s:
-  // the reruns differ there by tenths of a radian (the unstable loop amplifies any
-  // difference), but all of them fail
-  const sim::Scenario s = sim::LoadScenario(kFullHover);
+  // GIVEN the full-vehicle hover circle at 100 Hz flown with the loop issue 11 replaced
+  // (equal front tilts, the observers told the rotors' whole force, the thrust raised for
+  // roll and pitch), which loses its attitude after ~11 s: the reruns differ there by
+  // tenths of a radian (the unstable loop amplifies any difference), but all of them fail
+  sim::Scenario s = sim::LoadScenario(kFullHover);
+  s.front_pair = controller::FrontPairRule::kEqualTilts;
+  s.observer_feed.force = sim::ObserverForce::kRotorForce;
+  s.airmode = controller::Airmode::kRollPitch;
   const CheckedFlight f = Checked(s, sim::Mode::kSampled);
   const IntegrationBudget& b = *f.budget;
   EXPECT_TRUE(b.tightened.crossed);
