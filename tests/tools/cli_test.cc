@@ -656,10 +656,15 @@ TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
 TEST(CliTest, SigintEndsAFlightCleanlyAndWritesNothing) {
   const fs::path dir = FreshDir();
   const fs::path out = dir / "flight";
-  // GIVEN a long flight (Case 1 on the full vehicle, BS, continuous: CVODE BDF at its step
-  // limit with its budget reruns, about 6 s)
-  const pid_t pid = Spawn({"simulate", "scenarios/paper_case1_full.toml", "--mode", "continuous", "--gains", "BS",
-                           "--out", out.string()});
+  // GIVEN a long flight (the full-vehicle hover circle for 600 s, continuous, with its
+  // budget reruns: tens of seconds)
+  std::string text = ReadText(tricert::testing::kSourceDir + "/scenarios/paper_case1_full_hover.toml");
+  const std::string from = "duration_s = 12.0";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "duration_s = 600.0");
+  const fs::path scenario = dir / "long.toml";
+  std::ofstream(scenario) << text;
+  const pid_t pid = Spawn({"simulate", scenario.string(), "--mode", "continuous", "--out", out.string()});
   ::usleep(300000);
   // WHEN interrupted THEN it exits 128 + SIGINT, writes no folder and leaves no temporary
   ::kill(pid, SIGINT);
