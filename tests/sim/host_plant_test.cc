@@ -167,7 +167,7 @@ TEST(FullVehicleFindingTest, TheHoverCircleStaysInsideAndItsBarrierUseFallsAsThe
     ASSERT_TRUE(r.channels[model::kY].rms_error_steady.has_value());
     EXPECT_LE(*r.channels[model::kY].rms_error_steady, 0.1) << period;
     // AND the barrier use does not grow as the rate rises (allowance 1e-3 kb: the
-    // integration tolerance's effect, measured below 1e-5 kb by the budget's reruns)
+    // integration tolerance's effect: the budget's reruns differ by about 1e-5 kb)
     EXPECT_LE(worst, previous + 1e-3) << period;
     previous = worst;
   }
