@@ -50,7 +50,8 @@
 /// cant's side force from pitch (T_2 sin g3: -0.045 m/s^2 per N m) it closes a loop pitch ->
 /// y -> roll -> x -> pitch through the position channels whose gain grows as w^4 (measured
 /// at hover trim: the linearised closed loop of paper_case1_full_hover had a pair at
-/// +2.09 +- 9.3i 1/s with the observers fed the thrust axis; issue 11's note). So with
+/// +2.15 +- 9.4i 1/s with the observers fed the thrust axis, -0.64 +- 6.8i with the rule
+/// below; tests/sim/hover_linearization_test.cc). So with
 /// front_pair = kAlongCollective (the default) the allocation then sets s so that Q_0 + Q_1 = 0,
 /// in closed form, s clamped into the interval that keeps each tilt within its offset limit
 /// and range and each rotor within T_max (s = 0, the equal-offset solution, is always in it):
