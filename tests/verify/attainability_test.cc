@@ -335,6 +335,10 @@ TEST(AttainableMomentSetTest, AllocatedMomentsLieInside) {
   // lie on the set's boundary); their wrench as the demand; the allocator
   const AllocationConfig c = Flight();
   const controller::ControlAllocator<double> alloc(c);
+  AllocationConfig ce = c;
+  ce.front_pair = controller::FrontPairRule::kEqualTilts;
+  const controller::ControlAllocator<double> equal(ce);
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
   const CounterRng rng(2026, 42);
   constexpr std::uint32_t kShort = controller::kThrustReduced | controller::kThrustRaised |
                                    controller::kYawReduced | controller::kRollPitchReduced;
@@ -378,9 +382,22 @@ TEST(AttainableMomentSetTest, AllocatedMomentsLieInside) {
     ++checked;
     const Vec achieved{out.achieved[1], out.achieved[2], out.achieved[3]};
     const OperatingPoint op{ac, out.achieved[0], va};
-    // THEN its achieved moment lies in the exact set at its own delta and thrust (the slice
+    // THEN its delta (the solve's equal-offset differential: with the default front_pair =
+    // kAlongCollective the tilts are realigned, no longer a_c +- delta) lies in its window,
+    // and the equal-offset tilts a_c +- delta with the kEqualTilts allocation of the same
+    // demand give the same wrench (the set is spanned by the equal-offset family)
+    EXPECT_GE(out.delta_rad, d_lo - 4 * kEps * c.tilt_max_rad) << "k = " << k;
+    EXPECT_LE(out.delta_rad, d_hi + 4 * kEps * c.tilt_max_rad) << "k = " << k;
+    const auto eq = equal.Allocate({demand[0], {demand[1], demand[2], demand[3]}, ac, va});
+    EXPECT_EQ(eq.delta_rad, out.delta_rad) << "k = " << k;
+    EXPECT_NEAR(0.5 * (eq.tilt_rad[0] - eq.tilt_rad[1]), out.delta_rad, 4 * kEps * c.tilt_max_rad) << "k = " << k;
+    for (int i = 0; i < 4; ++i) {
+      // (the two rules' wrenches: 64 epsilons of 225 N, tests/controller/allocation_test.cc)
+      EXPECT_NEAR(eq.achieved[i], out.achieved[i], 64 * kEps * 3 * c.rotor_max_thrust_N) << "k = " << k;
+    }
+    // AND its achieved moment lies in the exact set at its own delta and thrust (the slice
     // plus the elevons' parallelogram), to rounding
-    const double out_delta = std::clamp(0.5 * (out.tilt_rad[0] - out.tilt_rad[1]), d_lo, d_hi);
+    const double out_delta = std::clamp(out.delta_rad, d_lo, d_hi);
     const AttainableMomentSet exact(c, op, FixedDelta(out_delta, true));
     const double m_exact = exact.SignedDistance(achieved);
     worst_exact = std::min(worst_exact, m_exact);
