@@ -355,6 +355,97 @@ template <typename F>
   return ::testing::AssertionFailure() << "nothing was thrown";
 }
 
+// The full vehicle's [controller] observer_force, observer_actuators and front_pair
+// (sim/scenario.h ObserverFeed, controller::FrontPairRule).
+struct FullOnlyKey {
+  const char* key;
+  std::vector<std::string> values;  ///< the accepted values, the default first
+};
+const std::vector<FullOnlyKey>& FullOnlyKeys() {
+  static const std::vector<FullOnlyKey> keys = {{"observer_force", {"thrust_axis", "rotor_force"}},
+                                                {"observer_actuators", {"commanded", "measured"}},
+                                                {"front_pair", {"along_collective", "equal_tilts"}}};
+  return keys;
+}
+/// Which value of `key` the scenario holds (an index into FullOnlyKey::values).
+int HeldValue(const Scenario& s, const std::string& key) {
+  if (key == "observer_force") return s.observer_feed.force == ObserverForce::kRotorForce ? 1 : 0;
+  if (key == "observer_actuators") return s.observer_feed.actuators == ObserverActuators::kMeasured ? 1 : 0;
+  return s.front_pair == controller::FrontPairRule::kEqualTilts ? 1 : 0;
+}
+const std::string kFullHoverFile = kSourceDir + "/scenarios/paper_case1_full_hover.toml";
+
+TEST(ScenarioTest, ObserverFeedAndFrontPairParseTheirValuesOrAreRefusedWithTheirPosition) {
+  // GIVEN the full-vehicle hover circle as shipped (none of the three keys)
+  const Scenario shipped = LoadScenario(kFullHoverFile);
+  // THEN the defaults: the thrust axis, the commanded actuators, the pair along the collective
+  EXPECT_EQ(shipped.observer_feed.force, ObserverForce::kThrustAxis);
+  EXPECT_EQ(shipped.observer_feed.actuators, ObserverActuators::kCommanded);
+  EXPECT_EQ(shipped.front_pair, controller::FrontPairRule::kAlongCollective);
+  for (const FullOnlyKey& k : FullOnlyKeys()) {
+    SCOPED_TRACE(k.key);
+    // WHEN each value is given THEN it is the one the scenario holds (the others default)
+    for (std::size_t v = 0; v < k.values.size(); ++v) {
+      std::string text = ReadText(kFullHoverFile);
+      Place place;
+      ASSERT_TRUE(EditOnce(&text, "thrust_min_N = 0.0\n",
+                           "thrust_min_N = 0.0\n" + std::string(k.key) + " = \"" + k.values[v] + "\"\n", &place));
+      const Scenario s = LoadScenarioFromString(text, "full_key.toml");
+      EXPECT_EQ(HeldValue(s, k.key), static_cast<int>(v)) << k.values[v];
+      for (const FullOnlyKey& other : FullOnlyKeys()) {
+        if (other.key != k.key) EXPECT_EQ(HeldValue(s, other.key), 0) << other.key;
+      }
+    }
+    // WHEN an unknown value is given THEN the error has the value's file:line:col, the
+    // field, the value and the choices
+    std::string text = ReadText(kFullHoverFile);
+    Place place;
+    ASSERT_TRUE(EditOnce(&text, "thrust_min_N = 0.0\n", "thrust_min_N = 0.0\n" + std::string(k.key) + " = \"both\"\n",
+                         &place, "\"both\""));
+    const std::string msg = LoadError(text, "bad_full_key.toml");
+    const std::string where = "bad_full_key.toml:" + std::to_string(place.line) + ":" + std::to_string(place.column) + ": ";
+    EXPECT_TRUE(Contains(msg, where + "controller." + k.key + " = \"both\": expected one of \"" + k.values[0] +
+                                  "\", \"" + k.values[1] + "\""));
+  }
+}
+
+TEST(ScenarioTest, ObserverFeedAndFrontPairApplyToTheFullVehicleOnly) {
+  for (const std::string* file : {&kCase1, &kCase2}) {
+    const Scenario base = LoadScenario(*file);
+    ASSERT_FALSE(base.full_vehicle) << *file;
+    for (const FullOnlyKey& k : FullOnlyKeys()) {
+      SCOPED_TRACE(*file + ": " + k.key);
+      // GIVEN the cascade (Case 1) or the position-only plant (Case 2) with the key set in
+      // its file, to its default value too
+      for (const std::string& value : k.values) {
+        std::string text = ReadText(*file);
+        Place place;
+        ASSERT_TRUE(EditOnce(&text, "thrust_min_N = 0.0\n",
+                             "thrust_min_N = 0.0\n" + std::string(k.key) + " = \"" + value + "\"\n", &place,
+                             "\"" + value + "\""));
+        // WHEN loaded THEN the error is at the value, names the field and says why
+        const std::string msg = LoadError(text, "not_full.toml");
+        const std::string where = "not_full.toml:" + std::to_string(place.line) + ":" + std::to_string(place.column) + ": ";
+        EXPECT_TRUE(Contains(msg, where + "controller." + k.key + " = ")) << value;
+        EXPECT_TRUE(Contains(msg, "applies to plant = \"full\" only")) << value;
+      }
+      // AND a scenario built in C++ with the non-default value is refused by ValidateOrThrow,
+      // the message naming the field, without a position
+      Scenario s = base;
+      if (std::string(k.key) == "observer_force") s.observer_feed.force = ObserverForce::kRotorForce;
+      if (std::string(k.key) == "observer_actuators") s.observer_feed.actuators = ObserverActuators::kMeasured;
+      if (std::string(k.key) == "front_pair") s.front_pair = controller::FrontPairRule::kEqualTilts;
+      ConfigErrorInfo i;
+      ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(s); }, &i));
+      EXPECT_TRUE(Contains(i.field + ": " + i.expected, k.key));
+      EXPECT_TRUE(Contains(i.expected, "to plant = \"full\" only"));
+      EXPECT_EQ(i.position, "");
+    }
+    // AND the defaults built in C++ pass
+    EXPECT_NO_THROW(ValidateOrThrow(base)) << *file;
+  }
+}
+
 TEST(ScenarioValidateTest, EveryShippedScenarioIsValid) {
   // GIVEN every scenario file the project ships WHEN loaded and validated again in C++ THEN
   // no error (LoadScenario validated them once; the C++ call must agree)
