@@ -89,6 +89,128 @@ TEST(HostPlantTest, FullVehicleCommandsGoThroughTheAllocation) {
   EXPECT_EQ(hc.control.u1_N, u.u1_N);
 }
 
+TEST(HostPlantTest, ObserversGetTheThrustAxisOrTheRotorForceOfTheCommandedOrMeasuredActuators) {
+  // GIVEN the full vehicle at rest, its actuator states moved off the allocation's
+  // commands as the lags would (rotors 5 % slower, tilts +3 / -2 deg), and a feasible demand
+  using namespace model::full_state;
+  const Scenario base = LoadScenario(kFullHover);
+  model::PlantInput u;
+  u.u1_N = base.vehicle.mass_kg * base.vehicle.gravity_m_s2;
+  u.moment_Nm = {2.0, -3.0, 0.5};
+  const double deg = std::acos(-1.0) / 180.0;
+  const auto lagged = [&](std::vector<double> x) {
+    for (int i = 0; i < 3; ++i) x[kRotor0 + i] *= 0.95;
+    x[kTilt0] += 3 * deg;
+    x[kTilt0 + 1] -= 2 * deg;
+    return x;
+  };
+  // The plant's allocation (FromVehicle with the scenario's front pair; no transition) for
+  // the forward map of the measured actuators.
+  controller::AllocationConfig ac = controller::FromVehicle(base.vehicle);
+  ac.front_pair = base.front_pair;
+  const controller::ControlAllocator<double> alloc(ac);
+  const auto rotors_of = [&](const std::array<double, 3>& w, const std::array<double, 2>& a) {
+    model::ActuatorCommand c;
+    c.rotor_speed_rad_s = w;
+    c.tilt_rad = a;
+    return model::CalcRotorWrench(base.vehicle, c);
+  };
+  struct Flown {
+    HeldInput h;
+    std::vector<double> x;
+  };
+  // (the plant keeps a reference to its scenario: each case's scenario outlives its plant)
+  const auto command = [&](const Scenario& s, const model::PlantInput& in) {
+    const auto plant = MakeHostPlant(s);
+    // (the file's initial attitude: the observers' force is in the body frame, at rest)
+    Flown f{{}, lagged(plant->InitialState())};
+    f.h = plant->Command(0.0, f.x.data(), in);
+    EXPECT_TRUE(f.h.allocated);
+    return f;
+  };
+
+  // WHEN the observers get the thrust axis of the commanded actuators (the defaults)
+  ASSERT_EQ(base.observer_feed.force, ObserverForce::kThrustAxis);
+  ASSERT_EQ(base.observer_feed.actuators, ObserverActuators::kCommanded);
+  {
+    const Flown f = command(base, u);
+    // THEN the force is (0, 0, -achieved thrust) and the moments the allocation's achieved
+    const auto& h = f.h;
+    EXPECT_EQ(h.observer_force_body_N[0], 0.0);
+    EXPECT_EQ(h.observer_force_body_N[1], 0.0);
+    EXPECT_EQ(h.observer_force_body_N[2], -h.allocation_achieved[0]);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(h.observer_moment_Nm[i], h.allocation_achieved[1 + i]) << i;
+    EXPECT_TRUE(CompareNear(h.allocation_achieved[0], u.u1_N, 1e-9, 0.0));
+  }
+  // AND when the transition manager commands the tilt (30 deg), the x component is the
+  // rotors' (the front pair's forward push, a controller input then) and y stays 0
+  {
+    model::PlantInput t = u;
+    t.tilt_commanded = true;
+    t.collective_tilt_rad = 30 * deg;
+    const Flown f = command(base, t);
+    const auto& h = f.h;
+    const auto rotors = rotors_of(h.actuators.rotor_speed_rad_s, h.actuators.tilt_rad);
+    EXPECT_EQ(h.collective_tilt_rad, 30 * deg);
+    EXPECT_EQ(h.observer_force_body_N[0], rotors.force_N[0]);
+    EXPECT_GT(h.observer_force_body_N[0], 0.25 * u.u1_N);  // ~u1 tan(30 deg) of the front pair's share
+    EXPECT_EQ(h.observer_force_body_N[1], 0.0);
+    EXPECT_EQ(h.observer_force_body_N[2], -h.allocation_achieved[0]);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(h.observer_moment_Nm[i], h.allocation_achieved[1 + i]) << i;
+  }
+  // WHEN they get the rotors' whole force of the commanded actuators
+  {
+    Scenario s = base;
+    s.observer_feed.force = ObserverForce::kRotorForce;
+    const Flown f = command(s, u);
+    const auto& h = f.h;
+    // THEN it is model::CalcRotorWrench of the commands, with the rear cant's side force
+    // (T2 sin g3, ~12.6 N) and the thrust along -z_b as achieved (to rounding)
+    const auto rotors = rotors_of(h.actuators.rotor_speed_rad_s, h.actuators.tilt_rad);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(h.observer_force_body_N[i], rotors.force_N[i]) << i;
+    EXPECT_GT(h.observer_force_body_N[1], 10.0);
+    EXPECT_TRUE(CompareNear(-h.observer_force_body_N[2], h.allocation_achieved[0], 0.0, 1e-12));
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(h.observer_moment_Nm[i], h.allocation_achieved[1 + i]) << i;
+  }
+  // WHEN they get the thrust axis of the measured actuators (the states of x)
+  {
+    Scenario s = base;
+    s.observer_feed.actuators = ObserverActuators::kMeasured;
+    const Flown f = command(s, u);
+    const auto& h = f.h;
+    controller::AllocationOutput<double> states;
+    for (int i = 0; i < 3; ++i) states.rotor_speed_rad_s[i] = f.x[kRotor0 + i];
+    for (int i = 0; i < 2; ++i) states.tilt_rad[i] = f.x[kTilt0 + i];
+    for (int i = 0; i < 2; ++i) states.elevon_rad[i] = f.x[kElevonL + i];
+    const auto w = alloc.CalcProducedWrench(states, 0.0);  // at rest, no wind
+    // THEN the force is (0, 0, -thrust) and the moments CalcProducedWrench of the states,
+    // which the plant's own rotor model agrees with (to rounding), and which are not the
+    // commands' (the lag: 10 % less thrust)
+    EXPECT_EQ(h.observer_force_body_N[0], 0.0);
+    EXPECT_EQ(h.observer_force_body_N[1], 0.0);
+    EXPECT_EQ(h.observer_force_body_N[2], -w[0]);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(h.observer_moment_Nm[i], w[1 + i]) << i;
+    const auto rotors = rotors_of(states.rotor_speed_rad_s, states.tilt_rad);
+    EXPECT_TRUE(CompareNear(-rotors.force_N[2], w[0], 0.0, 1e-12));
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(CompareNear(rotors.moment_Nm[i], w[1 + i], 0.0, 1e-12)) << i;
+    EXPECT_LT(w[0], 0.95 * h.allocation_achieved[0]);
+  }
+  // AND with the rotors' whole force: model::CalcRotorWrench of the states
+  {
+    Scenario s = base;
+    s.observer_feed = {ObserverForce::kRotorForce, ObserverActuators::kMeasured};
+    const Flown f = command(s, u);
+    const auto& h = f.h;
+    std::array<double, 3> w{};
+    std::array<double, 2> a{};
+    for (int i = 0; i < 3; ++i) w[i] = f.x[kRotor0 + i];
+    for (int i = 0; i < 2; ++i) a[i] = f.x[kTilt0 + i];
+    const auto rotors = rotors_of(w, a);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(h.observer_force_body_N[i], rotors.force_N[i]) << i;
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(CompareNear(h.observer_moment_Nm[i], rotors.moment_Nm[i], 0.0, 1e-12)) << i;
+  }
+}
+
 TEST(HostPlantTest, FullVehicleFlightRunsAndReportsTheAllocation) {
   // GIVEN the full-vehicle hover circle cut to 2 s
   std::string text = ReadText(kFullHover);
