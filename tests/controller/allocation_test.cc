@@ -605,7 +605,7 @@ TEST(AllocationHoverTest, RoundTripOverAGridOfFeasibleDemands) {
           EXPECT_TRUE(OutputIsConsistent(equal, ce, in, eq));
           // AND along the collective too, with the same thrust and moments and no force
           // across the collective, except where the servo range stops the realignment
-          // (measured: 2 demands at 60 N with a 10 N m roll, a rotor at -30 deg)
+          // (measured: 2, at 60 N with roll +-10 and pitch -10 N m: a light rotor at a limit)
           EXPECT_EQ(out.status & ~kFrontPairForceLeft, kAllocationOk)
               << z << " " << mx << " " << my << " " << mz;
           if (out.status & kFrontPairForceLeft) ++force_left;
