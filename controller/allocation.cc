@@ -526,10 +526,11 @@ bool ControlAllocator<T>::AlignFrontPair(const T& ca, const T& sa,
     v[i] = (*thrust)[i] * cos((*tilt)[i]);
     h[i] = (*thrust)[i] * sin((*tilt)[i]);
   }
-  // A rotor tilted past 90 deg (V_i < 0): the equal-offset solution stands.
-  if (IsLess(v[0], T(0)) || IsLess(v[1], T(0))) return false;
   // Q_0 + Q_1 + 2 s cos(a_c) = 0; cos(a_c) >= front_cos_guard here.
   const T target = (T(v[0] + v[1]) * sa - T(h[0] + h[1]) * ca) / (T(2) * ca);
+  // A rotor tilted past 90 deg (V_i < 0): the equal-offset solution stands; a force is
+  // left if it has one.
+  if (IsLess(v[0], T(0)) || IsLess(v[1], T(0))) return !IsLess(tol_t_, Abs(T(T(2) * ca * target)));
   // The interval of s that keeps both tilts in the servo range and both rotors at or below
   // T_max (V_i >= 0 keeps a tilt in [-90, 90] deg; at V_i = 0 the rotor pushes along +-x_b),
   // widened to contain 0 (the equal-offset solution, feasible up to round-off).
@@ -673,6 +674,19 @@ AllocationOutput<T> ControlAllocator<T>::Allocate(const AllocationInput<T>& in) 
         x = Solve(v, ca, sa, x, false);
       }
     }
+    // The solve and the passes are iterative: in rare, far-saturated cases the result
+    // breaks the stated priorities (measured over 20,000 random demands up to 250 N and
+    // +-80 N m: 20 reversed the roll/pitch, some raised the thrust by tens of N, with the
+    // cold solve converged on no root or the passes' linearisation far off). Then the
+    // exactly linear solution at the frozen delta is taken: roll/pitch scaled in the
+    // demanded direction, the thrust within its cap, yaw abandoned.
+    const std::array<T, 3> clamped{Clamp(x.thrust_N[0], T(0), t_max_), Clamp(x.thrust_N[1], T(0), t_max_),
+                                   Clamp(x.thrust_N[2], T(0), t_max_)};
+    const T dc = Clamp(x.delta, d_lo, d_hi);
+    const std::array<T, 4> w = CalcRotorWrench(clamped, T(ac + dc), T(ac - dc));
+    const bool reversed = IsLess(w[1] * share[0] + w[2] * share[1], T(0));
+    const bool raised = !thrust_may_rise_ && IsLess(T(dem[0] + tol_shortfall_), w[0]);
+    if (reversed || raised) x = FrozenDeltaSolve(dem, share, ac, dc);
   } else {
     // Fixed-wing guard with a forward-thrust demand: the front pair pushes along (nearly)
     // +x_b. Its yaw at a_0 = a_1 = a_c is Mz = (h sin a_c + k cos a_c)(T_0 - T_1) (the rotor

@@ -53,10 +53,13 @@
 /// +2.15 +- 9.4i 1/s with the observers fed the thrust axis, -0.64 +- 6.8i with the rule
 /// below; tests/sim/hover_linearization_test.cc). So with
 /// front_pair = kAlongCollective (the default) the allocation then sets s so that Q_0 + Q_1 = 0,
-/// in closed form, s clamped into the interval that keeps each tilt within its offset limit
-/// and range and each rotor within T_max (s = 0, the equal-offset solution, is always in it):
-/// the thrust, the moments, the status of the solve and the attainable set (which the
-/// equal-offset family spans) are unchanged, only the parasitic force goes.
+/// in closed form, s clamped into the interval that keeps each tilt within the servo range
+/// [tilt_min, tilt_max] and each rotor within T_max (s = 0, the equal-offset solution, is
+/// always in it; a lightly loaded rotor may tilt to 90 deg, so the tilts may differ by more
+/// than 2 tilt_diff_max, which bounds the solve's delta, AllocationOutput::delta_rad): the
+/// thrust, the moments, the shortfall and the attainable set (which the equal-offset family
+/// spans) are unchanged, only the parasitic force goes; kRotorAtMax / kRotorAtZero describe
+/// the realigned thrusts, and kFrontPairForceLeft says a limit left a force.
 ///
 /// Blending with airspeed (chosen over a weighted pseudo-inverse because its effect can be
 /// stated in one line and tested): the elevons are asked for the share

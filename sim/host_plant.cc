@@ -174,7 +174,13 @@ class FullVehicle final : public HostPlant {
     if (s_.observer_feed.force == ObserverForce::kRotorForce) {
       h->observer_force_body_N = rotors;
     } else {  // doc 01 s6: the controller's inputs only (u1 along -z_b; the commanded tilt's)
-      h->observer_force_body_N = {tilt_commanded ? rotors[0] : 0.0, 0.0, -wrench[0]};
+      double forward = 0.0;
+      if (tilt_commanded) {  // the front pair's force along +x_b (not an x-z cant's rear rotor)
+        model::ActuatorCommand front = a;
+        front.rotor_speed_rad_s[2] = 0.0;
+        forward = model::CalcRotorWrench(s_.vehicle, front).force_N[0];
+      }
+      h->observer_force_body_N = {forward, 0.0, -wrench[0]};
     }
     if (s_.transition && s_.full_options.aerodynamics) {
       // With the transition manager the wing is a known term of the observers, so the

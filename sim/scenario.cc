@@ -390,7 +390,7 @@ Scenario Read(ConfigReader& root) {
     for (const char* key : {"observer_force", "observer_actuators", "front_pair", "airmode"}) {
       if (s.full_vehicle || !t->Has(key)) continue;
       try {
-        FailField("controller", key, t->String(key),
+        FailField("controller", key, "\"" + t->String(key) + "\"",
                   "no controller." + std::string(key) + ": it applies to plant = \"full\" only");
       } catch (const ConfigError& e) {
         throw t->Locate(e);
@@ -726,10 +726,14 @@ void ValidateOrThrow(const Scenario& s) {
         s.full_options.inertia_rate_term != defaults.inertia_rate_term) {
       FailField("plant_options", "", "set", std::string("no [plant_options]: ") + why);
     }
-    if (!(s.observer_feed == ObserverFeed{}) || s.front_pair != controller::FrontPairRule::kAlongCollective ||
-        s.airmode != controller::Airmode::kDisabled) {
-      FailField("controller", "observer_force", "set",
-                "no controller.observer_force, observer_actuators, front_pair or airmode: they apply to plant = \"full\" only");
+    const ObserverFeed feed;
+    const char* set = s.observer_feed.force != feed.force           ? "observer_force"
+                      : s.observer_feed.actuators != feed.actuators ? "observer_actuators"
+                      : s.front_pair != controller::FrontPairRule::kAlongCollective ? "front_pair"
+                      : s.airmode != controller::Airmode::kDisabled ? "airmode"
+                                                                    : nullptr;
+    if (set != nullptr) {
+      FailField("controller", set, "set", std::string("no controller.") + set + ": it applies to plant = \"full\" only");
     }
   }
   // The controller of each gain set, as it will fly (kb, damping and the [controller] table).

@@ -825,8 +825,10 @@ TEST(AllocationSaturationTest, RollIsKeptAndThrustReducedAt240Newtons) {
 }
 
 TEST(AllocationSaturationTest, RollBeyondTheRotorsIsScaledAndReported) {
-  // GIVEN 100 N m of roll at hover (one front rotor at 75 N, the other at zero gives ~37)
-  const AllocationConfig c;
+  // GIVEN 100 N m of roll at hover (one front rotor at 75 N, the other at zero gives ~37),
+  // with the thrust free to rise (airmode roll_pitch, PX4's MC_AIRMODE 1)
+  AllocationConfig c;
+  c.airmode = Airmode::kRollPitch;
   const ControlAllocator<double> alloc(c);
   const auto in = Demand<double>(kWeightN, 100, 0, 0);
   // WHEN allocated
@@ -841,6 +843,47 @@ TEST(AllocationSaturationTest, RollBeyondTheRotorsIsScaledAndReported) {
   EXPECT_TRUE(CompareNear(out.achieved[2], 0.0, 0.0, 1e-9));
   EXPECT_TRUE(CompareNear(out.shortfall[1], 100 - out.achieved[1], 0.0, 0.0));
   EXPECT_TRUE(OutputIsConsistent(alloc, c, in, out));
+  // AND with the default airmode (disabled, PX4's MC_AIRMODE 0) the thrust is not raised:
+  // the roll is reduced further, in the same direction, the thrust at most the demand
+  const AllocationConfig d;
+  const auto off = ControlAllocator<double>(d).Allocate(in);
+  EXPECT_NE(off.status & kRollPitchReduced, 0u);
+  EXPECT_EQ(off.status & kThrustRaised, 0u);
+  EXPECT_LE(off.achieved[0], kWeightN + 1e-9);
+  EXPECT_GT(off.achieved[1], 10.0);
+  EXPECT_LE(off.achieved[1], out.achieved[1] + 1e-9);
+  EXPECT_TRUE(CompareNear(off.achieved[2], 0.0, 0.0, 1e-9));
+  EXPECT_TRUE(OutputIsConsistent(ControlAllocator<double>(d), d, in, off));
+}
+
+TEST(AllocationSaturationTest, WithAirmodeDisabledTheThrustNeverRisesAndRollPitchNeverReverses) {
+  // GIVEN the default allocation (airmode disabled, PX4's MC_AIRMODE 0) and demands across
+  // and beyond the actuators' reach: thrust 0..250 N, moments up to +-80 N m, tilts 0..60 deg
+  const AllocationConfig c;
+  AllocationConfig r = c;
+  r.airmode = Airmode::kRollPitch;
+  const ControlAllocator<double> alloc(c), rising(r);
+  const CounterRng rng(11, 0);
+  int saturated = 0;
+  for (std::uint64_t k = 0; k < 20000; ++k) {
+    AllocationInput<double> in;
+    in.thrust_N = 250.0 * rng.Uniform(k, 0);
+    for (int i = 0; i < 3; ++i) in.moment_Nm[i] = 160.0 * (rng.Uniform(k, 1 + i) - 0.5);
+    in.collective_tilt_rad = 60.0 * kDeg * rng.Uniform(k, 4);
+    // WHEN allocated
+    const auto out = alloc.Allocate(in);
+    // THEN the achieved thrust is never above the demand (beyond the shortfall tolerance)
+    EXPECT_LE(out.achieved[0], in.thrust_N + c.shortfall_tolerance) << "k " << k;
+    EXPECT_EQ(out.status & kThrustRaised, 0u) << "k " << k;
+    // AND with either airmode the roll/pitch achieved is never against the demand (a bug
+    // this test found: 20 of 20,000 were, when the solve or the passes had not converged)
+    for (const auto& o : {out, rising.Allocate(in)}) {
+      EXPECT_GE(o.achieved[1] * in.moment_Nm[0] + o.achieved[2] * in.moment_Nm[1], 0.0) << "k " << k;
+    }
+    if (out.status & kAllocationShortfall) ++saturated;
+  }
+  // (most of these demands saturate: the property is exercised)
+  EXPECT_GT(saturated, 10000);
 }
 
 TEST(AllocationSaturationTest, RollAndPitchAreScaledTogether) {
@@ -855,10 +898,20 @@ TEST(AllocationSaturationTest, RollAndPitchAreScaledTogether) {
 }
 
 TEST(AllocationSaturationTest, YawBeyondTheTiltDifferenceIsReduced) {
-  // GIVEN 50 N m of yaw at hover (beyond the differential tilt's reach either way)
-  const AllocationConfig c, ce = WithRule(c, FrontPairRule::kEqualTilts);
+  // GIVEN 50 N m of yaw at hover (beyond the differential tilt's reach either way), with
+  // the thrust free to rise for yaw within its 15 % band (airmode roll_pitch)
+  AllocationConfig c;
+  c.airmode = Airmode::kRollPitch;
+  const AllocationConfig ce = WithRule(c, FrontPairRule::kEqualTilts);
   const ControlAllocator<double> alloc(c), equal(ce);
   for (double mz : {50.0, -50.0}) {
+    // (with the default airmode, disabled, the thrust stays at the demand: the yaw is
+    // reduced further, delta at its limit, roll and pitch kept)
+    const AllocationConfig d;
+    const auto off = ControlAllocator<double>(d).Allocate(Demand<double>(kWeightN, 0, 0, mz));
+    EXPECT_EQ(off.status, kTiltDiffAtLimit | kYawReduced) << mz;
+    EXPECT_TRUE(CompareNear(off.achieved[0], kWeightN, 0.0, 1e-9)) << mz;
+    EXPECT_GT(off.achieved[3] * mz, 0.0);
     const auto in = Demand<double>(kWeightN, 0, 0, mz);
     // WHEN allocated (default kAlongCollective, and kEqualTilts)
     const auto out = alloc.Allocate(in);
@@ -885,14 +938,16 @@ TEST(AllocationSaturationTest, YawBeyondTheTiltDifferenceIsReduced) {
 TEST(AllocationSaturationTest, UnboundedYawPriorityRaisesTheThrustAsFarAsNeeded) {
   // GIVEN yaw +2 N m at hover: attainable only with more thrust (delta at 15 deg)
   const auto in = Demand<double>(kWeightN, 0, 0, 2);
-  // WHEN the thrust may move only 15 % for yaw (default)
-  const AllocationConfig c;
+  // WHEN the thrust may rise (airmode roll_pitch) but only 15 % for yaw (default band)
+  AllocationConfig c;
+  c.airmode = Airmode::kRollPitch;
   const auto bounded = ControlAllocator<double>(c).Allocate(in);
   // THEN the yaw is reduced and the thrust is at +15 %
   EXPECT_EQ(bounded.status, kTiltDiffAtLimit | kYawReduced | kThrustRaised);
   EXPECT_TRUE(CompareNear(bounded.achieved[0], 1.15 * kWeightN, 0.0, 1e-9));
   // WHEN instead the order is unbounded (roll/pitch > yaw > thrust), with either rule
   AllocationConfig u;
+  u.airmode = Airmode::kRollPitch;
   u.yaw_thrust_band = 1e12;
   const AllocationConfig ue = WithRule(u, FrontPairRule::kEqualTilts);
   const ControlAllocator<double> alloc(u), equal(ue);
@@ -1100,11 +1155,10 @@ TEST(AllocationFrontPairTest, ARollDemandAtHoverPushesForwardOnlyWithEqualTilts)
   }
 }
 
-TEST(AllocationFrontPairTest, DISABLED_PastNinetyDegreesTheBitIsSetOnlyWhenAForceIsLeft) {
-  // KNOWN BUG (reported with issue 11's tests; disabled so the suite stays green): when a
-  // loaded front rotor's equal-offset tilt is past 90 deg (V_i < 0), AlignFrontPair returns
-  // false and sets kFrontPairForceLeft even when the equal-offset pair has no force across
-  // the collective, e.g. T_0 = T_1, where Q_0 + Q_1 = (T_0 - T_1) sin(delta) = 0.
+TEST(AllocationFrontPairTest, PastNinetyDegreesTheBitIsSetOnlyWhenAForceIsLeft) {
+  // (A bug this test found: past 90 deg (V_i < 0) AlignFrontPair keeps the equal-offset
+  // solution, and it set kFrontPairForceLeft even when that pair has no force across the
+  // collective, e.g. T_0 = T_1, where Q_0 + Q_1 = (T_0 - T_1) sin(delta) = 0.)
   // GIVEN the vehicle's allocation (30 deg differential) and the demand of T_0 = T_1 = 60 N
   // at a_c = 70 deg, delta = -25 deg (a_1 = 95 deg), rear 30 N
   const model::VehicleParams p;
@@ -1332,10 +1386,9 @@ TYPED_TEST(FrontPairEveryScalarTest, AlignmentKeepsTheWrenchAndRemovesTheForceAc
     } else {
       if (PastNinetyDegrees(eq)) {
         // THEN past 90 deg (a_c + |delta| > 90 deg: the vehicle's 30 deg differential) the
-        // equal-offset solution stands, bit for bit, flagged (whether the flag is right:
-        // DISABLED_PastNinetyDegreesTheBitIsSetOnlyWhenAForceIsLeft)
+        // equal-offset solution stands, bit for bit, flagged when it leaves a force
+        // (PastNinetyDegreesTheBitIsSetOnlyWhenAForceIsLeft checks the flag exactly)
         ++past_ninety;
-        EXPECT_NE(out.status & kFrontPairForceLeft, 0u) << "k " << k;
         EXPECT_EQ(out.status & ~kFrontPairForceLeft, eq.status) << "k " << k;
         for (int i = 0; i < 3; ++i) EXPECT_TRUE(out.rotor_speed_rad_s[i] == eq.rotor_speed_rad_s[i]) << "k " << k;
         for (int i = 0; i < 2; ++i) EXPECT_TRUE(out.tilt_rad[i] == eq.tilt_rad[i]) << "k " << k;

@@ -364,13 +364,15 @@ struct FullOnlyKey {
 const std::vector<FullOnlyKey>& FullOnlyKeys() {
   static const std::vector<FullOnlyKey> keys = {{"observer_force", {"thrust_axis", "rotor_force"}},
                                                 {"observer_actuators", {"commanded", "measured"}},
-                                                {"front_pair", {"along_collective", "equal_tilts"}}};
+                                                {"front_pair", {"along_collective", "equal_tilts"}},
+                                                {"airmode", {"disabled", "roll_pitch"}}};
   return keys;
 }
 /// Which value of `key` the scenario holds (an index into FullOnlyKey::values).
 int HeldValue(const Scenario& s, const std::string& key) {
   if (key == "observer_force") return s.observer_feed.force == ObserverForce::kRotorForce ? 1 : 0;
   if (key == "observer_actuators") return s.observer_feed.actuators == ObserverActuators::kMeasured ? 1 : 0;
+  if (key == "airmode") return s.airmode == controller::Airmode::kRollPitch ? 1 : 0;
   return s.front_pair == controller::FrontPairRule::kEqualTilts ? 1 : 0;
 }
 const std::string kFullHoverFile = kSourceDir + "/scenarios/paper_case1_full_hover.toml";
@@ -435,9 +437,10 @@ TEST(ScenarioTest, ObserverFeedAndFrontPairApplyToTheFullVehicleOnly) {
       if (std::string(k.key) == "observer_force") s.observer_feed.force = ObserverForce::kRotorForce;
       if (std::string(k.key) == "observer_actuators") s.observer_feed.actuators = ObserverActuators::kMeasured;
       if (std::string(k.key) == "front_pair") s.front_pair = controller::FrontPairRule::kEqualTilts;
+      if (std::string(k.key) == "airmode") s.airmode = controller::Airmode::kRollPitch;
       ConfigErrorInfo i;
       ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(s); }, &i));
-      EXPECT_TRUE(Contains(i.field + ": " + i.expected, k.key));
+      EXPECT_EQ(i.field, "controller." + std::string(k.key));
       EXPECT_TRUE(Contains(i.expected, "to plant = \"full\" only"));
       EXPECT_EQ(i.position, "");
     }
