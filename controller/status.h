@@ -47,6 +47,9 @@ enum StatusBit : std::uint32_t {
   kPidAccelLimited = 1u << 12,     ///< an acceleration command was clamped to its limit
   kPidRateLimited = 1u << 13,      ///< an angular-rate set-point was clamped to its limit
   kPidIntegratorHeld = 1u << 14,   ///< anti-windup held an integrator this instant
+  /// Transition manager: the back-transition (the airspeed command back at 0 after a front
+  /// transition; tilting back, braking, until the x channel is handed back).
+  kBackTransition = 1u << 15,
 };
 
 /// Bits of the allocation's status word (AllocationOutput::status; a word of its own).
@@ -88,7 +91,7 @@ constexpr bool NoOverlap(std::initializer_list<std::uint32_t> flags) noexcept {
 static_assert(NoOverlap({kBarrierClamped, kBarrierCrossed, kAttitudeRefSaturated, kThrustSaturated,
                          kMomentSaturated, kTiltGuard, kThrustFloor, kUndecidedComparison, kTransitionP1,
                          kTransitionP2, kFixedWing, kPidVelocityLimited, kPidAccelLimited, kPidRateLimited,
-                         kPidIntegratorHeld}),
+                         kPidIntegratorHeld, kBackTransition}),
               "controller status flags overlap");
 static_assert(NoOverlap({kRotorAtMax, kRotorAtZero, kTiltDiffAtLimit, kElevonAtLimit, kThrustReduced,
                          kThrustRaised, kYawReduced, kRollPitchReduced, kFixedWingGuard,

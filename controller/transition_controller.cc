@@ -25,6 +25,8 @@ TransitionControllerState<T> TransitionController<T>::InitialState(const Measure
                                                                    const Reference<T>& ref) const noexcept {
   TransitionControllerState<T> s;
   s.blf = blf_.InitialState(y, ref);
+  s.manager.x_hold_m = y[2];
+  s.manager.x_hold_dot_m_s = y[3];
   return s;
 }
 
@@ -37,19 +39,25 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   ControllerOutput<T> out;
   const bool requested = IsLess(T(0), ref.airspeed_m_s);
   const TransitionState<T>& ms = state.manager;
+  const TransitionPhase phase = manager_.PhaseOf(requested, ms);
+  const bool back = phase == TransitionPhase::kBack;
+  const bool released = manager_.XReleased(requested, ms);
   const T tilt = manager_.CommandedTilt(requested, ms);
   const bool fixed_wing = manager_.FixedWingGuard(tilt);
   const AirData<T> air = manager_.CalcAirData(y[6], y[8], y[10], y[1], y[3], y[5], ref.wind_ned_m_s);
   const KnownAeroForce<T> aero = manager_.CalcKnownAero(air, y[6], y[8], y[10]);
-  const T blend = requested ? manager_.BlendFactor(air.airspeed_m_s) : T(0);
+  const T blend = released ? manager_.BlendFactor(air.airspeed_m_s) : T(0);
   out.status |= manager_.PhaseBits(requested, ms);
 
-  // Position channels; x is released to the airspeed loop once the transition is requested
-  // (it then tracks itself: e1 = 0, its output unused, its barrier not checked).
+  // Position channels; x is released to the airspeed loop from the transition's start to the
+  // hand-back (it then tracks itself: e1 = 0, its output unused, its barrier not checked),
+  // and after the hand-back tracks the x hold (transition_manager.h).
   for (int i = 0; i < 3; ++i) out.input[i] = {y[2 * i], y[2 * i + 1], ref.pos[i], ref.pos_dot[i]};
-  if (requested) {
+  if (released) {
     out.input[1] = {y[2], y[3], y[2], y[3]};
     out.released_mask |= std::uint8_t{1u << 1};
+  } else if (phase == TransitionPhase::kHoverAfterBack) {
+    out.input[1] = {y[2], y[3], ms.x_hold_m, ms.x_hold_dot_m_s};
   }
   for (int i = 0; i < 3; ++i) out.channel[i] = blf_.channel(i).CalcOutput(out.input[i], state.blf.channel[i]);
   const T v_h = out.channel[0].v, v_x = out.channel[1].v, v_y = out.channel[2].v;
@@ -61,7 +69,9 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   // loop's (so the forward force is continuous across the guard and the thrust goes to zero with
   // cos(a_c) instead of dropping to it); the extra vertical force is the wing's to shed.
   const bool p2 = requested && IsLess(T(0), ms.p2);
-  const T forward = (fixed_wing || p2) ? manager_.ForwardThrust(ref.airspeed_m_s, air, aero, m_, g_) : T(0);
+  // (In the back-transition, the speed-holding thrust while the tilt is still in the guard.)
+  const T v_cmd = back ? air.airspeed_m_s : ref.airspeed_m_s;
+  const T forward = (fixed_wing || p2) ? manager_.ForwardThrust(v_cmd, air, aero, m_, g_) : T(0);
   T rotor_extra_up(0);
   if (fixed_wing) {
     // What the front pair's forward thrust gives along -z_b short of 90 deg (the
@@ -81,13 +91,15 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   }
   if (!IsLess(out.u1_N, thrust_max_)) out.status |= kThrustSaturated;
 
-  // Attitude references from the required force direction (the x part dropped once released).
+  // Attitude references from the required force direction: the x part dropped in the front
+  // transition, the braking law's in the back-transition.
   T tz = up_required;
   if (IsLess(tz, thrust_floor_)) {
     tz = thrust_floor_;
     out.status |= kThrustFloor;
   }
-  const T tx = requested ? T(0) : T(m_ * v_x - aero.ned_N[0]);
+  const T tx = requested ? T(0)
+                         : T(m_ * (back ? manager_.BrakingAcceleration(y[3]) : v_x) - aero.ned_N[0]);
   const T ty = m_ * v_y - aero.ned_N[1];
   const T norm = sqrt(tx * tx + ty * ty + tz * tz);
   if (AttitudeFromThrustDirection(T(tx / norm), T(ty / norm), ref.yaw, sin_limit_, &out.attitude_cmd)) {
@@ -97,6 +109,29 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
     const T theta_fw = manager_.FixedWingPitch(up_required, forward, air, y[6], y[8], tilt, rotor_extra_up);
     bool sat = false;
     out.attitude_cmd[1] = Clamp(manager_.BlendedPitch(blend, theta_fw), T(-pitch_limit_), pitch_limit_, &sat);
+    if (sat) out.status |= kAttitudeRefSaturated;
+  } else if (back) {
+    // The fixed-wing pitch law hands over to the braking pitch with min(b, 1 - w); the
+    // rotors tilt the braking force back against the vertical force they carry.
+    using std::cos;
+    using std::sin;
+    const T theta_fw = manager_.FixedWingPitch(up_required, T(0), air, y[6], y[8], tilt);
+    const T along = tx * cos(ref.yaw) + ty * sin(ref.yaw);
+    const T theta_mc = manager_.BrakingPitch(along, Max(T(up_required - aero.Up()), thrust_floor_), air);
+    const T mc = manager_.BackMulticopterWeight(ms, blend);
+    bool sat = false;
+    out.attitude_cmd[1] = Clamp(T((T(1) - mc) * theta_fw + mc * theta_mc), T(-pitch_limit_),
+                                pitch_limit_, &sat);
+    if (IsLess(T(0), ms.hand)) {
+      // The hand-back: blend to the hover law's attitude (the x channel's force, its
+      // reference the hold, which tracks x: the same output the hover will compute).
+      const T hx = m_ * v_x - aero.ned_N[0];
+      const T hn = sqrt(hx * hx + ty * ty + tz * tz);
+      std::array<T, 3> hover{};
+      if (AttitudeFromThrustDirection(T(hx / hn), T(ty / hn), ref.yaw, sin_limit_, &hover)) sat = true;
+      const T k = Clamp(ms.hand, T(0), T(1));
+      for (int i = 0; i < 2; ++i) out.attitude_cmd[i] = (T(1) - k) * out.attitude_cmd[i] + k * hover[i];
+    }
     if (sat) out.status |= kAttitudeRefSaturated;
   }
   ThrustDirectionOf(out.attitude_cmd[0], out.attitude_cmd[1], ref.yaw, &out.ux, &out.uy);
@@ -117,7 +152,7 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   const std::array<T, 3> force{fx, T(0), T(-out.u1_N)};
   SetAppliedInput(y, force, out.moment_Nm, &out);
   for (int i = 0; i < 6; ++i) {
-    if (i == 1 && requested) continue;  // released: its bits say nothing about this flight
+    if (i == 1 && released) continue;  // released: its bits say nothing about this flight
     out.status |= out.channel[i].status;
   }
   if (undecided.Raised()) out.status |= kUndecidedComparison;
@@ -134,7 +169,8 @@ TransitionControllerState<T> TransitionController<T>::CalcStateDerivative(
   for (int i = 0; i < 3; ++i) {
     d.blf.attitude_filter[i] = filter_.CalcDerivative(state.blf.attitude_filter[i], out.attitude_cmd[i]);
   }
-  d.manager = manager_.CalcDerivative(state.manager, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s);
+  d.manager = manager_.CalcDerivative(state.manager, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s,
+                                      out.input[1].x1, out.input[1].x2);
   return d;
 }
 
@@ -153,7 +189,8 @@ template <typename T>
 void TransitionController<T>::Advance(const T& dt, const ControllerOutput<T>& out,
                                       TransitionControllerState<T>* state) const noexcept {
   AdvanceEuler(CalcStateDerivative(out, *state).blf, dt, &state->blf);
-  manager_.Advance(dt, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s, &state->manager);
+  manager_.Advance(dt, (out.status & kAnyPhase) != 0, out.transition.airspeed_m_s, &state->manager,
+                   out.input[1].x1, out.input[1].x2);
 }
 
 template <typename T>

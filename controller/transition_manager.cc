@@ -18,6 +18,13 @@ TransitionConfigIssue CheckTransitionConfig(const TransitionConfig& c) noexcept 
   k.Check("tilt_rate_rad_s", c.tilt_rate_rad_s, pos, "rad/s");
   k.Check("tilt_gain_1_s", c.tilt_gain_1_s, pos, "1/s");
   k.Check("p2_duration_s", c.p2_duration_s, pos, "s");
+  k.Check("back_tilt_duration_s", c.back_tilt_duration_s, Range::Closed(0.1, 10), "s");
+  k.Check("back_duration_s", c.back_duration_s, Range::Closed(0.1, 20), "s");
+  k.Check("back_ramp_s", c.back_ramp_s, Range::LeftOpen(0, c.back_duration_s), "s", "back_duration_s");
+  k.Check("back_handback_airspeed_m_s", c.back_handback_airspeed_m_s, Range::LeftOpen(0, c.blend_airspeed_m_s),
+          "m/s", "blend_airspeed_m_s");
+  k.Check("back_deceleration_m_s2", c.back_deceleration_m_s2, Range::Closed(0.5, 10), "m/s^2");
+  k.Check("hold_gain_1_s", c.hold_gain_1_s, pos, "1/s");
   k.Check("transition_pitch_rad", c.transition_pitch_rad,
           Range::Open(-std::numbers::pi / 4, std::numbers::pi / 4), "rad");
   // Negative: the pitch law must be able to ask for less than the zero-alpha lift cl0.
@@ -61,6 +68,12 @@ TransitionManager<T>::TransitionManager(const TransitionConfig& c)
       f_max_(Cast<T>(c.forward_thrust_max_N)),
       cos_guard_(Cast<T>(c.fixed_wing_cos_guard)),
       share_(Cast<T>(c.front_thrust_share)),
+      back_rate_(Cast<T>(c.fixed_wing_tilt_rad / c.back_tilt_duration_s)),
+      inv_back_ramp_(Cast<T>(1.0 / c.back_ramp_s)),
+      back_dec_(Cast<T>(c.back_deceleration_m_s2)),
+      back_dur_(Cast<T>(c.back_duration_s)),
+      v_hand_(Cast<T>(c.back_handback_airspeed_m_s)),
+      k_hold_(Cast<T>(c.hold_gain_1_s)),
       polar_(model::CastAeroPolar<T>({.cl0 = c.cl0, .cl_alpha = c.cl_alpha, .cd_p = c.cd_p, .oswald_e = c.oswald_e,
                                       .aspect_ratio = c.aspect_ratio, .blend_m_1_rad = c.blend_m_1_rad,
                                       .alpha0_rad = c.alpha0_rad})),
@@ -94,11 +107,79 @@ T TransitionManager<T>::TiltProgress(const T& tilt) const noexcept {
   return Clamp(T((tilt - a_tr_) / (a_fw_ - a_tr_)), T(0), T(1));
 }
 
+namespace {
+/// k within 1e-3 of 1 counts as handed back (the continuous form approaches 1 only
+/// exponentially, as p2 does).
 template <typename T>
-TransitionState<T> TransitionManager<T>::CalcDerivative(const TransitionState<T>& s, bool requested,
-                                                        const T& va) const noexcept {
+bool HandedBack(const TransitionState<T>& s) noexcept {
+  return !IsLess(s.hand, T(1) - Cast<T>(1e-3));
+}
+}  // namespace
+
+template <typename T>
+TransitionPhase TransitionManager<T>::PhaseOf(bool requested, const TransitionState<T>& s) const noexcept {
+  if (requested) {
+    if (!IsLess(CommandedTilt(requested, s), T(a_fw_ - a_tol_))) return TransitionPhase::kFixedWing;
+    return IsLess(T(0), s.p2) ? TransitionPhase::kP2 : TransitionPhase::kP1;
+  }
+  if (!IsLess(T(0), s.p2)) return TransitionPhase::kHover;
+  return HandedBack(s) ? TransitionPhase::kHoverAfterBack : TransitionPhase::kBack;
+}
+
+template <typename T>
+bool TransitionManager<T>::XReleased(bool requested, const TransitionState<T>& s) const noexcept {
+  const TransitionPhase p = PhaseOf(requested, s);
+  return p != TransitionPhase::kHover && p != TransitionPhase::kHoverAfterBack;
+}
+
+template <typename T>
+T TransitionManager<T>::BackMulticopterWeight(const TransitionState<T>& s, const T& blend) const noexcept {
+  const T b = Clamp(T(s.back_s * inv_back_ramp_), T(0), T(1));
+  return Min(b, T(T(1) - blend));
+}
+
+template <typename T>
+T TransitionManager<T>::BrakingAcceleration(const T& v) const noexcept {
+  // Odd in v and Lipschitz: the k_v part acts near rest, the deceleration limit above it.
+  return -Clamp(T(k_v_ * v), T(-back_dec_), back_dec_);
+}
+
+template <typename T>
+T TransitionManager<T>::BrakingPitch(const T& forward, const T& rotor_up, const AirData<T>& air) const noexcept {
+  using std::atan2;
+  return Min(T(atan2(T(-forward), rotor_up)), T(alpha_max_ + air.gamma_rad));
+}
+
+template <typename T>
+TransitionState<T> TransitionManager<T>::CalcDerivative(const TransitionState<T>& s, bool requested, const T& va,
+                                                        const T& x, const T& x_dot) const noexcept {
   TransitionState<T> d;
-  d.tilt_rad = Clamp(T(k_tilt_ * (TiltTarget(requested, s.p2) - s.tilt_rad)), T(-rate_), rate_);
+  const TransitionPhase phase = PhaseOf(requested, s);
+  const bool back = phase == TransitionPhase::kBack;
+  const T rate = back ? back_rate_ : rate_;
+  d.tilt_rad = Clamp(T(k_tilt_ * (TiltTarget(requested, s.p2) - s.tilt_rad)), T(-rate), rate);
+  // The x hold tracks the measured x until the hand-back, then brakes to rest.
+  if (phase == TransitionPhase::kHoverAfterBack) {
+    d.x_hold_m = s.x_hold_dot_m_s;
+    d.x_hold_dot_m_s = BrakingAcceleration(s.x_hold_dot_m_s);
+  } else {
+    d.x_hold_m = x_dot + k_hold_ * (x - s.x_hold_m);
+    d.x_hold_dot_m_s = k_hold_ * (x_dot - s.x_hold_dot_m_s);
+  }
+  if (back) {
+    // The clock runs, and the hand-back (latched, Lipschitz as P2's ramp below) starts once
+    // the tilt is back (within 1 mrad, ramped over the next), b reached 1 (ramped over 5 %
+    // of back_ramp_s), and the airspeed is below the hand-back airspeed or the clock passed
+    // back_duration_s (each ramped over 0.5 m/s or 0.5 s).
+    d.back_s = T(1);
+    const T tilt_back = Clamp(T((T(2) * snap_ - Abs(s.tilt_rad)) / snap_), T(0), T(1));
+    const T ramp_done = Clamp(T((s.back_s * inv_back_ramp_ - T(1)) * T(20)), T(0), T(1));
+    const T slow = Max(Clamp(T((v_hand_ - va) * T(2)), T(0), T(1)), Clamp(T((s.back_s - back_dur_) * T(2)), T(0), T(1)));
+    const T by_condition = Min(tilt_back, Min(ramp_done, slow));
+    const T by_phase = Clamp(T(s.hand * T(20)), T(0), T(1));
+    const T stop = Clamp(T((T(1) - s.hand) * T(50)), T(0), T(1));
+    d.hand = T(2) * Max(by_condition, by_phase) * stop;
+  }
   // P2 latches: once started it runs to p = 1 whatever the airspeed does. Written Lipschitz
   // in the state (CVODE cannot step across a switch at tight tolerances): the rate ramps in
   // over 0.5 m/s above the transition airspeed, or with p itself over its first 5 %, and
@@ -115,22 +196,30 @@ TransitionState<T> TransitionManager<T>::CalcDerivative(const TransitionState<T>
 }
 
 template <typename T>
-void TransitionManager<T>::Advance(const T& dt, bool requested, const T& va,
-                                   TransitionState<T>* s) const noexcept {
-  const TransitionState<T> d = CalcDerivative(*s, requested, va);
+void TransitionManager<T>::Advance(const T& dt, bool requested, const T& va, TransitionState<T>* s, const T& x,
+                                   const T& x_dot) const noexcept {
+  const TransitionState<T> d = CalcDerivative(*s, requested, va, x, x_dot);
   const T gap = TiltTarget(requested, s->p2) - s->tilt_rad;
   // Never past the target; the last milliradian is closed in one step, so that the
   // command reaches the target (fixed-wing: exactly 90 deg, no residual -z_b thrust).
   const T step = Clamp(T(dt * d.tilt_rad), T(-Abs(gap)), Abs(gap));
   s->tilt_rad = IsLess(Abs(gap), snap_) ? T(s->tilt_rad + gap) : T(s->tilt_rad + step);
   s->p2 = Clamp(T(s->p2 + dt * d.p2), T(0), T(1));
+  s->back_s = s->back_s + dt * d.back_s;
+  s->hand = Clamp(T(s->hand + dt * d.hand), T(0), T(1));
+  s->x_hold_m = s->x_hold_m + dt * d.x_hold_m;
+  s->x_hold_dot_m_s = s->x_hold_dot_m_s + dt * d.x_hold_dot_m_s;
 }
 
 template <typename T>
 std::uint32_t TransitionManager<T>::PhaseBits(bool requested, const TransitionState<T>& s) const noexcept {
-  if (!requested) return 0;
-  if (!IsLess(CommandedTilt(requested, s), T(a_fw_ - a_tol_))) return kFixedWing;
-  return IsLess(T(0), s.p2) ? kTransitionP2 : kTransitionP1;
+  switch (PhaseOf(requested, s)) {
+    case TransitionPhase::kP1: return kTransitionP1;
+    case TransitionPhase::kP2: return kTransitionP2;
+    case TransitionPhase::kFixedWing: return kFixedWing;
+    case TransitionPhase::kBack: return kBackTransition;
+    default: return 0;
+  }
 }
 
 template <typename T>

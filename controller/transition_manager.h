@@ -57,6 +57,44 @@
 ///    across the guard and u1 goes to zero with cos(a_c) (without it the wing took the
 ///    weight at ~81 deg of tilt, the rotors' thrust and forward force dropped to zero, and
 ///    CVODE stalled on the rotors' sqrt(T) at zero thrust).
+///
+/// Back-transition (PX4 Tiltrotor::update_transition_state, TRANSITION_BACK, and its
+/// parameters VT_BT_TILT_DUR, VT_B_TRANS_RAMP, VT_B_DEC_MSS, VT_B_TRANS_DUR): the commanded
+/// airspeed returns to 0 after the front transition started (p > 0):
+///  - the forward thrust is cut (F_fwd = 0) once the tilt command leaves the allocation's
+///    fixed-wing guard (its first step, 6 ms at 1.57 rad/s; until then the airspeed loop's
+///    speed-holding thrust, D + m g sin(gamma), keeps the front pair's differential-thrust
+///    yaw: PX4 ramps the fixed-wing throttle down before it tilts back); the tilt target is 0 and the command moves at
+///    back_tilt_rate = fixed_wing_tilt / back_tilt_duration_s (VT_BT_TILT_DUR), rate-limited
+///    below the servo's rate (the scenario checks it);
+///  - the back-transition clock c (c' = 1) gives the multicopter ramp b = clamp(c /
+///    back_ramp_s, 0, 1) (VT_B_TRANS_RAMP), and the pitch is theta_d = (1 - m) theta_fw +
+///    m theta_mc with m = min(b, 1 - w): the fixed-wing pitch law (altitude through the
+///    wing) while the wing can carry the vehicle, the braking pitch below once the rotors
+///    ramped up (pitching up for braking at speed would make the wing climb: the wing's
+///    lift, not the rotors', would grow). The ramp weights the pitch law only; the rotors'
+///    thrust keeps the altitude law's full authority (h is checked throughout);
+///  - braking (VT_B_DEC_MSS) along x, the released channel (the transition flies north):
+///    a_brake = -sign(x') min(back_deceleration, k_v |x'|), at most: the rotors tilt the
+///    force m a_brake - F_aero,N back against what they carry, theta_mc = atan2(-(that
+///    force along the heading), m (v_h + g) - F_aero,up), capped at alpha_max + gamma so the
+///    wing stays below its stall (the drag and the rotors brake; what they cannot give, the
+///    deceleration lacks); phi comes from the force direction as in hover;
+///  - the rotors take back the lift as the wing loses it: u1 is the altitude law with the
+///    wing's lift known (ThrustWithKnownLift), as in P1;
+///  - hand-back (PX4: the tilt back and the speed below MPC_XY_CRUISE, or VT_B_TRANS_DUR
+///    passed): once the commanded tilt is within 1 mrad of 0, b = 1, and Va <
+///    back_handback_airspeed (<= V_blend: the wing no longer lifts much, so the hover law's
+///    attitude, which ignores it, is right) or c >= back_duration_s, the hand-back variable
+///    k goes 0 -> 1 in 0.5 s (latched), the attitude command blending linearly from the
+///    back-transition's to the hover law's (bumpless); at k = 1 the x channel is back in
+///    charge (multicopter position loop).
+///  - the x hold (the rule for the position after hand-back): the states (x_r, v_r) track
+///    the measured (x, x') while x is released, x_r' = x' + k_h (x - x_r), v_r' = k_h
+///    (x' - v_r) (k_h = hold_gain_1_s); at hand-back they are the x channel's reference
+///    (r, r') = (x_r, v_r), so e1 and the velocity error start at ~0 (bumpless), and from
+///    then on v_r' = a_brake(v_r), x_r' = v_r: the reference brakes by the
+///    back-transition's own law and holds where it comes to rest.
 
 #include <array>
 #include <cstdint>
@@ -100,6 +138,28 @@ struct TransitionConfig {
   double tilt_gain_1_s{20.0};
   /// Duration of P2's phase ramp [s], > 0. PX4 VT_TRANS_P2_DUR (0.5 s).
   double p2_duration_s{0.5};
+
+  // Back-transition (PX4 TRANSITION_BACK; the file comment has the equations).
+  /// Time to tilt back from fixed_wing_tilt to 0 [s], in [0.1, 10]: the tilt-back rate is
+  /// fixed_wing_tilt / this, at most the servo's rate (the scenario checks it). PX4
+  /// VT_BT_TILT_DUR (1 s, [0.1, 10]).
+  double back_tilt_duration_s{1.0};
+  /// Ramp of the multicopter weight b from 0 to 1 [s], in (0, back_duration_s]. PX4
+  /// VT_B_TRANS_RAMP (3 s, [0, 20]; PX4 too keeps it within VT_B_TRANS_DUR).
+  double back_ramp_s{3.0};
+  /// Braking deceleration of the back-transition and of the x hold [m/s^2], in [0.5, 10].
+  /// PX4 VT_B_DEC_MSS (2 m/s^2, [0.5, 10]).
+  double back_deceleration_m_s2{2.0};
+  /// The hand-back no longer waits for Va < back_handback_airspeed after this [s], in
+  /// [0.1, 20]. PX4 VT_B_TRANS_DUR (10 s, [0.1, 20]).
+  double back_duration_s{10.0};
+  /// x is handed back below this airspeed [m/s], in (0, blend_airspeed_m_s]. PX4 ends the
+  /// back-transition below MPC_XY_CRUISE (5 m/s); default 5 m/s (the wing's lift is then at
+  /// most q S C_L,max ~ 14 N of the 88 N weight).
+  double back_handback_airspeed_m_s{5.0};
+  /// Gain k_h of the x hold's tracking of the measured x while x is released [1/s], > 0;
+  /// the sampled step needs k_h dt < 1 (the scenario checks it). Default 20.
+  double hold_gain_1_s{20.0};
 
   // Longitudinal and lateral guidance.
   /// Pitch held in P1 below the blend airspeed [rad], in (-pi/4, pi/4). Default 3 deg (the
@@ -157,7 +217,14 @@ template <typename T>
 struct TransitionState {
   T tilt_rad{0};  ///< the commanded collective tilt a_c [rad]
   T p2{0};        ///< P2 phase variable in [0, 1] (latched once > 0)
+  T back_s{0};    ///< back-transition clock c [s] (0 until the back-transition starts)
+  T hand{0};      ///< hand-back variable k in [0, 1] (latched once > 0)
+  T x_hold_m{0};        ///< x hold position x_r [m] (tracks x while x is released)
+  T x_hold_dot_m_s{0};  ///< its rate v_r [m/s]
 };
+
+/// The manager's phase, from the request and the state (PhaseOf).
+enum class TransitionPhase { kHover, kP1, kP2, kFixedWing, kBack, kHoverAfterBack };
 
 /// Air data from the measured state and a wind estimate (without one the ground velocity
 /// stands in for the air velocity; a flight build would take a pitot and vane).
@@ -196,16 +263,32 @@ class TransitionManager {
   T CommandedTilt(bool requested, const TransitionState<T>& s) const noexcept;
   /// Progress of the commanded tilt from a_tr to a_fw, in [0, 1].
   T TiltProgress(const T& tilt_rad) const noexcept;
-  /// The state's derivative (continuous form).
-  TransitionState<T> CalcDerivative(const TransitionState<T>& s, bool requested,
-                                    const T& airspeed_m_s) const noexcept;
+  /// The state's derivative (continuous form). x, x_dot: the measured x and x' [m, m/s]
+  /// (the x hold tracks them while x is released).
+  TransitionState<T> CalcDerivative(const TransitionState<T>& s, bool requested, const T& airspeed_m_s,
+                                    const T& x_m = T(0), const T& x_dot_m_s = T(0)) const noexcept;
   /// One sampled step of dt (forward Euler of CalcDerivative, never past the target, p2
-  /// kept in [0, 1]): |tilt change| <= tilt_rate dt, except that a gap below 1 mrad to the
-  /// target is closed at once.
-  void Advance(const T& dt, bool requested, const T& airspeed_m_s,
-               TransitionState<T>* s) const noexcept;
-  /// kTransitionP1 / P2 / kFixedWing bits (status.h) of a state; 0 in hover.
+  /// and hand kept in [0, 1]): |tilt change| <= tilt_rate dt (back_tilt_rate in the
+  /// back-transition), except that a gap below 1 mrad to the target is closed at once.
+  void Advance(const T& dt, bool requested, const T& airspeed_m_s, TransitionState<T>* s,
+               const T& x_m = T(0), const T& x_dot_m_s = T(0)) const noexcept;
+  /// The phase: P1 / P2 / fixed-wing while requested; without a request, hover before any
+  /// transition (p2 = 0), the back-transition after one until the hand-back (hand within
+  /// 1e-3 of 1), then hover again.
+  TransitionPhase PhaseOf(bool requested, const TransitionState<T>& s) const noexcept;
+  /// kTransitionP1 / P2 / kFixedWing / kBackTransition bits (status.h) of a state; 0 in hover.
   std::uint32_t PhaseBits(bool requested, const TransitionState<T>& s) const noexcept;
+  /// True while the x channel is released: any phase but hover.
+  bool XReleased(bool requested, const TransitionState<T>& s) const noexcept;
+  /// The multicopter weight of the back-transition's pitch, min(b, 1 - w), b = clamp(c /
+  /// back_ramp_s, 0, 1).
+  T BackMulticopterWeight(const TransitionState<T>& s, const T& blend) const noexcept;
+  /// The braking law of the back-transition and of the x hold along x (north, the released
+  /// channel): -sign(v) min(back_deceleration, k_v |v|) [m/s^2] for a velocity v [m/s].
+  T BrakingAcceleration(const T& v_m_s) const noexcept;
+  /// The braking pitch atan2(-forward_N, rotor_up_N), at most alpha_max + gamma [rad]:
+  /// forward_N the required rotor force along the heading, rotor_up_N what they carry.
+  T BrakingPitch(const T& forward_N, const T& rotor_up_N, const AirData<T>& air) const noexcept;
   /// True when the allocation's fixed-wing guard takes this commanded tilt.
   bool FixedWingGuard(const T& tilt_rad) const noexcept;
 
@@ -250,6 +333,7 @@ class TransitionManager {
  private:
   T v_blend_, inv_blend_span_, v_trans_, a_tr_, a_fw_, a_tol_, rate_, k_tilt_, p2_rate_;
   T theta_tr_, alpha_min_, alpha_max_tr_, alpha_max_, k_v_, f_max_, cos_guard_, share_;
+  T back_rate_, inv_back_ramp_, back_dec_, back_dur_, v_hand_, k_hold_;
   model::AeroPolar<T> polar_;  // the wing C_L, C_D of model/aero_polar.h
   T wing_area_, half_rho_, snap_;
   bool known_aero_;
