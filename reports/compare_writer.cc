@@ -118,12 +118,15 @@ nlohmann::ordered_json ComparisonJson(const std::vector<verify::FlightMetrics>& 
 nlohmann::ordered_json CompareJson(const sim::Scenario& s, const verify::Comparison& c, double window_start_s) {
   nlohmann::ordered_json verdicts = nlohmann::ordered_json::object();
   for (const auto& f : c.flights) verdicts[f.result.gains] = verify::VerdictName(f.verdict);
+  nlohmann::ordered_json skipped = nlohmann::ordered_json::object();
+  for (const auto& [name, why] : c.skipped) skipped[name] = why;
   return {{"schema", "tricert.compare/1"},
           {"scenario", s.name},
           {"mode", c.flights.empty() ? "" : sim::ModeName(c.flights.front().result.mode)},
           {"window_start_s", std::isfinite(window_start_s) && window_start_s > -1e300 ? window_start_s : 0.0},
           {"rows", ComparisonJson(c.metrics)},
           {"verdicts", verdicts},
+          {"skipped", skipped},
           {"provenance", Provenance()}};
 }
 

@@ -63,6 +63,17 @@ std::vector<std::string> TransitionLines(const sim::TransitionSummary& t) {
     out.push_back("x released to the airspeed loop at t = " + FormatMeasured(*t.x_released_s, 4) +
                   " s: its barrier is checked until then");
   }
+  if (t.back) {
+    const sim::TransitionSummary::Back& b = *t.back;
+    out.push_back("back-transition commanded at t = " + FormatNumber(b.commanded_s) + " s from " +
+                  FormatMeasured(b.airspeed_at_start_m_s, 4) + " m/s: started at t = " + Opt(b.start_s) +
+                  " s, tilt back at t = " + Opt(b.tilt_back_s) + " s, x handed back at t = " + Opt(b.handed_back_s) +
+                  " s (" + (b.duration_s ? FormatMeasured(*b.duration_s, 4) : std::string("-")) + " s, bound " +
+                  FormatNumber(b.duration_bound_s) + " s); altitude loss from its start " +
+                  FormatMeasured(b.max_drop_below_start_m, 3) + " m; at the end ground speed " +
+                  FormatMeasured(b.final_ground_speed_m_s, 3) + " m/s, x - hold " +
+                  FormatMeasured(b.final_x_hold_error_m, 3) + " m");
+  }
   for (const auto& w : t.not_completed) out.push_back("transition not completed: " + w);
   return out;
 }
@@ -133,6 +144,7 @@ std::string CompareText(const sim::Scenario& s, const verify::Comparison& c) {
     o += Fmt("  %s: verdict %s (barriers %s)\n", f.result.gains.c_str(), verify::VerdictName(f.verdict),
              verify::VerdictName(verify::BarrierVerdict(f)));
   }
+  for (const auto& [name, why] : c.skipped) o += Fmt("  %s: skipped (%s)\n", name.c_str(), why.c_str());
   return o;
 }
 

@@ -342,6 +342,22 @@ nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t) {
     for (int i = 0; i < 6; ++i) ch[model::ChannelName(i)] = opt(t.max_barrier_ratio[p][i]);
     phases[sim::TransitionPhaseName(p)] = {{"duration_s", t.phase_duration_s[p]}, {"max_barrier_ratio", ch}};
   }
+  json back = nullptr;
+  if (t.back) {
+    const sim::TransitionSummary::Back& b = *t.back;
+    back = {{"commanded_s", b.commanded_s},
+            {"start_s", opt(b.start_s)},
+            {"tilt_back_s", opt(b.tilt_back_s)},
+            {"handed_back_s", opt(b.handed_back_s)},
+            {"duration_s", opt(b.duration_s)},
+            {"stated_bound_s", b.duration_bound_s},
+            {"airspeed_at_start_m_s", b.airspeed_at_start_m_s},
+            {"blend_airspeed_m_s", b.blend_airspeed_m_s},
+            {"start_altitude_m", b.start_altitude_m},
+            {"max_drop_below_start_m", b.max_drop_below_start_m},
+            {"final_ground_speed_m_s", b.final_ground_speed_m_s},
+            {"final_x_hold_error_m", b.final_x_hold_error_m}};
+  }
   return {{"completed", t.completed},
           {"not_completed", t.not_completed},
           {"start_s", opt(t.start_s)},
@@ -360,6 +376,7 @@ nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t) {
                         {"max_rise_above_command_m", t.max_rise_above_command_m},
                         {"stated_bound_m", t.altitude_loss_bound_m}}},
           {"x_released_s", opt(t.x_released_s)},
+          {"back_transition", back},
           {"phases", phases},
           {"saturation_after_start_s", {{"allocation_short", t.allocation_short_s},
                                         {"elevon_at_limit", t.elevon_at_limit_s},

@@ -28,9 +28,8 @@ const Scenario& Validated(const Scenario& s) {
 
 std::unique_ptr<HostController> MakeController(const Scenario& s, const std::string& name) {
   if (s.IsPid(name)) {
-    if (s.transition) {
-      throw ConfigError(s.file.string() + ": --gains PID: expected a BLF gain set (the transition manager "
-                        "flies the BLF channels; the PID baseline has no transition)");
+    if (auto why = s.SkipReason(name)) {
+      throw ConfigError(s.file.string() + ": --gains PID: expected a BLF gain set (" + *why + ")");
     }
     using Pid = controller::PidController<double>;
     return std::make_unique<ControllerAdapter<Pid, controller::PidState<double>>>(

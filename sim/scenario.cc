@@ -73,8 +73,23 @@ const GainSet& Scenario::Gains(const std::string& name) const {
 std::vector<std::string> Scenario::ControllerNames() const {
   std::vector<std::string> names;
   for (const auto& g : gain_sets) names.push_back(g.name);
-  if (pid) names.emplace_back(kPidName);
+  if (pid && !SkipReason(kPidName)) names.emplace_back(kPidName);
   return names;
+}
+
+std::optional<std::string> Scenario::SkipReason(const std::string& name) const {
+  if (IsPid(name) && transition) {
+    return "the transition manager flies the BLF channels; the PID baseline has no transition";
+  }
+  return std::nullopt;
+}
+
+std::vector<std::pair<std::string, std::string>> Scenario::SkippedControllers() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (pid) {
+    if (auto why = SkipReason(kPidName)) out.emplace_back(kPidName, *why);
+  }
+  return out;
 }
 
 std::array<double, 6> Scenario::ModelDamping() const {
@@ -273,6 +288,12 @@ TransitionSettings ReadTransition(ConfigReader& t, const Scenario& s) {
   c.tilt_rate_rad_s = t.Number("tilt_rate_rad_s", c.tilt_rate_rad_s);
   c.tilt_gain_1_s = t.Number("tilt_gain_1_s", c.tilt_gain_1_s);
   c.p2_duration_s = t.Number("p2_duration_s", c.p2_duration_s);
+  c.back_tilt_duration_s = t.Number("back_tilt_duration_s", c.back_tilt_duration_s);
+  c.back_ramp_s = t.Number("back_ramp_s", c.back_ramp_s);
+  c.back_deceleration_m_s2 = t.Number("back_deceleration_m_s2", c.back_deceleration_m_s2);
+  c.back_duration_s = t.Number("back_duration_s", c.back_duration_s);
+  c.back_handback_airspeed_m_s = t.Number("back_handback_airspeed_m_s", c.back_handback_airspeed_m_s);
+  c.hold_gain_1_s = t.Number("hold_gain_1_s", c.hold_gain_1_s);
   c.transition_pitch_rad = t.Angle("transition_pitch", c.transition_pitch_rad);
   c.alpha_min_rad = t.Angle("alpha_min", c.alpha_min_rad);
   c.alpha_max_transition_rad = t.Angle("alpha_max_transition", c.alpha_max_transition_rad);
@@ -282,6 +303,7 @@ TransitionSettings ReadTransition(ConfigReader& t, const Scenario& s) {
   c.known_aero = t.Bool("known_aero", c.known_aero);
   ts.wind_known = t.Bool("wind_known", ts.wind_known);
   ts.max_altitude_loss_m = t.Number("max_altitude_loss_m", ts.max_altitude_loss_m);
+  ts.max_back_transition_s = t.Number("max_back_transition_s", ts.max_back_transition_s);
   ts.cruise_airspeed_min_m_s = t.Number("cruise_airspeed_min_m_s", ts.cruise_airspeed_min_m_s);
   ts.cruise_airspeed_max_m_s = t.Number("cruise_airspeed_max_m_s", ts.cruise_airspeed_max_m_s);
   t.Finish();
@@ -356,6 +378,7 @@ Scenario Read(ConfigReader& root) {
     if (r.type == "transition") {
       r.start_s = t.Number("start_s");
       r.airspeed_m_s = t.Number("airspeed_m_s");
+      if (t.Has("back_start_s")) r.back_start_s = t.Number("back_start_s");
     }
     t.Finish();
   }
@@ -525,12 +548,17 @@ void ValidateOrThrow(const ReferenceConfig& r, std::string_view where) {
   if (r.type == "transition") {
     Check(where, "start_s", r.start_s, Range::NonNegative(), "s");
     Check(where, "airspeed_m_s", r.airspeed_m_s, Range::Open(0, 100), "m/s");
+    if (r.back_start_s) Check(where, "back_start_s", *r.back_start_s, Range::Above(r.start_s), "s", "start_s");
+  } else if (r.back_start_s) {
+    FailField(where, "back_start_s", FormatNumber(*r.back_start_s) + " s",
+              "no value: it applies to type = \"transition\" only (got \"" + r.type + "\")");
   }
 }
 
 void ValidateOrThrow(const TransitionSettings& ts, std::string_view where) {
   controller::ValidateOrThrow(ts.config, where);
   Check(where, "max_altitude_loss_m", ts.max_altitude_loss_m, Range::Positive(), "m");
+  Check(where, "max_back_transition_s", ts.max_back_transition_s, Range::Positive(), "s");
   Check(where, "cruise_airspeed_min_m_s", ts.cruise_airspeed_min_m_s, Range::Positive(), "m/s");
   Check(where, "cruise_airspeed_max_m_s", ts.cruise_airspeed_max_m_s, Range::Above(ts.cruise_airspeed_min_m_s),
         "m/s", "cruise_airspeed_min_m_s");
@@ -617,6 +645,21 @@ void ValidateOrThrow(const Scenario& s) {
           "rad/s", "vehicle.tilt_rate_limit_rad_s");
     Check("transition", "tilt_gain_1_s", c.tilt_gain_1_s, Range::Open(0, 1.0 / dt), "1/s",
           "1 / integration.sample_period_s");
+    Check("transition", "hold_gain_1_s", c.hold_gain_1_s, Range::Open(0, 1.0 / dt), "1/s",
+          "1 / integration.sample_period_s");
+    // The tilt-back rate fixed_wing_tilt / back_tilt_duration_s within the servo's.
+    Check("transition", "back_tilt_duration_s", c.back_tilt_duration_s,
+          Range::Closed(c.fixed_wing_tilt_rad / s.vehicle.tilt_rate_limit_rad_s, 10), "s",
+          "fixed_wing_tilt / vehicle.tilt_rate_limit_rad_s");
+    if (const auto& b = s.reference.back_start_s) {
+      // Inside the flight, at a sample instant (the forward thrust is cut there).
+      Check("reference", "back_start_s", *b, Range::Open(s.reference.start_s, s.duration_s), "s",
+            "reference.start_s and scenario.duration_s");
+      if (!IsMultiple(*b, dt)) {
+        FailField("reference", "back_start_s", FormatNumber(*b) + " s",
+                  "a multiple of integration.sample_period_s = " + FormatNumber(dt) + " s");
+      }
+    }
     Check("transition", "alpha_max_transition_rad", c.alpha_max_transition_rad, Range::Open(c.alpha_min_rad, stall),
           "rad", "alpha_min_rad and the stall angle");
     Check("transition", "alpha_max_rad", c.alpha_max_rad, Range::RightOpen(c.alpha_max_transition_rad, stall), "rad",

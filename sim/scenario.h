@@ -61,7 +61,10 @@ struct IntegrationConfig {
 /// x_d = R sin(w t), y_d = R (1 - cos(w t)), h_d = altitude, w = 2 pi / period (doc 01 s7);
 /// "hover" holds (x0_ref, y0_ref, altitude); "transition" holds them too and from start_s on
 /// commands the cruise airspeed (the transition manager converts to fixed-wing flight;
-/// position x is then released to the airspeed loop, y and the altitude stay held).
+/// position x is then released to the airspeed loop, y and the altitude stay held), and
+/// from back_start_s on, if given, 0 again (the back-transition: the manager brings the
+/// vehicle back to hover and hands x back to the position loop, which holds where the
+/// vehicle stops).
 struct ReferenceConfig {
   std::string type{"circle"};  ///< "circle" | "hover" | "transition"
   double radius_m{5.0};
@@ -72,12 +75,18 @@ struct ReferenceConfig {
   double yaw_rad{0.0};
   double start_s{0.0};         ///< transition only: when the cruise airspeed is commanded [s]
   double airspeed_m_s{0.0};    ///< transition only: the commanded cruise airspeed [m/s]
+  /// transition only, optional: from then on the commanded airspeed is 0 again and the
+  /// vehicle comes back to hover (the back-transition, controller/transition_manager.h) [s],
+  /// after start_s, inside the flight and a multiple of the sample period.
+  std::optional<double> back_start_s;
 
   /// Position reference and its derivative at t (h_d, x_d, y_d).
   void At(double t, std::array<double, 3>* pos, std::array<double, 3>* pos_dot) const;
-  /// The commanded airspeed at t: airspeed_m_s from start_s on ("transition"), else 0.
+  /// The commanded airspeed at t: airspeed_m_s from start_s on, until back_start_s if
+  /// given ("transition"), else 0.
   double AirspeedAt(double t) const {
-    return type == "transition" && t >= start_s - 1e-12 ? airspeed_m_s : 0.0;
+    if (type != "transition" || t < start_s - 1e-12) return 0.0;
+    return back_start_s && t >= *back_start_s - 1e-12 ? 0.0 : airspeed_m_s;
   }
 };
 
@@ -90,6 +99,9 @@ struct TransitionSettings {
   /// PX4's); false: the manager's air data are the ground velocity.
   bool wind_known{true};
   double max_altitude_loss_m{5.0};      ///< stated bound on the drop below the start altitude [m]
+  /// With a back-transition: stated bound on its time from back_start_s to the hand-back
+  /// [s], > 0 (default 15).
+  double max_back_transition_s{15.0};
   double cruise_airspeed_min_m_s{15.0}; ///< the final airspeed must be in this band [m/s]
   double cruise_airspeed_max_m_s{25.0};
 };
@@ -196,8 +208,14 @@ struct Scenario {
   static constexpr const char* kPidName = "PID";
   /// True if `name` selects the PID baseline (and the scenario has a [pid] table).
   bool IsPid(const std::string& name) const { return pid.has_value() && name == kPidName; }
-  /// Every controller the scenario defines: its BLF gain sets in file order, then "PID".
+  /// Every controller the scenario flies: its BLF gain sets in file order, then "PID"
+  /// unless SkipReason() refuses it.
   std::vector<std::string> ControllerNames() const;
+  /// Why a controller the scenario defines cannot fly it (PID on a transition scenario: the
+  /// transition manager flies the BLF channels; the PID baseline has none), else nullopt.
+  std::optional<std::string> SkipReason(const std::string& name) const;
+  /// The controllers the scenario defines but does not fly, each with its SkipReason().
+  std::vector<std::pair<std::string, std::string>> SkippedControllers() const;
   /// The model damping a of each channel, x2' = a x2 + v + d (doc 01 s4).
   std::array<double, 6> ModelDamping() const;
   /// The controller configuration with the gain set's gains, kb and damping filled in.

@@ -17,8 +17,11 @@ struct Sample;
 struct Scenario;
 struct SimulationResult;
 
-/// Phases in the order hover, P1, P2, fixed-wing (controller/status.h bits).
-inline constexpr int kNumTransitionPhases = 4;
+/// Phases in the order hover, P1, P2, fixed-wing, back-transition (controller/status.h
+/// bits), hover after the back-transition's hand-back.
+inline constexpr int kNumTransitionPhases = 6;
+inline constexpr int kBackPhase = 4;
+inline constexpr int kHoverAfterBackPhase = 5;
 const char* TransitionPhaseName(int phase);
 
 struct TransitionSummary {
@@ -33,11 +36,29 @@ struct TransitionSummary {
   std::optional<double> full_tilt_s;   ///< first sample at the fixed-wing tilt (commanded)
   double final_airspeed_m_s{0};
   double max_airspeed_m_s{0};
-  std::optional<double> min_airspeed_after_full_tilt_m_s;
+  std::optional<double> min_airspeed_after_full_tilt_m_s;  ///< in fixed-wing flight
   double final_tilt_rad{0};
   double final_pitch_rad{0};          ///< true pitch at the end (compare: model::SolveLevelTrim)
   double cruise_airspeed_min_m_s{0}, cruise_airspeed_max_m_s{0};
   std::optional<double> x_released_s;  ///< the x channel's barrier is checked until then
+  /// The back-transition (reference.back_start_s given): when it started, when the
+  /// commanded tilt was back at 0 (within 1 mrad), when x was handed back (checked again
+  /// from then on), and what it took.
+  struct Back {
+    double commanded_s{0};                 ///< reference.back_start_s
+    std::optional<double> start_s;         ///< first sample of the back-transition
+    std::optional<double> tilt_back_s;     ///< first sample in it with |tilt command| <= 1 mrad
+    std::optional<double> handed_back_s;   ///< first sample of the hover after it
+    std::optional<double> duration_s;      ///< handed_back_s - start_s
+    double duration_bound_s{0};            ///< the scenario's max_back_transition_s
+    double airspeed_at_start_m_s{0};       ///< the last sample before it (the cruise)
+    double start_altitude_m{0};            ///< true h at its start [m]
+    double max_drop_below_start_m{0};      ///< max(h(start) - h) from its start on, >= 0
+    double blend_airspeed_m_s{0};          ///< the final airspeed must be below it
+    double final_ground_speed_m_s{0};      ///< |(x', y', h')| at the end
+    double final_x_hold_error_m{0};        ///< true x - the x hold at the end
+  };
+  std::optional<Back> back;
   std::array<double, kNumTransitionPhases> phase_duration_s{};
   /// Max true |e1|/kb per phase and channel; nullopt where the channel was not checked.
   std::array<std::array<std::optional<double>, 6>, kNumTransitionPhases> max_barrier_ratio{};

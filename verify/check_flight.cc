@@ -156,16 +156,27 @@ Requirement Budget(const std::optional<IntegrationBudget>& b) {
 }
 
 Requirement Transition(const sim::SimulationResult& r) {
-  Requirement q = Make("TRANS", RequirementKind::kTransition, -1,
-                       "the transition completes: full tilt reached, final airspeed in the cruise band, altitude loss "
-                       "within the stated bound, the whole flight flown",
-                       "scenario [transition] (PX4's front transition; issue 3)");
   const sim::TransitionSummary& t = *r.transition;
+  Requirement q =
+      t.back ? Make("TRANS", RequirementKind::kTransition, -1,
+                    "the transition and the back-transition complete: full tilt reached, the cruise airspeed in its "
+                    "band at the back-transition's start, x handed back to the position loop within the stated time, "
+                    "the tilt back at 0 and the airspeed below the blend airspeed at the end, altitude loss within "
+                    "the stated bound, the whole flight flown",
+                    "scenario [transition] (PX4's front and back transitions; issue 3, issue 11)")
+             : Make("TRANS", RequirementKind::kTransition, -1,
+                    "the transition completes: full tilt reached, final airspeed in the cruise band, altitude loss "
+                    "within the stated bound, the whole flight flown",
+                    "scenario [transition] (PX4's front transition; issue 3)");
   if (t.completed) {
     q.verdict = Verdict::kPass;
     q.summary = "completed: full tilt at t = " + FormatMeasured(t.full_tilt_s.value_or(0.0), 4) + " s, final airspeed " +
                 FormatMeasured(t.final_airspeed_m_s, 4) + " m/s, altitude loss " + FormatMeasured(t.max_drop_below_start_m, 3) +
                 " m";
+    if (t.back) {
+      q.summary += "; back to hover in " + FormatMeasured(t.back->duration_s.value_or(0.0), 4) + " s (x handed back at t = " +
+                   FormatMeasured(t.back->handed_back_s.value_or(0.0), 4) + " s)";
+    }
   } else {
     q.verdict = r.integration_ok ? Verdict::kFail : Verdict::kInconclusive;
     q.summary = "not completed: " + (t.not_completed.empty() ? std::string("?") : t.not_completed.front());
