@@ -15,13 +15,16 @@ Comparison CompareControllers(const sim::Scenario& scenario, const sim::RunOptio
                               std::vector<std::string> controllers, double window_start_s,
                               const CheckOptions& check) {
   ValidateCompareWindow(scenario, window_start_s);
-  if (controllers.empty()) controllers = scenario.ControllerNames();
+  Comparison c;
+  if (controllers.empty()) {
+    controllers = scenario.ControllerNames();
+    c.skipped = scenario.SkippedControllers();
+  }
   MetricsOptions mo;
   mo.num_channels = scenario.NumChannels();
   mo.window_start_s = window_start_s;
   mo.thrust_limit_N = scenario.controller.thrust_max_N;
   mo.moment_limit_Nm = scenario.controller.moment_limit_Nm;
-  Comparison c;
   for (const auto& name : controllers) {
     sim::RunOptions opt = base;
     opt.gains = name;

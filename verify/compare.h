@@ -18,9 +18,13 @@ namespace tricert::verify {
 struct Comparison {
   std::vector<CheckedFlight> flights;  ///< one per controller, in ControllerNames() order
   std::vector<FlightMetrics> metrics;     ///< the same order
+  /// Controllers the scenario defines but cannot fly (Scenario::SkippedControllers), with
+  /// the reason; only when `controllers` was empty (a named one is flown or refused).
+  std::vector<std::pair<std::string, std::string>> skipped;
 };
 
-/// Flies each of `controllers` (empty: Scenario::ControllerNames()) with `base` (mode,
+/// Flies each of `controllers` (empty: Scenario::ControllerNames(), the others listed as
+/// skipped with their reason) with `base` (mode,
 /// seed; its gains field is ignored), each checked with `check`. Metrics use the scenario's
 /// actuator limits and start at `window_start_s` (default: the whole flight). Throws
 /// ConfigError for a window that starts after the flight's end (checked before flying).

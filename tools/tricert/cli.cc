@@ -160,6 +160,9 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
   std::vector<std::pair<const sim::Scenario*, sim::RunOptions>> flights;
   std::vector<std::filesystem::path> dirs;
   for (const auto& s : scenarios) {
+    for (const auto& [name, why] : s.SkippedControllers()) {
+      std::printf("%s: %s skipped (%s)\n", s.name.c_str(), name.c_str(), why.c_str());
+    }
     for (const auto& name : s.ControllerNames()) {
       for (auto mode : {sim::Mode::kContinuous, sim::Mode::kSampled}) {
         sim::RunOptions opt;
