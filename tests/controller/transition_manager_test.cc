@@ -91,11 +91,145 @@ TYPED_TEST(TransitionManagerTest, TiltScheduleIsMonotoneRateLimitedAndLatched) {
   EXPECT_GT(fw_at, p2_started_at);
   EXPECT_EQ(s.p2, T(1));
   EXPECT_EQ(s.tilt_rad, T(c.fixed_wing_tilt_rad));
-  // AND without a request the target is 0 and the command returns to it, rate-limited
+  // AND without a request the target is 0 and the command returns to it at the
+  // back-transition's rate (PX4 VT_BT_TILT_DUR: fixed-wing tilt / back_tilt_duration_s)
   EXPECT_EQ(m.TiltTarget(false, T(1)), T(0));
   m.Advance(dt, false, T(20), &s);
-  EXPECT_TRUE(CompareNear(static_cast<double>(s.tilt_rad), c.fixed_wing_tilt_rad - c.tilt_rate_rad_s * 0.01, 0,
-                          Tolerance<T>::Rel(16)));
+  EXPECT_TRUE(CompareNear(static_cast<double>(s.tilt_rad),
+                          c.fixed_wing_tilt_rad * (1 - 0.01 / c.back_tilt_duration_s), 0, Tolerance<T>::Rel(16)));
+}
+
+/// The manager after a front transition: fixed-wing tilt, P2 done, the x hold at x.
+template <typename T>
+TransitionState<T> InFixedWing(const TransitionConfig& c, double x_m, double x_dot_m_s) {
+  TransitionState<T> s;
+  s.tilt_rad = static_cast<T>(c.fixed_wing_tilt_rad);
+  s.p2 = T(1);
+  s.x_hold_m = static_cast<T>(x_m);
+  s.x_hold_dot_m_s = static_cast<T>(x_dot_m_s);
+  return s;
+}
+
+TYPED_TEST(TransitionManagerTest, BackTransitionTiltsBackAtItsRateAndHandsBackOnItsConditions) {
+  using T = TypeParam;
+  // GIVEN the shipped back-transition (tilt back in 1 s, ramp 3 s, hand-back below 5 m/s)
+  // and a vehicle in fixed-wing flight that, once the airspeed command is 0, slows from
+  // 18 m/s at 2 m/s^2 (so Va < 5 m/s from t = 6.5 s)
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  TransitionState<T> s = InFixedWing<T>(c, 0, 18);
+  const double dt = 0.01, back_rate = c.fixed_wing_tilt_rad / c.back_tilt_duration_s;
+  double tilt_back_at = -1, handed_at = -1, x = 0;
+  T last = s.tilt_rad;
+  for (int k = 0; k < 800; ++k) {
+    const double t = dt * k, va = std::max(18.0 - 2.0 * t, 0.0);
+    // THEN it is the back-transition, x released, until the hand-back, then hover
+    const TransitionPhase phase = m.PhaseOf(false, s);
+    if (handed_at < 0) {
+      ASSERT_EQ(phase, TransitionPhase::kBack) << t;
+      EXPECT_EQ(m.PhaseBits(false, s), kBackTransition) << t;
+      EXPECT_TRUE(m.XReleased(false, s)) << t;
+    } else {
+      ASSERT_EQ(phase, TransitionPhase::kHoverAfterBack) << t;
+      EXPECT_EQ(m.PhaseBits(false, s), 0u) << t;
+      EXPECT_FALSE(m.XReleased(false, s)) << t;
+    }
+    m.Advance(static_cast<T>(dt), false, static_cast<T>(va), &s, static_cast<T>(x), static_cast<T>(va));
+    x += dt * va;
+    // AND the tilt command never rises and moves at most back_rate dt per step
+    EXPECT_LE(static_cast<double>(s.tilt_rad), static_cast<double>(last) + 1e-12) << t;
+    EXPECT_LE(static_cast<double>(last - s.tilt_rad), back_rate * dt * (1 + 1e-5)) << t;
+    last = s.tilt_rad;
+    if (tilt_back_at < 0 && s.tilt_rad == T(0)) tilt_back_at = t + dt;
+    if (handed_at < 0 && m.PhaseOf(false, s) == TransitionPhase::kHoverAfterBack) handed_at = t + dt;
+  }
+  // AND the tilt is back after about back_tilt_duration_s (its last 1/k_a s exponential,
+  // closed at 1 mrad), exactly 0
+  EXPECT_GT(tilt_back_at, c.back_tilt_duration_s);
+  EXPECT_LT(tilt_back_at, c.back_tilt_duration_s + 0.5);
+  EXPECT_EQ(s.tilt_rad, T(0));
+  // AND the hand-back waits for b = 1 (t = 3 s) and Va below the hand-back airspeed 5 m/s
+  // (t = 6.5 s, ramped over 0.5 m/s: 0.25 s), then takes 0.5 s
+  EXPECT_GT(handed_at, 6.5 + 0.5);
+  EXPECT_LT(handed_at, 6.5 + 0.5 + 0.25 + 0.05);
+  EXPECT_TRUE(CompareNear(static_cast<double>(s.back_s), handed_at, 0, 0.011));
+}
+
+TYPED_TEST(TransitionManagerTest, BackTransitionTimesOutWithoutTheBlendAirspeed) {
+  using T = TypeParam;
+  // GIVEN a vehicle that does not slow below the hand-back airspeed (12 m/s throughout)
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  TransitionState<T> s = InFixedWing<T>(c, 0, 12);
+  double handed_at = -1;
+  for (int k = 0; k < 1200 && handed_at < 0; ++k) {
+    m.Advance(T(0.01), false, T(12), &s, T(0), T(12));
+    if (m.PhaseOf(false, s) == TransitionPhase::kHoverAfterBack) handed_at = 0.01 * (k + 1);
+  }
+  // THEN x is handed back once back_duration_s (PX4 VT_B_TRANS_DUR) passed, not before
+  EXPECT_GT(handed_at, c.back_duration_s);
+  EXPECT_LT(handed_at, c.back_duration_s + 0.5 + 0.5 + 0.05);
+}
+
+TYPED_TEST(TransitionManagerTest, XHoldIsCapturedBumplessAndBrakesAtTheStatedDeceleration) {
+  using T = TypeParam;
+  // GIVEN the hold tracking, from a 8 m/s velocity error, a vehicle at 8 m/s in a
+  // back-transition whose tilt is back and ramp done, with the airspeed above the hand-back
+  // airspeed for 1 s and below it from then on
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  TransitionState<T> s = InFixedWing<T>(c, 40, 0);
+  s.tilt_rad = T(0);
+  s.back_s = static_cast<T>(c.back_ramp_s + 1);
+  const double dt = 0.01, v0 = 8;
+  double x = 40;
+  int k = 0;
+  for (; m.PhaseOf(false, s) == TransitionPhase::kBack && k < 1000; ++k) {
+    const double va = k < 100 ? 12 : 4;
+    m.Advance(static_cast<T>(dt), false, static_cast<T>(va), &s, static_cast<T>(x), static_cast<T>(v0));
+    x += dt * v0;
+  }
+  // THEN at the hand-back (after 1 s of tracking at k_h = 20 1/s) the hold is the
+  // vehicle's position and velocity: the x channel starts with e1 ~ 0 and e1' ~ 0
+  ASSERT_EQ(m.PhaseOf(false, s), TransitionPhase::kHoverAfterBack);
+  EXPECT_TRUE(CompareNear(static_cast<double>(s.x_hold_dot_m_s), v0, 0, 0.05));
+  EXPECT_TRUE(CompareNear(static_cast<double>(s.x_hold_m), x, 0, 0.05 + 1e-3 * x));
+  // AND from then on it brakes at back_deceleration_m_s2 (VT_B_DEC_MSS) above
+  // back_deceleration / k_v, exponentially below, and comes to rest where that law stops
+  // (the forward-Euler sum overshoots the integral by dt (v_h - v1) / 2 ~ 0.03 m)
+  const double dec = c.back_deceleration_m_s2, k_v = c.airspeed_gain_1_s, v1 = dec / k_v;
+  const double x_h = static_cast<double>(s.x_hold_m), v_h = static_cast<double>(s.x_hold_dot_m_s);
+  for (int j = 0; j < 3000; ++j) {
+    const double v = static_cast<double>(s.x_hold_dot_m_s);
+    m.Advance(static_cast<T>(dt), false, T(0), &s, static_cast<T>(x), T(0));
+    const double a = (static_cast<double>(s.x_hold_dot_m_s) - v) / dt;
+    if (v > v1 + 0.1) EXPECT_TRUE(CompareNear(a, -dec, 0, Tolerance<T>::Rel(64) * 8 / dt)) << j;
+    EXPECT_GE(static_cast<double>(s.x_hold_dot_m_s), 0.0) << j;
+  }
+  const double stop = x_h + (v_h * v_h - v1 * v1) / (2 * dec) + v1 / k_v;
+  EXPECT_TRUE(CompareNear(static_cast<double>(s.x_hold_m), stop, 0, 0.08)) << "x_h " << x_h;
+  EXPECT_LT(static_cast<double>(s.x_hold_dot_m_s), 1e-6);
+}
+
+TYPED_TEST(TransitionManagerTest, BrakingLawAndMulticopterWeight) {
+  using T = TypeParam;
+  const TransitionConfig c = Shipped();
+  const TransitionManager<T> m(c);
+  // GIVEN the braking law -sign(v) min(2 m/s^2, 0.8 v) THEN
+  EXPECT_EQ(m.BrakingAcceleration(T(18)), T(-2));
+  EXPECT_EQ(m.BrakingAcceleration(T(-18)), T(2));
+  EXPECT_EQ(m.BrakingAcceleration(T(0)), T(0));
+  EXPECT_TRUE(CompareNear(static_cast<double>(m.BrakingAcceleration(T(1))), -0.8, 0, Tolerance<T>::Rel(8)));
+  // AND the multicopter weight is min(c / back_ramp_s, 1 - w), clamped to [0, 1]: the
+  // ramp (VT_B_TRANS_RAMP) and the wing slowed below the blend both needed
+  TransitionState<T> s;
+  EXPECT_EQ(m.BackMulticopterWeight(s, T(0)), T(0));
+  s.back_s = static_cast<T>(0.5 * c.back_ramp_s);
+  EXPECT_EQ(m.BackMulticopterWeight(s, T(1)), T(0));
+  EXPECT_TRUE(CompareNear(static_cast<double>(m.BackMulticopterWeight(s, T(0))), 0.5, 0, Tolerance<T>::Rel(8)));
+  EXPECT_TRUE(CompareNear(static_cast<double>(m.BackMulticopterWeight(s, T(0.75))), 0.25, 0, Tolerance<T>::Rel(8)));
+  s.back_s = static_cast<T>(2 * c.back_ramp_s);
+  EXPECT_EQ(m.BackMulticopterWeight(s, T(0)), T(1));
 }
 
 TYPED_TEST(TransitionManagerTest, TiltTargetIsMonotoneInThePhase) {
@@ -194,6 +328,14 @@ TEST(TransitionManagerTest, ValidationNamesFieldValueAndRange) {
       // alpha_min is a lower clamp below the zero-alpha lift: negative (the scenario reader
       // and this check used to disagree, (-pi/2, 0) against (-pi/2, pi/2)).
       {"alpha_min_rad", [](TransitionConfig* k) { k->alpha_min_rad = 0.05; }},
+      // The back-transition's (PX4's ranges: VT_BT_TILT_DUR [0.1, 10], VT_B_TRANS_DUR
+      // [0.1, 20], VT_B_DEC_MSS [0.5, 10], VT_B_TRANS_RAMP within VT_B_TRANS_DUR).
+      {"back_tilt_duration_s", [](TransitionConfig* k) { k->back_tilt_duration_s = 0.05; }},
+      {"back_duration_s", [](TransitionConfig* k) { k->back_duration_s = 25; }},
+      {"back_ramp_s", [](TransitionConfig* k) { k->back_ramp_s = k->back_duration_s + 1; }},
+      {"back_ramp_s", [](TransitionConfig* k) { k->back_ramp_s = 0; }},
+      {"back_deceleration_m_s2", [](TransitionConfig* k) { k->back_deceleration_m_s2 = 0.4; }},
+      {"hold_gain_1_s", [](TransitionConfig* k) { k->hold_gain_1_s = 0; }},
   };
   for (const Bad& b : bad) {
     TransitionConfig k = Shipped();

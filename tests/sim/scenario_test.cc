@@ -359,7 +359,7 @@ TEST(ScenarioValidateTest, EveryShippedScenarioIsValid) {
   // GIVEN every scenario file the project ships WHEN loaded and validated again in C++ THEN
   // no error (LoadScenario validated them once; the C++ call must agree)
   for (const char* f : {"paper_case1", "paper_case2", "paper_case2_variance", "paper_case1_full",
-                        "paper_case1_full_hover", "hover_certify", "transition"}) {
+                        "paper_case1_full_hover", "hover_certify", "transition", "back_transition"}) {
     SCOPED_TRACE(f);
     const Scenario s = LoadScenario(kSourceDir + "/scenarios/" + f + ".toml");
     EXPECT_NO_THROW(ValidateOrThrow(s));
@@ -463,6 +463,69 @@ TEST(ScenarioValidateTest, TransitionLimitsAgainstTheVehicleAreTheScenariosCheck
   ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(a); }, &i));
   EXPECT_EQ(i.field, "transition.alpha_min_rad");
   EXPECT_EQ(i.expected, "a value in (-pi/2, 0) rad");
+}
+
+TEST(ScenarioValidateTest, BackTransitionFieldsAreCheckedAndNamed) {
+  const std::string file = kSourceDir + "/scenarios/back_transition.toml";
+  const std::string text = ReadText(file);
+  // GIVEN the back-transition scenario with one field edited WHEN loaded THEN a located
+  // error names the field, its value and what was expected
+  struct Bad {
+    std::string from, to, field, expected;
+  };
+  const Bad bad[] = {
+      // not after the front transition's start (bound: start_s)
+      {"back_start_s = 12.0", "back_start_s = 0.5", "reference.back_start_s", "a value > 1 s"},
+      // not inside the flight
+      {"back_start_s = 12.0", "back_start_s = 32.0", "reference.back_start_s", "a value in (1, 32) s"},
+      // not at a sample instant
+      {"back_start_s = 12.0", "back_start_s = 12.005", "reference.back_start_s",
+       "a multiple of integration.sample_period_s = 0.01 s"},
+      // a tilt-back faster than the servo's 10.5 rad/s (90 deg in 0.1 s: 15.7 rad/s)
+      {"back_tilt_duration_s = 1.0", "back_tilt_duration_s = 0.1", "transition.back_tilt_duration_s",
+       "a value in [0.14959965"},
+      // PX4's VT_B_DEC_MSS range
+      {"back_deceleration_m_s2 = 2.0", "back_deceleration_m_s2 = 0.2", "transition.back_deceleration_m_s2",
+       "a value in [0.5, 10] m/s^2"},
+      // the ramp within the back-transition's duration (PX4 keeps VT_B_TRANS_RAMP <= VT_B_TRANS_DUR)
+      {"back_ramp_s = 3.0", "back_ramp_s = 11.0", "transition.back_ramp_s", "a value in (0, 10] s"},
+      // the hand-back airspeed at most the blend airspeed
+      {"back_handback_airspeed_m_s = 5.0", "back_handback_airspeed_m_s = 12.0",
+       "transition.back_handback_airspeed_m_s", "a value in (0, 10] m/s"},
+      // forward-Euler stability of the sampled hold
+      {"hold_gain_1_s = 20.0", "hold_gain_1_s = 150.0", "transition.hold_gain_1_s", "a value in (0, 100) 1/s"},
+      {"max_back_transition_s = 12.0", "max_back_transition_s = 0.0", "transition.max_back_transition_s",
+       "a value > 0 s"},
+  };
+  for (const Bad& c : bad) {
+    SCOPED_TRACE(c.to);
+    std::string t = text;
+    Place where;
+    ASSERT_TRUE(EditOnce(&t, c.from, c.to, &where, c.to.substr(c.to.find("= ") + 2)));  // at the value
+    ConfigErrorInfo i;
+    ASSERT_TRUE(ThrowsConfigError([&] { LoadScenarioFromString(t, "back.toml"); }, &i));
+    EXPECT_EQ(i.field, c.field);
+    EXPECT_TRUE(Contains(i.expected, c.expected)) << i.expected;
+    EXPECT_EQ(i.position, "back.toml:" + std::to_string(where.line) + ":" + std::to_string(where.column));
+  }
+  // AND a back-transition time on a reference that is not a transition is an error, not
+  // ignored: in a file (an unknown field) and in C++ (no value: it does not apply)
+  std::string hover = ReadText(kSourceDir + "/scenarios/paper_case1_full_hover.toml");
+  const auto at = hover.find("[reference]");
+  ASSERT_NE(at, std::string::npos);
+  hover.insert(hover.find('\n', at) + 1, "back_start_s = 5.0\n");
+  try {
+    LoadScenarioFromString(hover, "hover.toml");
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(Contains(e.what(), "unknown field reference.back_start_s"));
+  }
+  ConfigErrorInfo i;
+  Scenario c = LoadScenario(kCase1);
+  c.reference.back_start_s = 5.0;
+  ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(c); }, &i));
+  EXPECT_EQ(i.field, "reference.back_start_s");
+  EXPECT_TRUE(Contains(i.expected, "it applies to type = \"transition\" only")) << i.expected;
 }
 
 TEST(ScenarioValidateTest, ACrossFieldErrorFromAFileIsLocatedAtTheFieldItNames) {

@@ -765,3 +765,63 @@ TEST(CliTest, AFolderTricertDidNotWriteIsNotOverwritten) {
   EXPECT_NE(r.err.find("tricert did not write"), std::string::npos) << Describe(r);
   EXPECT_EQ(ReadText(dir / "mine" / "notes.txt"), "keep");
 }
+
+// ---- PID on a transition scenario: refused by simulate, skipped by run and compare ----
+
+/// scenarios/transition.toml with a [pid] table (paper_case1_full.toml's), in `dir`.
+fs::path TransitionWithPid(const fs::path& dir) {
+  std::string text = ReadText("scenarios/transition.toml");
+  const std::string full = ReadText("scenarios/paper_case1_full.toml");
+  const auto at = full.find("[pid]");
+  EXPECT_NE(at, std::string::npos);
+  text += "\n" + full.substr(at);
+  const fs::path file = dir / "transition_pid.toml";
+  WriteText(file, text);
+  return file;
+}
+
+const std::string kNoTransitionPid = "the PID baseline has no transition";
+
+TEST(CliTest, SimulateRefusesPidOnATransitionScenarioWithTheReason) {
+  const fs::path dir = FreshDir();
+  // GIVEN the transition scenario with a [pid] table WHEN simulated with --gains PID
+  const fs::path out = dir / "out";
+  const CliRun r = Tricert({"simulate", TransitionWithPid(dir).string(), "--gains", "PID", "--out", out.string()}, dir);
+  // THEN bad input (exit 2) naming the reason, and nothing written
+  EXPECT_EQ(r.exit_code, 2) << Describe(r);
+  EXPECT_NE(r.err.find("--gains PID: expected a BLF gain set"), std::string::npos) << Describe(r);
+  EXPECT_NE(r.err.find(kNoTransitionPid), std::string::npos) << Describe(r);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliTest, CompareSkipsPidOnATransitionScenarioAndSaysWhy) {
+  const fs::path dir = FreshDir();
+  // GIVEN the transition scenario with a [pid] table WHEN compared
+  const fs::path cmp = dir / "cmp";
+  const CliRun r = Tricert({"compare", TransitionWithPid(dir).string(), "--out", cmp.string()}, dir);
+  // THEN the BLF gain sets are flown, PID is listed as skipped with the reason (console and
+  // compare.json), and it has no folder
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("PID: skipped (the transition manager flies the BLF channels; " + kNoTransitionPid + ")"), std::string::npos) << Describe(r);
+  for (const char* c : {"IAOBS", "BS"}) EXPECT_TRUE(fs::exists(cmp / c / "result.json")) << c;
+  EXPECT_FALSE(fs::exists(cmp / "PID"));
+  const auto j = nlohmann::json::parse(ReadText(cmp / "compare.json"));
+  ASSERT_TRUE(j["skipped"].contains("PID")) << j.dump(2);
+  EXPECT_NE(j["skipped"]["PID"].get<std::string>().find(kNoTransitionPid), std::string::npos);
+  EXPECT_EQ(j["verdicts"].size(), 2u);
+}
+
+TEST(CliTest, RunSkipsPidOnATransitionScenarioAndSaysWhy) {
+  const fs::path dir = FreshDir();
+  // GIVEN the transition scenario with a [pid] table WHEN run (every controller, both modes)
+  const fs::path out = dir / "run";
+  const CliRun r = Tricert({"run", TransitionWithPid(dir).string(), "--jobs", "2", "--out", out.string()}, dir);
+  // THEN the four BLF flights fly, the PID is skipped with the reason, and has no folder
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  EXPECT_NE(r.out.find("transition: PID skipped (the transition manager flies the BLF channels; " + kNoTransitionPid + ")"), std::string::npos) << Describe(r);
+  for (const char* f : {"IAOBS-continuous", "IAOBS-sampled", "BS-continuous", "BS-sampled"}) {
+    EXPECT_TRUE(fs::exists(out / "transition" / f / "result.json")) << f;
+  }
+  EXPECT_FALSE(fs::exists(out / "transition" / "PID-sampled"));
+  EXPECT_FALSE(fs::exists(out / "transition" / "PID-continuous"));
+}

@@ -10,5 +10,6 @@ set_source_files_properties(interval_proof_test.cc PROPERTIES COMPILE_OPTIONS -f
 tricert_add_test(verify_attainability_test SOURCES attainability_test.cc LIBS tricert_verify GTest::gmock)
 tricert_add_test(verify_flight_attainability_test SOURCES flight_attainability_test.cc LIBS tricert_verify)
 tricert_add_test(verify_transition_test SOURCES transition_test.cc LIBS tricert_verify tricert_reports)
+tricert_add_test(verify_back_transition_test SOURCES back_transition_test.cc LIBS tricert_verify tricert_reports)
 tricert_add_test(verify_verdict_test SOURCES verdict_test.cc LIBS tricert_verify)
 tricert_add_test(verify_check_flight_test SOURCES check_flight_test.cc LIBS tricert_verify tricert_reports)
