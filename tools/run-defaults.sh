@@ -3,7 +3,7 @@
 # each scenario in both modes (the paper's cases on the control-oriented model and on the
 # full vehicle, the transition and the back-transition, the certified hover), printing the
 # barrier and the requirements verdict of each flight; outputs under out/ (or $1): one folder per flight with
-# trajectory.csv, result.json and verdict.json, and summary.json. About 8 s after the build
+# trajectory.csv, result.json and verdict.json, and summary.json. About 5 s after the build
 # on 2 cores (flights two at a time, tricert run --jobs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
