@@ -17,6 +17,26 @@ struct Sample;
 struct Scenario;
 struct SimulationResult;
 
+/// The back-transition (reference.back_start_s given): when it started, when the
+/// commanded tilt was back at 0 (within 1 mrad), when x was handed back (checked again
+/// from then on), and what it took. (Outside TransitionSummary: clang 14, the fuzz build,
+/// cannot default-construct a nested class with default member initializers through a
+/// std::optional member of the enclosing class.)
+struct BackTransitionSummary {
+  double commanded_s{0};                 ///< reference.back_start_s
+  std::optional<double> start_s;         ///< first sample of the back-transition
+  std::optional<double> tilt_back_s;     ///< first sample in it with |tilt command| <= 1 mrad
+  std::optional<double> handed_back_s;   ///< first sample of the hover after it
+  std::optional<double> duration_s;      ///< handed_back_s - start_s
+  double duration_bound_s{0};            ///< the scenario's max_back_transition_s
+  double airspeed_at_start_m_s{0};       ///< the last sample before it (the cruise)
+  double start_altitude_m{0};            ///< true h at its start [m]
+  double max_drop_below_start_m{0};      ///< max(h(start) - h) from its start on, >= 0
+  double blend_airspeed_m_s{0};          ///< the final airspeed must be below it
+  double final_ground_speed_m_s{0};      ///< |(x', y', h')| at the end
+  double final_x_hold_error_m{0};        ///< true x - the x hold at the end
+};
+
 /// Phases in the order hover, P1, P2, fixed-wing, back-transition (controller/status.h
 /// bits), hover after the back-transition's hand-back.
 inline constexpr int kNumTransitionPhases = 6;
@@ -41,23 +61,8 @@ struct TransitionSummary {
   double final_pitch_rad{0};          ///< true pitch at the end (compare: model::SolveLevelTrim)
   double cruise_airspeed_min_m_s{0}, cruise_airspeed_max_m_s{0};
   std::optional<double> x_released_s;  ///< the x channel's barrier is checked until then
-  /// The back-transition (reference.back_start_s given): when it started, when the
-  /// commanded tilt was back at 0 (within 1 mrad), when x was handed back (checked again
-  /// from then on), and what it took.
-  struct Back {
-    double commanded_s{0};                 ///< reference.back_start_s
-    std::optional<double> start_s;         ///< first sample of the back-transition
-    std::optional<double> tilt_back_s;     ///< first sample in it with |tilt command| <= 1 mrad
-    std::optional<double> handed_back_s;   ///< first sample of the hover after it
-    std::optional<double> duration_s;      ///< handed_back_s - start_s
-    double duration_bound_s{0};            ///< the scenario's max_back_transition_s
-    double airspeed_at_start_m_s{0};       ///< the last sample before it (the cruise)
-    double start_altitude_m{0};            ///< true h at its start [m]
-    double max_drop_below_start_m{0};      ///< max(h(start) - h) from its start on, >= 0
-    double blend_airspeed_m_s{0};          ///< the final airspeed must be below it
-    double final_ground_speed_m_s{0};      ///< |(x', y', h')| at the end
-    double final_x_hold_error_m{0};        ///< true x - the x hold at the end
-  };
+  /// The back-transition (BackTransitionSummary), when reference.back_start_s is given.
+  using Back = BackTransitionSummary;
   std::optional<Back> back;
   std::array<double, kNumTransitionPhases> phase_duration_s{};
   /// Max true |e1|/kb per phase and channel; nullopt where the channel was not checked.
