@@ -112,7 +112,7 @@ class FullVehicle final : public HostPlant {
     h.allocation_shortfall = out.shortfall;
     h.allocated = true;
     h.allocation_achieved = out.achieved;
-    ObserverInput(x, u.tilt_commanded, out, &h);
+    ObserverInput(x, in.airspeed_m_s, u.tilt_commanded, out, &h);
     return h;
   }
 
@@ -155,8 +155,8 @@ class FullVehicle final : public HostPlant {
  private:
   /// The observers' known input (Scenario::observer_feed): the force and moments, in the
   /// body frame, of the commanded or the present actuators.
-  void ObserverInput(const double* x, bool tilt_commanded, const controller::AllocationOutput<double>& out,
-                     HeldInput* h) const {
+  void ObserverInput(const double* x, double airspeed_m_s, bool tilt_commanded,
+                     const controller::AllocationOutput<double>& out, HeldInput* h) const {
     using namespace model::full_state;
     controller::AllocationOutput<double> act = out;
     std::array<double, 4> wrench = out.achieved;  // thrust along -z_b, Mx, My, Mz
@@ -164,7 +164,7 @@ class FullVehicle final : public HostPlant {
       for (int i = 0; i < 3; ++i) act.rotor_speed_rad_s[i] = x[kRotor0 + i];
       for (int i = 0; i < 2; ++i) act.tilt_rad[i] = x[kTilt0 + i];
       for (int i = 0; i < 2; ++i) act.elevon_rad[i] = x[kElevonL + i];
-      wrench = allocator_.CalcProducedWrench(act, Airspeed(x));
+      wrench = allocator_.CalcProducedWrench(act, airspeed_m_s);
     }
     model::ActuatorCommand a;
     a.rotor_speed_rad_s = act.rotor_speed_rad_s;

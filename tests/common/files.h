@@ -22,4 +22,14 @@ inline std::string ReadText(const std::filesystem::path& path) {
   return ss.str();
 }
 
+/// The file's text with the first `from` replaced by `to`; "" when `from` is not there (the
+/// caller's load then fails, naming the file).
+inline std::string ReadTextWithLine(const std::filesystem::path& path, const std::string& from,
+                                    const std::string& to) {
+  std::string text = ReadText(path);
+  const auto at = text.find(from);
+  if (at == std::string::npos) return "";
+  return text.replace(at, from.size(), to);
+}
+
 }  // namespace tricert::testing

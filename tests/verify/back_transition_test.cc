@@ -21,7 +21,6 @@ namespace tricert::verify {
 namespace {
 
 using tricert::testing::kSourceDir;
-using tricert::testing::ReadText;
 
 const std::string kBack = kSourceDir + "/scenarios/back_transition.toml";
 
@@ -39,10 +38,8 @@ CheckedFlight Fly(const sim::Scenario& s, std::optional<sim::Mode> mode = std::n
 
 /// The shipped file with one line replaced (the test fails if the line is not there).
 std::string WithLine(const std::string& from, const std::string& to) {
-  std::string text = ReadText(kBack);
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const std::string text = testing::ReadTextWithLine(kBack, from, to);
+  EXPECT_FALSE(text.empty()) << from;
   return text;
 }
 

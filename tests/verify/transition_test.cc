@@ -23,7 +23,6 @@ namespace tricert::verify {
 namespace {
 
 using tricert::testing::kSourceDir;
-using tricert::testing::ReadText;
 
 const std::string kTransition = kSourceDir + "/scenarios/transition.toml";
 
@@ -43,10 +42,8 @@ CheckedFlight Fly(const sim::Scenario& s, const std::string& gains = "",
 
 /// The shipped file with one line replaced (the test fails if the line is not there).
 std::string WithLine(const std::string& from, const std::string& to) {
-  std::string text = ReadText(kTransition);
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
+  const std::string text = testing::ReadTextWithLine(kTransition, from, to);
+  EXPECT_FALSE(text.empty()) << from;
   return text;
 }
 
