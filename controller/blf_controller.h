@@ -16,6 +16,7 @@
 
 #include "controller/blf_channel.h"
 #include "controller/command_filter.h"
+#include "controller/path.h"
 #include "controller/status.h"
 
 namespace tricert::controller {
@@ -85,6 +86,11 @@ struct Reference {
   /// The air-data system's wind estimate, NED [m/s]: the transition manager's air data are
   /// the measured velocity minus it. Zero: no estimate (air data = ground velocity).
   std::array<T, 3> wind_ned_m_s{};
+  /// The horizontal path of a transition flight (controller/path.h): active, the transition
+  /// controller's position channels are along-track and cross-track, and its heading
+  /// reference is the path's course (yaw above is then unused). The BLF and PID controllers
+  /// ignore it.
+  PathLeg<T> path{};
 };
 
 /// What the transition manager adds to a controller's output (inactive for the BLF and PID
@@ -97,6 +103,11 @@ struct TransitionCommand {
   T airspeed_m_s{0};         ///< the airspeed the manager measured [m/s]
   T blend{0};                ///< outer-loop blend factor in [0, 1] (0 multicopter, 1 fixed-wing)
   std::array<T, 3> aero_ned_N{};  ///< the wing's known force used (observers' known input) [N]
+  /// Path flights (Reference::path): the course of the position channels' frame, and the
+  /// kinematic acceleration of that frame along and across it (controller/path.h:
+  /// kappa s' v_n, -kappa s' v_t), which the observers' known input includes.
+  T path_course_rad{0};
+  std::array<T, 2> path_accel{};
 };
 
 template <typename T>

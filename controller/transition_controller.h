@@ -29,6 +29,25 @@ struct TransitionControllerState {
   TransitionState<T> manager{};
 };
 
+/// The position channels' coordinates (x, then y: position, velocity) of a measurement and
+/// of the reference: NED when Reference::path is inactive; on a path, along-track s with
+/// v_t and cross-track e with v_n (controller/path.h), the frame's course chi at the closest
+/// point, its kinematic accelerations (v_t' - a_t, v_n' - a_n) = (kappa s' v_n,
+/// -kappa s' v_t) and the law's feed-forward of them. The simulator computes the true errors
+/// with the same function.
+template <typename T>
+struct PathCoordinates {
+  std::array<T, 4> x{};       ///< x1, x2 of the x channel, then of the y channel
+  std::array<T, 4> r{};       ///< their references r, r'
+  T course{0};                ///< the frame's course [rad] (0: NED)
+  std::array<T, 2> accel{};   ///< the frame's kinematic acceleration, along and across [m/s^2]
+  /// The law's feed-forward of it: with the path's curvature averaged over its
+  /// entry_length_m (path.h SmoothedCurvature); = accel on a straight leg.
+  std::array<T, 2> feed_forward{};
+};
+template <typename T>
+PathCoordinates<T> PathCoordinatesOf(const Measurement<T>& y, const Reference<T>& ref) noexcept;
+
 template <typename T>
 class TransitionController : private VehicleTerms<T> {
   using VehicleTerms<T>::m_, VehicleTerms<T>::g_, VehicleTerms<T>::sin_limit_,

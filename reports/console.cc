@@ -74,6 +74,17 @@ std::vector<std::string> TransitionLines(const sim::TransitionSummary& t) {
                   FormatMeasured(b.final_ground_speed_m_s, 3) + " m/s, x - hold " +
                   FormatMeasured(b.final_x_hold_error_m, 3) + " m");
   }
+  if (t.turn) {
+    const sim::TurnSummary& u = *t.turn;
+    const auto deg = [](const std::optional<double>& v) { return v ? FormatMeasured(*v * kRadToDeg, 3) : std::string("-"); };
+    out.push_back("turn of " + FormatMeasured(u.angle_rad * kRadToDeg, 4) + " deg on R = " + FormatNumber(u.radius_m) +
+                  " m: on the arc from t = " + Opt(u.arc_start_s) + " s, final leg from t = " + Opt(u.arc_end_s) +
+                  " s; mid-arc bank " + deg(u.mean_bank_rad) + " deg (coordinated " +
+                  FormatMeasured(u.coordinated_bank_rad * kRadToDeg, 3) + " deg, range " + deg(u.min_bank_rad) + " to " +
+                  deg(u.max_bank_rad) + "); max cross-track " + FormatMeasured(u.max_cross_track_m, 3) +
+                  " m; heading at the end " + FormatMeasured(u.final_yaw_error_rad * kRadToDeg, 3) +
+                  " deg off the final course");
+  }
   for (const auto& w : t.not_completed) out.push_back("transition not completed: " + w);
   return out;
 }

@@ -358,6 +358,20 @@ nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t) {
             {"final_ground_speed_m_s", b.final_ground_speed_m_s},
             {"final_x_hold_error_m", b.final_x_hold_error_m}};
   }
+  json turn = nullptr;
+  if (t.turn) {
+    const sim::TurnSummary& u = *t.turn;
+    const auto deg = [&](const std::optional<double>& v) { return v ? json(*v * kRadToDeg) : json(nullptr); };
+    turn = {{"angle_deg", u.angle_rad * kRadToDeg},
+            {"radius_m", u.radius_m},
+            {"coordinated_bank_deg", u.coordinated_bank_rad * kRadToDeg},
+            {"arc_start_s", opt(u.arc_start_s)},
+            {"arc_end_s", opt(u.arc_end_s)},
+            {"mid_arc_bank_deg", {{"mean", deg(u.mean_bank_rad)}, {"min", deg(u.min_bank_rad)}, {"max", deg(u.max_bank_rad)}}},
+            {"max_cross_track_m", u.max_cross_track_m},
+            {"final_course_deg", u.final_course_rad * kRadToDeg},
+            {"final_yaw_error_deg", u.final_yaw_error_rad * kRadToDeg}};
+  }
   return {{"completed", t.completed},
           {"not_completed", t.not_completed},
           {"start_s", opt(t.start_s)},
@@ -377,6 +391,7 @@ nlohmann::ordered_json TransitionJson(const sim::TransitionSummary& t) {
                         {"stated_bound_m", t.altitude_loss_bound_m}}},
           {"x_released_s", opt(t.x_released_s)},
           {"back_transition", back},
+          {"turn", turn},
           {"phases", phases},
           {"saturation_after_start_s", {{"allocation_short", t.allocation_short_s},
                                         {"elevon_at_limit", t.elevon_at_limit_s},

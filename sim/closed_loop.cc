@@ -52,7 +52,8 @@ ClosedLoop::ClosedLoop(const Scenario& s, const std::string& controller, std::ui
       plant_(MakeHostPlant(s)),
       controller_(MakeController(s, controller)),
       meas_rng_(Streams<12>(seed, kMeasurementStream)),
-      input_rng_(Streams<4>(seed, kInputStream)) {
+      input_rng_(Streams<4>(seed, kInputStream)),
+      path_(s.reference.Path()) {
   const auto& n = s.noise;
   for (int i = 0; i < 3; ++i) {
     meas_std_[2 * i] = n.position_std_m;
@@ -71,6 +72,7 @@ controller::Reference<double> ClosedLoop::ReferenceAt(double t) const {
   controller::Reference<double> r;
   scenario_.reference.At(t, &r.pos, &r.pos_dot);
   r.yaw = scenario_.reference.yaw_rad;
+  r.path = path_;
   r.airspeed_m_s = scenario_.reference.AirspeedAt(t);
   if (scenario_.transition && scenario_.transition->wind_known) r.wind_ned_m_s = scenario_.wind_ned_m_s;
   return r;

@@ -90,6 +90,7 @@ class ClosedLoop {
   std::unique_ptr<HostController> controller_;
   std::array<CounterRng, 12> meas_rng_;
   std::array<CounterRng, 4> input_rng_;
+  controller::PathLeg<double> path_;  ///< scenario_.reference.Path(), once
   std::array<double, 12> meas_std_{};
   std::array<double, 4> input_std_{};
   std::int64_t held_sample_{0};

@@ -14,6 +14,7 @@
 #include "controller/allocation.h"
 #include "controller/gains.h"
 #include "controller/transition_config.h"
+#include "controller/transition_controller.h"
 #include "model/aerodynamics.h"
 #include "model/vehicle_validation.h"
 
@@ -22,6 +23,22 @@ namespace tricert::sim {
 using model::kNumChannels;
 
 const char* ModeName(Mode m) { return m == Mode::kContinuous ? "continuous" : "sampled"; }
+
+controller::PathLeg<double> ReferenceConfig::Path() const {
+  controller::PathLeg<double> p;
+  if (type != "transition") return p;
+  p.active = true;
+  p.north_m = x_m;
+  p.east_m = y_m;
+  p.course_rad = yaw_rad;
+  if (turn_angle_rad != 0.0) {
+    p.turn_at_m = turn_at_m;
+    p.radius_m = turn_radius_m;
+    p.turn_angle_rad = turn_angle_rad;
+    p.entry_length_m = turn_entry_m;
+  }
+  return p;
+}
 
 void ReferenceConfig::At(double t, std::array<double, 3>* pos,
                          std::array<double, 3>* pos_dot) const {
@@ -379,6 +396,14 @@ Scenario Read(ConfigReader& root) {
       r.start_s = t.Number("start_s");
       r.airspeed_m_s = t.Number("airspeed_m_s");
       if (t.Has("back_start_s")) r.back_start_s = t.Number("back_start_s");
+      if (t.Has("turn_at_m") || t.Has("turn_radius_m") || t.Has("turn_angle_deg") || t.Has("turn_angle_rad") ||
+          t.Has("turn_entry_m")) {
+        // The turn leg: all four or none (a turn without its radius is not a default).
+        r.turn_at_m = t.Number("turn_at_m");
+        r.turn_radius_m = t.Number("turn_radius_m");
+        r.turn_angle_rad = t.Angle("turn_angle");
+        r.turn_entry_m = t.Number("turn_entry_m");
+      }
     }
     t.Finish();
   }
@@ -551,9 +576,17 @@ void ValidateOrThrow(const ReferenceConfig& r, std::string_view where) {
     Check(where, "start_s", r.start_s, Range::NonNegative(), "s");
     Check(where, "airspeed_m_s", r.airspeed_m_s, Range::Open(0, 100), "m/s");
     if (r.back_start_s) Check(where, "back_start_s", *r.back_start_s, Range::Above(r.start_s), "s", "start_s");
-  } else if (r.back_start_s) {
-    FailField(where, "back_start_s", FormatNumber(*r.back_start_s) + " s",
-              "no value: it applies to type = \"transition\" only (got \"" + r.type + "\")");
+    Check(where, "turn_angle_rad", r.turn_angle_rad, Range::Closed(-std::numbers::pi, std::numbers::pi), "rad");
+    if (r.turn_angle_rad != 0.0) {
+      Check(where, "turn_at_m", r.turn_at_m, Range::NonNegative(), "m");
+      Check(where, "turn_radius_m", r.turn_radius_m, Range::Closed(1.0, 1e5), "m");
+      Check(where, "turn_entry_m", r.turn_entry_m, Range::RightOpen(0, r.turn_radius_m * std::abs(r.turn_angle_rad)),
+            "m", "the arc's length turn_radius_m |turn_angle_rad|");
+    }
+  } else {
+    const std::string why = "no value: it applies to type = \"transition\" only (got \"" + r.type + "\")";
+    if (r.back_start_s) FailField(where, "back_start_s", FormatNumber(*r.back_start_s) + " s", why);
+    if (r.turn_angle_rad != 0.0) FailField(where, "turn_angle_rad", FormatNumber(r.turn_angle_rad) + " rad", why);
   }
 }
 
@@ -676,6 +709,17 @@ void ValidateOrThrow(const Scenario& s) {
                     "cruise_airspeed_max_m_s] = [" + FormatNumber(ts.cruise_airspeed_min_m_s) + ", " +
                     FormatNumber(ts.cruise_airspeed_max_m_s) + "] m/s");
     }
+    if (s.reference.turn_angle_rad != 0.0) {
+      // The path coordinates are exact for |e| < R (controller/path.h): R well outside the
+      // cross-track barrier; and the coordinated bank at the cruise airspeed,
+      // atan(V^2 / (g R)), inside the attitude limit, or the turn is not flyable as commanded.
+      const double r_min = 10.0 * s.kb[model::kY];
+      const double bank_limit = s.controller.attitude_limit_rad;
+      const double r_bank = v * v / (s.vehicle.gravity_m_s2 * std::tan(bank_limit));
+      Check("reference", "turn_radius_m", s.reference.turn_radius_m, Range::Closed(std::max(r_min, r_bank), 1e5), "m",
+            "10 barrier.y_m and the radius whose coordinated bank at reference.airspeed_m_s is "
+            "controller.attitude_limit");
+    }
   }
   // [barrier]
   const char* kb_keys[6] = {"altitude_m", "x_m", "y_m", "roll_rad", "pitch_rad", "yaw_rad"};
@@ -701,8 +745,18 @@ void ValidateOrThrow(const Scenario& s) {
   }
   std::array<double, 3> ref{}, ref_dot{};
   s.reference.At(0.0, &ref, &ref_dot);
+  std::array<double, 3> e0{x[0] - ref[0], x[2] - ref[1], x[4] - ref[2]};
+  if (s.reference.type == "transition") {
+    // The transition controller's x and y errors are along and across its path.
+    controller::Reference<double> r;
+    r.pos = ref;
+    r.path = s.reference.Path();
+    const auto pc = controller::PathCoordinatesOf(x, r);
+    e0[1] = pc.x[0] - pc.r[0];
+    e0[2] = pc.x[2] - pc.r[2];
+  }
   for (int i = 0; i < 3; ++i) {
-    const double e = std::abs(x[2 * i] - ref[i]);
+    const double e = std::abs(e0[i]);
     if (!(e < s.kb[i])) {
       FailField("initial", pos_keys[i], FormatNumber(x[2 * i]) + " m",
                 "|e1(0)| < kb = " + FormatNumber(s.kb[i]) + " m: the " + model::ChannelName(i) +

@@ -79,7 +79,21 @@ struct ReferenceConfig {
   /// vehicle comes back to hover (the back-transition, controller/transition_manager.h) [s],
   /// after start_s, inside the flight and a multiple of the sample period.
   std::optional<double> back_start_s;
+  /// transition only, optional: the coordinated-turn leg of the path (controller/path.h). The
+  /// path starts at (x_m, y_m) on the course yaw_rad; the arc starts turn_at_m along it, has
+  /// the radius turn_radius_m and turns by turn_angle_rad (> 0 right, |.| <= pi); then the
+  /// final leg. turn_angle_rad = 0: the path is the straight line. All four turn fields are
+  /// given together.
+  double turn_at_m{0.0};
+  double turn_radius_m{0.0};
+  double turn_angle_rad{0.0};
+  /// The length over which the law's centripetal feed-forward ramps across each tangent
+  /// point (controller/path.h entry_length_m) [m], in [0, the arc's length).
+  double turn_entry_m{0.0};
 
+  /// The path of a "transition" reference (inactive for the others): the position channels
+  /// of the transition controller are along-track and cross-track on it.
+  controller::PathLeg<double> Path() const;
   /// Position reference and its derivative at t (h_d, x_d, y_d).
   void At(double t, std::array<double, 3>* pos, std::array<double, 3>* pos_dot) const;
   /// The commanded airspeed at t: airspeed_m_s from start_s on, until back_start_s if

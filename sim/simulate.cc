@@ -6,6 +6,7 @@
 #include "common/config_reader.h"
 #include "common/errors.h"
 #include "controller/allocation.h"
+#include "controller/transition_controller.h"
 
 namespace tricert::sim {
 
@@ -123,15 +124,37 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   xdot.resize(static_cast<std::size_t>(plant.size()));
   plant.Derivative(t, x, u, s.d_injected, loop.segment_t(), xdot.data());
   const model::PlantState rate = plant.ControlViewRate(x, xdot.data());
+  // The channels' true x1 and x2' (NED; along and across the path on a transition flight).
+  std::array<double, 6> x1{}, x2{}, x2_dot{};
+  for (int i = 0; i < 3; ++i) {
+    x1[i] = s.x[2 * i];
+    x2[i] = s.x[2 * i + 1];
+    x2_dot[i] = rate[2 * i + 1];
+  }
+  if (sc.reference.type == "transition") {
+    const auto pc = controller::PathCoordinatesOf(s.x, loop.ReferenceAt(t));
+    const auto acc = controller::ToPathFrame(pc.course, rate[3], rate[5]);
+    for (int j = 0; j < 2; ++j) {
+      x1[1 + j] = pc.x[2 * j];
+      x2[1 + j] = pc.x[2 * j + 1];
+      x2_dot[1 + j] = acc[j] + pc.accel[j];
+    }
+  }
+  for (int i = 3; i < n; ++i) {
+    x1[i] = s.x[2 * i];
+    x2[i] = s.x[2 * i + 1];
+    x2_dot[i] = rate[2 * i + 1];
+  }
   for (int i = 0; i < n; ++i) {
     s.ref[i] = out.input[i].r;
-    s.e1_true[i] = s.x[2 * i] - out.input[i].r;
+    s.e1_true[i] = x1[i] - out.input[i].r;
+    s.x2_true[i] = x2[i];
     s.e1_meas[i] = out.channel[i].e1;
     s.ref_dot[i] = out.input[i].r_dot;
     s.xc_dot[i] = out.channel[i].xc_dot;
     s.input_mismatch[i] = out.v_applied[i] - out.channel[i].v;
     s.d_hat[i] = out.channel[i].dhat;
-    s.d_effective[i] = rate[2 * i + 1] - a[i] * s.x[2 * i + 1] - out.v_applied[i];
+    s.d_effective[i] = x2_dot[i] - a[i] * x2[i] - out.v_applied[i];
   }
   s.attitude_cmd = out.attitude_cmd;
   s.u1_N = out.u1_N;

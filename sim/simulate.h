@@ -29,6 +29,9 @@ struct Sample {
   std::array<double, 6> ref{};          ///< h_d, x_d, y_d, then the filtered phi, theta, psi refs
   std::array<double, 3> attitude_cmd{}; ///< phi_d, theta_d, psi_d before the command filter
   std::array<double, 6> e1_true{};      ///< true x1 - r
+  /// The channels' true x2: x's velocities, except on a transition flight's path, where x and
+  /// y are along-track and cross-track (controller/path.h: v_t, v_n).
+  std::array<double, 6> x2_true{};
   std::array<double, 6> e1_meas{};      ///< measured x1 - r (what the controller used)
   std::array<double, 6> ref_dot{};      ///< the references' derivatives r'
   std::array<double, 6> xc_dot{};       ///< each channel's filter output xc' (BLF; 0 for PID)

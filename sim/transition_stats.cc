@@ -53,10 +53,20 @@ const char* TransitionPhaseName(int phase) {
   return phase >= 0 && phase < kNumTransitionPhases ? kNames[phase] : "?";
 }
 
-TransitionMonitor::TransitionMonitor(const Scenario& s) : s_(s) {
+TransitionMonitor::TransitionMonitor(const Scenario& s) : s_(s), path_(s.reference.Path()) {
   sum_.altitude_loss_bound_m = s.transition->max_altitude_loss_m;
   sum_.cruise_airspeed_min_m_s = s.transition->cruise_airspeed_min_m_s;
   sum_.cruise_airspeed_max_m_s = s.transition->cruise_airspeed_max_m_s;
+  if (s.reference.turn_angle_rad != 0.0) {
+    TurnSummary turn;
+    turn.angle_rad = s.reference.turn_angle_rad;
+    turn.radius_m = s.reference.turn_radius_m;
+    const double v = s.reference.airspeed_m_s;
+    turn.coordinated_bank_rad =
+        std::copysign(std::atan(v * v / (s.vehicle.gravity_m_s2 * turn.radius_m)), turn.angle_rad);
+    turn.final_course_rad = s.reference.yaw_rad + turn.angle_rad;
+    sum_.turn = turn;
+  }
   if (s.reference.back_start_s) {
     sum_.back.emplace();
     sum_.back->commanded_s = *s.reference.back_start_s;
@@ -89,6 +99,23 @@ void TransitionMonitor::Add(const Sample& smp, double dt) {
     if (b->start_s) b->max_drop_below_start_m = std::max(b->max_drop_below_start_m, b->start_altitude_m - h);
     b->final_ground_speed_m_s = std::sqrt(smp.x[1] * smp.x[1] + smp.x[3] * smp.x[3] + smp.x[5] * smp.x[5]);
     b->final_x_hold_error_m = smp.e1_true[model::kX];
+  }
+  if (auto& u = sum_.turn) {
+    const auto p = controller::ClosestPathPoint(path_, smp.x[2], smp.x[4]);
+    const double arc_s = p.s - s_.reference.turn_at_m;  // along the arc from its start
+    const double arc_len = u->radius_m * std::abs(u->angle_rad);
+    if (arc_s > 0 && !u->arc_start_s) u->arc_start_s = t;
+    if (arc_s > arc_len && !u->arc_end_s) u->arc_end_s = t;
+    if (u->arc_start_s) u->max_cross_track_m = std::max(u->max_cross_track_m, std::abs(p.e));
+    if (arc_s > 0.25 * arc_len && arc_s < 0.75 * arc_len) {
+      const double phi = smp.x[6];
+      bank_sum_ += phi;
+      ++bank_n_;
+      u->mean_bank_rad = bank_sum_ / bank_n_;
+      u->min_bank_rad = std::min(u->min_bank_rad.value_or(phi), phi);
+      u->max_bank_rad = std::max(u->max_bank_rad.value_or(phi), phi);
+    }
+    u->final_yaw_error_rad = smp.x[10] - u->final_course_rad;
   }
   sum_.phase_duration_s[phase] += dt;
   if (phase >= 1 && !sum_.start_s) sum_.start_s = t;
@@ -143,6 +170,11 @@ TransitionSummary TransitionMonitor::Finish(double t_end, double duration_s) con
                   ", " + FormatNumber(t.cruise_airspeed_max_m_s) + "] m/s");
   }
   if (t.back && t.back->start_s) FinishBack(t, &why);
+  if (t.turn && !t.turn->arc_end_s) {
+    why.push_back(t.turn->arc_start_s ? "the turn never reached its final leg (on the arc from t = " +
+                                            FormatMeasured(*t.turn->arc_start_s, 4) + " s)"
+                                      : std::string("the turn never started"));
+  }
   if (t.max_drop_below_start_m > t.altitude_loss_bound_m) {
     why.push_back("altitude loss " + FormatMeasured(t.max_drop_below_start_m, 3) + " m above the stated bound " +
                   FormatNumber(t.altitude_loss_bound_m) + " m");

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "controller/path.h"
+
 namespace tricert::sim {
 
 struct Sample;
@@ -35,6 +37,24 @@ struct BackTransitionSummary {
   double blend_airspeed_m_s{0};          ///< the final airspeed must be below it
   double final_ground_speed_m_s{0};      ///< |(x', y', h')| at the end
   double final_x_hold_error_m{0};        ///< true x - the x hold at the end
+};
+
+/// The coordinated-turn leg (reference.turn_angle_rad != 0; controller/path.h), from the
+/// true position's closest point on the path: when the vehicle was on the arc, how it banked
+/// there against the coordinated bank atan(V^2 / (g R)) at the commanded airspeed, and its
+/// heading at the end against the final course. (Namespace scope: see BackTransitionSummary.)
+struct TurnSummary {
+  double angle_rad{0};                  ///< reference.turn_angle_rad (> 0 right)
+  double radius_m{0};                   ///< reference.turn_radius_m
+  double coordinated_bank_rad{0};       ///< sign(angle) atan(V^2 / (g R)), V = reference.airspeed_m_s
+  std::optional<double> arc_start_s;    ///< first sample with the closest point on the arc
+  std::optional<double> arc_end_s;      ///< first sample on the final leg
+  /// Mean and extremes of the true roll over the middle half of the arc's length (the entry
+  /// and exit transients excluded); nullopt: no sample there.
+  std::optional<double> mean_bank_rad, min_bank_rad, max_bank_rad;
+  double max_cross_track_m{0};          ///< max |e| (true) from the arc's start on
+  double final_course_rad{0};           ///< reference.yaw_rad + angle_rad
+  double final_yaw_error_rad{0};        ///< true yaw - final course at the end
 };
 
 /// Phases in the order hover, P1, P2, fixed-wing, back-transition (controller/status.h
@@ -64,6 +84,9 @@ struct TransitionSummary {
   /// The back-transition (BackTransitionSummary), when reference.back_start_s is given.
   using Back = BackTransitionSummary;
   std::optional<Back> back;
+  /// The coordinated-turn leg, when reference.turn_angle_rad != 0: TRANS then also needs
+  /// the final leg reached.
+  std::optional<TurnSummary> turn;
   std::array<double, kNumTransitionPhases> phase_duration_s{};
   /// Max true |e1|/kb per phase and channel; nullopt where the channel was not checked.
   std::array<std::array<std::optional<double>, 6>, kNumTransitionPhases> max_barrier_ratio{};
@@ -88,6 +111,9 @@ class TransitionMonitor {
 
  private:
   const Scenario& s_;
+  controller::PathLeg<double> path_;
+  double bank_sum_{0};
+  int bank_n_{0};
   TransitionSummary sum_;
   bool first_{true};
 };

@@ -30,7 +30,7 @@ std::vector<EnvelopeReport> MonitorFlightEnvelopes(const sim::Scenario& sc, cons
       if (smp.released_mask & (1u << i)) break;
       cs.t.push_back(smp.t);
       cs.e1.push_back(smp.e1_true[i]);
-      cs.x2.push_back(smp.x[2 * i + 1]);
+      cs.x2.push_back(smp.x2_true[i]);
       cs.r_dot.push_back(smp.ref_dot[i]);
       cs.d.push_back(smp.d_effective[i]);
       cs.d_hat.push_back(smp.d_hat[i]);

@@ -1,11 +1,12 @@
 // Tests of the transition flight (issue 3, deliverable 4): scenarios/transition.toml flown
 // closed loop (sim/simulate.h with controller/transition_controller.h), its summary
 // (sim/transition_stats.h), its requirement TRANS (verify/check_flight.h) and result.json
-// block, and the [transition] table's located errors. Each flight is 14 s of the full
-// vehicle (~20 ms in Release).
+// block, the [transition] table's located errors, and the coordinated-turn leg in cruise
+// (controller/path.h; issue 11). Each flight is 30 s of the full vehicle (~50 ms in Release).
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -172,7 +173,7 @@ TEST(TransitionTest, AHeadwindNeedsTheWindEstimate) {
 
 TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
   // GIVEN the flight stopped at 5 s, before the transition airspeed
-  std::string text = WithLine("duration_s = 14.0", "duration_s = 5.0");
+  std::string text = WithLine("duration_s = 30.0", "duration_s = 5.0");
   text.replace(text.find("steady_state_after_s = 10.0"), 27, "steady_state_after_s = 4.0");  // inside the flight
   const sim::Scenario s = sim::LoadScenarioFromString(text, "transition_5s.toml");
   const CheckedFlight f = Fly(s);
@@ -180,6 +181,86 @@ TEST(TransitionTest, TooShortAFlightDoesNotReachFullTilt) {
   EXPECT_FALSE(f.result.transition->full_tilt_s.has_value());
   EXPECT_FALSE(f.result.transition->completed);
   EXPECT_EQ(f.verdict, Verdict::kFail);
+}
+
+/// The summary's turn: reached the final leg on the final course, banked on the arc as a
+/// coordinated turn does, stayed on the path.
+void ExpectCoordinatedTurn(const sim::Scenario& s, const CheckedFlight& f) {
+  ASSERT_TRUE(f.result.transition.has_value());
+  const sim::TransitionSummary& t = *f.result.transition;
+  ASSERT_TRUE(t.turn.has_value());
+  const sim::TurnSummary& u = *t.turn;
+  // THEN the vehicle went onto the arc after full tilt and reached the final leg
+  ASSERT_TRUE(u.arc_start_s.has_value());
+  ASSERT_TRUE(u.arc_end_s.has_value());
+  EXPECT_GT(*u.arc_start_s, *t.full_tilt_s);
+  // the arc at ~V took its length / V (18 m/s, 251 m: 14 s)
+  const double arc_len = u.radius_m * std::abs(u.angle_rad);
+  EXPECT_NEAR(*u.arc_end_s - *u.arc_start_s, arc_len / s.reference.airspeed_m_s, 1.5);
+  // heading on the final course at the end within 0.1 deg
+  EXPECT_LT(std::abs(u.final_yaw_error_rad), 0.1 * std::numbers::pi / 180);
+  // mid-arc bank on the turn's side and steady: the coordinated atan(V^2/(gR)) = 11.7 deg
+  // within 1.5 deg (measured 12.6: the observer cancels a residual 0.13 m/s^2 outward; with
+  // the nose on the course instead of the sideslip-free heading it was 15.0), within 1 deg
+  // of its own mean
+  ASSERT_TRUE(u.mean_bank_rad.has_value());
+  EXPECT_GT(*u.mean_bank_rad * u.coordinated_bank_rad, 0.0);
+  EXPECT_NEAR(*u.mean_bank_rad, u.coordinated_bank_rad, 1.5 * std::numbers::pi / 180);
+  EXPECT_LT(*u.max_bank_rad - *u.min_bank_rad, 1.0 * std::numbers::pi / 180);
+  // and the cross-track error stayed under a quarter of its barrier from the arc on
+  EXPECT_LT(u.max_cross_track_m, 0.25 * s.kb[model::kY]);
+}
+
+TEST(TransitionTest, CoordinatedTurnInCruiseReachesTheFinalCourse) {
+  const sim::Scenario s = sim::LoadScenario(kTransition);
+  ASSERT_NE(s.reference.turn_angle_rad, 0.0);
+  for (const auto mode : {sim::Mode::kSampled, sim::Mode::kContinuous}) {
+    const CheckedFlight f = Fly(s, "", mode);
+    ExpectCompletedInsideEveryBarrier(s, f);
+    ExpectCoordinatedTurn(s, f);
+  }
+}
+
+TEST(TransitionTest, LeftTurnMirrorsTheRightTurn) {
+  // GIVEN the same path turning left
+  const sim::Scenario r = sim::LoadScenario(kTransition);
+  const sim::Scenario l = sim::LoadScenarioFromString(WithLine("turn_angle_deg = 90.0", "turn_angle_deg = -90.0"), "l.toml");
+  const CheckedFlight fr = Fly(r), fl = Fly(l);
+  ExpectCompletedInsideEveryBarrier(l, fl);
+  ExpectCoordinatedTurn(l, fl);
+  // THEN it ends on course -90 deg, having banked left by about as much as right
+  const sim::TurnSummary& ur = *fr.result.transition->turn;
+  const sim::TurnSummary& ul = *fl.result.transition->turn;
+  EXPECT_NEAR(ul.final_course_rad, -std::numbers::pi / 2, 1e-15);
+  EXPECT_LT(*ul.mean_bank_rad, 0.0);
+  EXPECT_NEAR(-*ul.mean_bank_rad, *ur.mean_bank_rad, 0.5 * std::numbers::pi / 180);
+  EXPECT_LT(fl.result.samples.back().x[4], -100.0);  // west of the start
+}
+
+TEST(TransitionTest, TurnTooTightForTheBankLimitIsRefused) {
+  // GIVEN a 60 m radius: a coordinated bank of atan(18^2 / (9.8 60)) = 28.9 deg, past the
+  // 23 deg attitude limit: refused before any flight, naming the field and the bound
+  try {
+    sim::LoadScenarioFromString(WithLine("turn_radius_m = 160.0", "turn_radius_m = 60.0"), "t.toml");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("reference.turn_radius_m = 60"), std::string::npos) << m;
+    EXPECT_NE(m.find("attitude_limit"), std::string::npos) << m;
+  }
+  // A turn needs all four fields; an entry as long as the arc is refused; a turn on a
+  // hover reference is refused (it has no path).
+  EXPECT_THROW(sim::LoadScenarioFromString(WithLine("turn_entry_m = 36.0", ""), "t.toml"), ConfigError);
+  EXPECT_THROW(sim::LoadScenarioFromString(WithLine("turn_entry_m = 36.0", "turn_entry_m = 300.0"), "t.toml"), ConfigError);
+  EXPECT_THROW(sim::LoadScenarioFromString(WithLine("turn_angle_deg = 90.0", "turn_angle_deg = 200.0"), "t.toml"), ConfigError);
+  sim::Scenario hover = sim::LoadScenario(kSourceDir + "/scenarios/paper_case1_full_hover.toml");
+  hover.reference.turn_angle_rad = 0.5;
+  try {
+    sim::ValidateOrThrow(hover);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("reference.turn_angle_rad"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TransitionTest, TransitionTableErrorsAreLocated) {
