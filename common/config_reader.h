@@ -80,6 +80,10 @@ class ConfigReader {
   double Angle(std::string_view base, double fallback_rad);
   double Angle(std::string_view base);
 
+  /// The key's raw node (marked read; nullptr when absent), for values no getter above
+  /// reads (a Monte-Carlo list of numbers and strings). Position() still locates it.
+  const toml::node* Node(std::string_view key) { return Get(key); }
+
   /// Throws for the first key of this table that no call above has read.
   void Finish() const;
 
