@@ -42,6 +42,16 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 # CGAL::CGAL (adds -frounding-math): linked by tricert_attainability alone (verify/).
 find_package(CGAL 5.5 REQUIRED)
+# montecarlo/: falsification by CMA-ES (its headers include Eigen).
+find_package(Pagmo REQUIRED)
+# montecarlo/: campaigns across Open MPI ranks (doc 04 "Scale"). On by default when MPI is
+# found; the binary built with it still runs without mpirun (MPI is joined only under it),
+# and -DTRICERT_MPI=OFF builds without MPI at all.
+find_package(MPI QUIET COMPONENTS CXX)
+option(TRICERT_MPI "Distributed Monte-Carlo campaigns with MPI (Open MPI)" ${MPI_CXX_FOUND})
+if(TRICERT_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 include_directories(${CMAKE_SOURCE_DIR})
 
@@ -50,6 +60,7 @@ add_subdirectory(model)
 add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(verify)
+add_subdirectory(montecarlo)
 add_subdirectory(reports)
 add_subdirectory(tools/tricert)
 
