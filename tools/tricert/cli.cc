@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "common/atomic_file.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
@@ -34,6 +36,12 @@
 #include "common/validate.h"
 #include "controller/gains.h"
 #include "model/trim.h"
+#include "montecarlo/campaign.h"
+#include "montecarlo/distributed.h"
+#include "montecarlo/falsify.h"
+#include "montecarlo/runner.h"
+#include "montecarlo/statistics.h"
+#include "reports/campaign_writer.h"
 #include "reports/compare_writer.h"
 #include "reports/console.h"
 #include "reports/proof_writer.h"
@@ -243,6 +251,100 @@ int Run(const std::vector<std::string>& files, const verify::CheckOptions& check
   return (strict && !all_pass) ? kExitFail : kExitPass;
 }
 
+/// `tricert montecarlo`: the campaign (montecarlo/runner.h), its summary from the merged
+/// rows. Exit 0 once every run is recorded (the statistics are the answer, not a verdict).
+/// Under mpirun every rank flies its share; rank 0 prints and writes the summary.
+int MonteCarlo(const std::string& file, const std::string& out, unsigned threads, bool resume) {
+  const montecarlo::Campaign c = montecarlo::LoadCampaign(file);
+  const montecarlo::ProcessGroup g = montecarlo::JoinProcessGroup();
+  try {
+    if (g.rank == 0) {
+      std::fputs(montecarlo::PlanText(c).c_str(), stdout);
+      if (g.size > 1) std::printf("  on %d MPI ranks\n", g.size);
+      std::fflush(stdout);
+    }
+    montecarlo::RunnerOptions o;
+    o.out = out;
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    o.threads = static_cast<int>(threads != 0 ? threads : std::max(1u, cores / static_cast<unsigned>(g.local_size)));
+    o.resume = resume;
+    o.progress = g.rank == 0 && ::isatty(STDERR_FILENO) != 0;
+    o.cancel = &InterruptFlag();
+    o.rank = g.rank;
+    o.size = g.size;
+    o.barrier = g.barrier;
+    const montecarlo::CampaignRun run = montecarlo::RunCampaign(c, o);
+    if (g.rank == 0) {
+      const montecarlo::CampaignSummary s = montecarlo::Summarise(c, run.records);
+      WriteFileAtomically(PathUnder(out, "summary.json"), reports::CampaignSummaryJson(s).dump(2) + "\n");
+      std::fputs(montecarlo::SummaryText(s).c_str(), stdout);
+      std::printf("  flew %llu runs in %.1f s (%.1f runs/s on %d threads%s)%s\n  wrote %s/runs.csv and summary.json\n",
+                  static_cast<unsigned long long>(run.flown_here), run.wall_s,
+                  run.wall_s > 0 ? static_cast<double>(run.flown_here) / run.wall_s : 0.0, o.threads,
+                  g.size > 1 ? (", rank 0 of " + std::to_string(g.size)).c_str() : "",
+                  run.resumed ? (", " + std::to_string(run.resumed) + " found done").c_str() : "", out.c_str());
+    }
+    if (g.barrier) g.barrier();
+    return kExitPass;
+  } catch (const std::exception& e) {
+    if (g.size <= 1) throw;
+    std::fprintf(stderr, "tricert: rank %d: error: %s\n", g.rank, e.what());
+    montecarlo::AbortProcessGroup(kExitBadInput);
+  }
+}
+
+/// `tricert replay`: run I of the campaign re-flown exactly (its draws, its noise seed), with
+/// its full trajectory and verdict, written as `simulate` writes a flight.
+int Replay(const std::string& file, std::uint64_t index, const std::string& out, std::size_t max_memory) {
+  const montecarlo::Campaign c = montecarlo::LoadCampaign(file);
+  if (index >= c.runs) {
+    throw ConfigError("--run = " + std::to_string(index) + ": expected a run index in [0, " + std::to_string(c.runs - 1) + "]");
+  }
+  const montecarlo::RunSetup setup = montecarlo::SetupRun(c, index);
+  std::string drawn;
+  for (std::size_t d = 0; d < c.dispersions.size(); ++d) {
+    drawn += (d ? ", " : "") + c.dispersions[d].field + " = " + montecarlo::FormatValue(setup.values[d]);
+  }
+  if (setup.status == montecarlo::SetupStatus::kRejected) {
+    throw ConfigError("run " + std::to_string(index) + ": every one of its " + std::to_string(setup.attempts) +
+                      " draws put the initial state outside the barrier (rejected, not flown); last draw: " + drawn);
+  }
+  if (setup.status == montecarlo::SetupStatus::kInvalid) throw ConfigError(setup.error);
+  sim::RunOptions opt = setup.options;
+  opt.record = true;
+  opt.max_memory_bytes = max_memory;
+  verify::CheckOptions check = montecarlo::RunCheckOptions(c);
+  check.threads = 0;
+  const WrittenFlight w = FlyAndWrite(*setup.scenario, opt, check, out);
+  std::printf("%s run %llu (draw %d, noise seed %llu): %s\n", c.name.c_str(), static_cast<unsigned long long>(index),
+              setup.attempts, static_cast<unsigned long long>(setup.scenario->seed), drawn.c_str());
+  std::fputs(w.text.c_str(), stdout);
+  return verify::ExitCode(w.flight.verdict);
+}
+
+/// `tricert falsify`: CMA-ES over the dispersion box for the smallest barrier margin.
+int Falsify(const std::string& file, std::uint64_t budget, std::optional<std::uint64_t> seed, const std::string& out) {
+  const montecarlo::Campaign c = montecarlo::LoadCampaign(file);
+  montecarlo::FalsifyOptions o;
+  o.budget = budget;
+  o.seed = seed.value_or(c.seed);
+  o.cancel = &InterruptFlag();
+  const montecarlo::FalsifyResult r = montecarlo::Falsify(c, o);
+  WriteFileAtomically(PathUnder(out, "falsify.json"), reports::FalsifyJson(c, r).dump(2) + "\n");
+  WriteFileAtomically(PathUnder(out, "worst_point.toml"), montecarlo::PointCampaignText(c, r.worst_values));
+  std::string vals;
+  for (std::size_t d = 0; d < c.dispersions.size(); ++d) {
+    vals += (d ? ", " : "") + c.dispersions[d].field + " = " + montecarlo::FormatValue(r.worst_values[d]);
+  }
+  std::printf("%s: CMA-ES (population %d, %d generations), %llu flights: worst margin %s (%s)%s\n  at %s\n"
+              "  checked: %s (barrier %s)\n  wrote %s/falsify.json and worst_point.toml (tricert replay %s/worst_point.toml --run 0 --out DIR)\n",
+              c.name.c_str(), r.population, r.generations, static_cast<unsigned long long>(r.flights),
+              FormatMeasured(r.worst_margin, 4).c_str(), r.crossed ? "a barrier crossed" : "no barrier crossed",
+              r.crossed ? (", first at evaluation " + std::to_string(r.first_violation_at)).c_str() : "", vals.c_str(),
+              verify::VerdictName(r.worst.verdict), verify::VerdictName(verify::BarrierVerdict(r.worst)), out.c_str(), out.c_str());
+  return kExitPass;
+}
+
 /// An unsigned integer flag: digits only (no sign, no wrap), at most `max`.
 std::uint64_t ParseUnsigned(const std::string& flag, const std::string& text, std::uint64_t max) {
   const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
@@ -364,6 +466,27 @@ Invocation Parse(const std::vector<std::string>& args) {
                   "Flights at once, in [1, 64] (default: the machine's hardware threads); results do not depend on it. "
                   "--max-memory applies to each flight");
 
+  auto* mc = app.add_subcommand("montecarlo", "Fly a Monte-Carlo campaign (scenarios/README.md, Campaign files): one CSV row per run, "
+                                "summary.json with exact confidence intervals; resumable, threads, MPI ranks under mpirun");
+  mc->add_option("campaign", v.file, "Campaign TOML file")->required();
+  mc->add_option("--out", v.out, "Output folder: campaign.json, runs.csv, summary.json (parts/ while it runs)")->required();
+  std::string threads_text, run_text, budget_text;
+  mc->add_option("--threads", threads_text, "Runs at once, in [1, 64] (default: the machine's hardware threads, shared by the "
+                                            "MPI ranks on it); the results do not depend on it");
+  mc->add_flag("--resume", v.resume, "Complete the campaign already in --out (skips the runs recorded)");
+
+  auto* rp = app.add_subcommand("replay", "Re-fly one run of a campaign exactly, with its full trajectory and verdict (as simulate writes them)");
+  rp->add_option("campaign", v.file, "Campaign TOML file")->required();
+  rp->add_option("--run", run_text, "Run index, in [0, runs - 1]")->required();
+  rp->add_option("--max-memory", memory_text, memory_help);
+  rp->add_option("--out", v.out, "Output folder for trajectory.csv, result.json and verdict.json")->required();
+
+  auto* fz = app.add_subcommand("falsify", "Search the campaign's dispersion box with CMA-ES (pagmo2) for the run closest to a barrier");
+  fz->add_option("campaign", v.file, "Campaign TOML file")->required();
+  fz->add_option("--budget", budget_text, "Flights of the search, in [10, 10^7]")->required();
+  fz->add_option("--seed", seed_text, "CMA-ES seed, an integer in [0, 2^63 - 1] (default: the campaign's)");
+  fz->add_option("--out", v.out, "Output folder: falsify.json, worst_point.toml")->required();
+
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
       if (sub->get_name() == name) return true;
@@ -372,7 +495,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   };
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !known(args[0])) {
     throw UsageExit(2, "tricert: unknown subcommand '" + args[0] +
-                           "': expected one of simulate, check-gains, compare, trim, prove, run (see --help)\n", true);
+                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify (see --help)\n", true);
   }
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
@@ -383,7 +506,8 @@ Invocation Parse(const std::vector<std::string>& args) {
     throw UsageExit(rc == 0 ? 0 : 2, rc == 0 ? out.str() : err.str(), rc != 0);
   }
   for (CLI::App* sub : app.get_subcommands()) v.command = sub->get_name();
-  if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove") {
+  if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove" ||
+      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify") {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
   if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
@@ -391,6 +515,16 @@ Invocation Parse(const std::vector<std::string>& args) {
     const std::uint64_t jobs = ParseUnsigned("--jobs", jobs_text, static_cast<std::uint64_t>(INT64_MAX));
     if (jobs < 1 || jobs > 64) throw ConfigError("--jobs = " + jobs_text + ": expected an integer in [1, 64]");
     v.jobs = static_cast<unsigned>(jobs);
+  }
+  if (!threads_text.empty()) {
+    const std::uint64_t t = ParseUnsigned("--threads", threads_text, static_cast<std::uint64_t>(INT64_MAX));
+    if (t < 1 || t > 64) throw ConfigError("--threads = " + threads_text + ": expected an integer in [1, 64]");
+    v.threads = static_cast<unsigned>(t);
+  }
+  if (!run_text.empty()) v.run_index = ParseUnsigned("--run", run_text, 999999999);
+  if (!budget_text.empty()) {
+    v.budget = ParseUnsigned("--budget", budget_text, 10000000);
+    if (v.budget < 10) throw ConfigError("--budget = " + budget_text + ": expected an integer in [10, 10^7]");
   }
   if (!seed_text.empty()) v.seed = ParseUnsigned("--seed", seed_text, static_cast<std::uint64_t>(INT64_MAX));
   if (from->count() > 0) CheckFinite("--from", v.window_start_s, false);
@@ -411,7 +545,10 @@ int Execute(const Invocation& v) {
   if (v.command == "prove") return Prove(v.file, v.prove, v.out);
   if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s, v.max_memory_bytes);
   if (v.command == "run") return Run(v.files, v.check, v.out, v.strict, v.max_memory_bytes, v.jobs);
-  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run");
+  if (v.command == "montecarlo") return MonteCarlo(v.file, v.out, v.threads, v.resume);
+  if (v.command == "replay") return Replay(v.file, v.run_index, v.out, v.max_memory_bytes);
+  if (v.command == "falsify") return Falsify(v.file, v.budget, v.seed, v.out);
+  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify");
 }
 
 int Main(int argc, char** argv) {

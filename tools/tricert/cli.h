@@ -18,7 +18,7 @@ namespace tricert::cli {
 
 /// A parsed command line.
 struct Invocation {
-  std::string command;  ///< simulate | check-gains | compare | trim | prove | run
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify
   std::string file, gains, mode, out;
   std::optional<std::uint64_t> seed;
   verify::CheckOptions check;
@@ -29,6 +29,10 @@ struct Invocation {
   bool strict{false};
   unsigned jobs{0};  ///< run --jobs: flights at once (0: the machine's hardware threads)
   std::size_t max_memory_bytes{sim::kDefaultMaxMemoryBytes};  ///< --max-memory
+  unsigned threads{0};        ///< montecarlo --threads (0: the machine's hardware threads)
+  bool resume{false};         ///< montecarlo --resume
+  std::uint64_t run_index{0}; ///< replay --run
+  std::uint64_t budget{0};    ///< falsify --budget
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).
