@@ -33,3 +33,10 @@ add_executable(tricert_bench_checked_flight bench_checked_flight.cc)
 target_link_libraries(tricert_bench_checked_flight PRIVATE tricert_verify benchmark::benchmark)
 target_compile_definitions(tricert_bench_checked_flight PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_checked_flight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Campaign throughput (issue 12): runs per second of the shipped Case 2 campaign on 1 and 2
+# threads and their ratio.
+add_executable(tricert_bench_montecarlo bench_montecarlo.cc)
+target_link_libraries(tricert_bench_montecarlo PRIVATE tricert_montecarlo benchmark::benchmark)
+target_compile_definitions(tricert_bench_montecarlo PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(tricert_bench_montecarlo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -16,6 +16,8 @@ PACKAGES=(
   libtomlplusplus-dev                               # scenario files
   libgtest-dev                                      # tests
   libbenchmark-dev                                  # bench/
+  libpagmo-dev                                      # montecarlo/ falsification (CMA-ES)
+  libopenmpi-dev openmpi-bin                        # montecarlo/ campaigns across MPI ranks (TRICERT_MPI)
   clang libclang-rt-14-dev                          # fuzz/ (libFuzzer, ASan, UBSan)
 )
 
