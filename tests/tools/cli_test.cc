@@ -665,7 +665,18 @@ TEST(CliTest, SigintEndsAFlightCleanlyAndWritesNothing) {
   const fs::path scenario = dir / "long.toml";
   std::ofstream(scenario) << text;
   const pid_t pid = Spawn({"simulate", scenario.string(), "--mode", "continuous", "--out", out.string()});
-  ::usleep(300000);
+  // Once its SIGINT handler is installed (/proc/PID/status SigCgt; the start-up time of the
+  // binary varies with the machine's load and the libraries it loads), then into the flight.
+  bool caught = false;
+  for (int i = 0; i < 2000 && !caught; ++i) {
+    std::ifstream st("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(st, line);) {
+      if (line.rfind("SigCgt:", 0) == 0) caught = (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1u;
+    }
+    if (!caught) ::usleep(5000);
+  }
+  ASSERT_TRUE(caught) << "no SIGINT handler after 10 s";
+  ::usleep(200000);
   // WHEN interrupted THEN it exits 128 + SIGINT, writes no folder and leaves no temporary
   ::kill(pid, SIGINT);
   int status = 0;
