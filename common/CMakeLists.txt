@@ -1,5 +1,9 @@
 find_package(Threads REQUIRED)  # parallel.cc: the checks beside a flight run at once
+# rng.h: Random123's Philox4x32-10 (Debian's librandom123-dev, header-only; no CMake config).
+find_path(TRICERT_RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED
+          DOC "Random123 headers (apt-get install librandom123-dev)")
 add_library(tricert_common config_reader.cc validate.cc rng.cc atomic_file.cc output_folder.cc interrupt.cc parallel.cc)
+target_include_directories(tricert_common SYSTEM PUBLIC ${TRICERT_RANDOM123_INCLUDE_DIR})
 target_link_libraries(tricert_common PUBLIC Threads::Threads PRIVATE tomlplusplus::tomlplusplus)
 
 # The rigorous interval types: common/interval.h (MPFR transcendental bounds, the mode saved

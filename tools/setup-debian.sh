@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev                                     # linear algebra (model, allocation)
   libsundials-dev                                   # CVODE, ARKODE (integration)
   libboost-dev                                      # Boost.Odeint (benchmark peer), Interval
+  librandom123-dev                                  # Philox4x32-10 counter-based streams (common/rng.h)
   libmpfr-dev                                       # correctly rounded interval bounds (doc 02 s2)
   libcgal-dev                                       # convex hulls of the attainable moment set (doc 02 s4)
   libcli11-dev                                      # command line
