@@ -10,16 +10,20 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <utility>
 
 #include "common/rng.h"
 #include "controller/blf_controller.h"
-#include <memory>
 
 #include "sim/host_controller.h"
 #include "sim/host_plant.h"
 #include "model/control_plant.h"
 #include "sim/integrators.h"
 #include "sim/scenario.h"
+#include "sim/turbulence.h"
 
 namespace tricert::sim {
 
@@ -37,8 +41,18 @@ class ClosedLoop {
 
   /// Reference (position, heading) at time t.
   controller::Reference<double> ReferenceAt(double t) const;
-  /// The measured state at sample k: true state + bias + the noise of sample k.
+  /// The measured state at sample k (NoiseConfig): the sensors' reading of sample
+  /// max(k - d, 0), d the measurement delay; a reading is Q(x + bias + the noise of its
+  /// sample). Without a quantum or a delay the reading of x itself (today's path, also inside
+  /// the continuous right-hand side). With one (NoiseConfig::SampledSensor) the first call for
+  /// each k takes the reading, so x must then be the true state at the sample instant k
+  /// (Simulate's calls are); later calls for that k (the continuous right-hand side) return it
+  /// whatever their x. Samples are asked for in increasing order (k = 0 after a later sample starts a new
+  /// flight).
   controller::Measurement<double> Measure(std::int64_t k, const model::PlantState& x) const;
+  /// The wind held over sample interval k, NED [m/s]: the steady [wind] plus the Dryden gust
+  /// of sample k when [turbulence] is active (a pure function of (seed, k)).
+  std::array<double, 3> WindNed(std::int64_t k) const;
   /// The plant input applied over sample k: the command plus the input noise of sample k.
   model::PlantInput AppliedInput(std::int64_t k, const controller::ControllerOutput<double>& out) const;
   /// The held input of a segment starting at (t, x): AppliedInput through the plant's
@@ -46,7 +60,7 @@ class ClosedLoop {
   /// When the allocation ran, the observers of `out` are told what it achieved.
   HeldInput Hold(std::int64_t k, double t, const double* x, const controller::Measurement<double>& y,
                  controller::ControllerOutput<double>* out) const {
-    HeldInput h = plant_->Command(t, x, AppliedInput(k, *out));
+    HeldInput h = plant_->Command(t, x, AppliedInput(k, *out), WindNed(k));
     if (h.allocated) {
       controller_->ApplyAchieved(y, h.observer_force_body_N, h.observer_moment_Nm, out);
     }
@@ -92,6 +106,11 @@ class ClosedLoop {
   std::array<CounterRng, 4> input_rng_;
   std::array<double, 12> meas_std_{};
   std::array<double, 4> input_std_{};
+  std::optional<DrydenTurbulence> turbulence_;
+  /// SampledSensor(): the readings of the last d + 1 samples, oldest first.
+  mutable std::deque<std::pair<std::int64_t, controller::Measurement<double>>> readings_;
+  /// The sensors' reading of sample k of the true state x (noise, biases, quantisation).
+  controller::Measurement<double> Reading(std::int64_t k, const model::PlantState& x) const;
   std::int64_t held_sample_{0};
   double segment_t_{0.0};
 };

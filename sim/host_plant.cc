@@ -19,7 +19,9 @@ class ControlOrientedPlant final : public HostPlant {
     std::memcpy(v.data(), x, sizeof(v));
     return v;
   }
-  HeldInput Command(double t, const double*, const model::PlantInput& u) const override {
+  using HostPlant::Command;
+  HeldInput Command(double t, const double*, const model::PlantInput& u,
+                    const std::array<double, 3>&) const override {
     HeldInput h;
     h.control = u;
     h.collective_tilt_rad = s_.tilt.TiltAt(t);
@@ -35,7 +37,7 @@ class ControlOrientedPlant final : public HostPlant {
   model::PlantState ControlViewRate(const double*, const double* xdot) const override {
     return ControlView(xdot);
   }
-  double Airspeed(const double*) const override { return 0.0; }
+  double Airspeed(const double*, const std::array<double, 3>&) const override { return 0.0; }
 
  private:
   const Scenario& s_;
@@ -94,16 +96,20 @@ class FullVehicle final : public HostPlant {
     return model::ToControlState(Full(x));
   }
 
-  HeldInput Command(double t, const double* x, const model::PlantInput& u) const override {
+  using HostPlant::Command;
+  std::array<double, 3> SteadyWind() const override { return s_.wind_ned_m_s; }
+  HeldInput Command(double t, const double* x, const model::PlantInput& u,
+                    const std::array<double, 3>& wind_ned_m_s) const override {
     HeldInput h;
     h.control = u;
+    h.wind_ned_m_s = wind_ned_m_s;
     h.collective_tilt_rad = u.tilt_commanded ? u.collective_tilt_rad : s_.tilt.TiltAt(t);
     controller::AllocationInput<double> in;
     in.forward_thrust_N = u.tilt_commanded ? u.forward_thrust_N : 0.0;
     in.thrust_N = u.u1_N;
     in.moment_Nm = u.moment_Nm;
     in.collective_tilt_rad = h.collective_tilt_rad;
-    in.airspeed_m_s = Airspeed(x);
+    in.airspeed_m_s = Airspeed(x, wind_ned_m_s);
     const auto out = allocator_.Allocate(in);
     h.actuators.rotor_speed_rad_s = out.rotor_speed_rad_s;
     h.actuators.tilt_rad = out.tilt_rad;
@@ -112,7 +118,7 @@ class FullVehicle final : public HostPlant {
     h.allocation_shortfall = out.shortfall;
     h.allocated = true;
     h.allocation_achieved = out.achieved;
-    ObserverInput(x, in.airspeed_m_s, u.tilt_commanded, out, &h);
+    ObserverInput(x, in.airspeed_m_s, u.tilt_commanded, wind_ned_m_s, out, &h);
     return h;
   }
 
@@ -122,7 +128,7 @@ class FullVehicle final : public HostPlant {
     // The injected channel disturbances as an external force (NED accelerations d4, d5, d6
     // times m, h = -down) and moment (angular accelerations d1..d3 times J, rotor mode).
     model::ExternalInput ext;
-    ext.wind_ned_m_s = s_.wind_ned_m_s;
+    ext.wind_ned_m_s = u.wind_ned_m_s;
     const auto r = model::BodyToNed(xs[model::full_state::kPhi], xs[model::full_state::kTheta],
                                     xs[model::full_state::kPsi]);
     const double m = s_.vehicle.mass_kg;
@@ -147,15 +153,15 @@ class FullVehicle final : public HostPlant {
     return rate;
   }
 
-  double Airspeed(const double* x) const override {
-    const auto va = plant_.AirspeedBody(Full(x), s_.wind_ned_m_s);
+  double Airspeed(const double* x, const std::array<double, 3>& wind_ned_m_s) const override {
+    const auto va = plant_.AirspeedBody(Full(x), wind_ned_m_s);
     return std::sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
   }
 
  private:
   /// The observers' known input (Scenario::observer_feed): the force and moments, in the
   /// body frame, of the commanded or the present actuators.
-  void ObserverInput(const double* x, double airspeed_m_s, bool tilt_commanded,
+  void ObserverInput(const double* x, double airspeed_m_s, bool tilt_commanded, const std::array<double, 3>& wind_ned_m_s,
                      const controller::AllocationOutput<double>& out, HeldInput* h) const {
     using namespace model::full_state;
     controller::AllocationOutput<double> act = out;
@@ -188,7 +194,7 @@ class FullVehicle final : public HostPlant {
       // the actuators' known force: otherwise the elevator's lift (cl_delta_e, up to 18 N at
       // 18 m/s) is estimated as a disturbance of the altitude channel in fixed-wing flight.
       const model::FullState xs = Full(x);
-      const auto air = plant_.AirspeedBody(xs, s_.wind_ned_m_s);
+      const auto air = plant_.AirspeedBody(xs, wind_ned_m_s);
       const model::Vec3 omega{xs[kP], xs[kQ], xs[kR]};
       const auto with = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega,
                                                 a.elevon_rad[0], a.elevon_rad[1]);

@@ -34,6 +34,9 @@ struct HeldInput {
   std::array<double, 3> observer_force_body_N{};
   std::array<double, 3> observer_moment_Nm{};
   double collective_tilt_rad{0};      ///< the tilt the schedule commanded
+  /// Full vehicle: the wind held over the segment, NED [m/s]: the steady [wind] plus the
+  /// [turbulence] gust of the segment's sample (ClosedLoop::WindNed).
+  std::array<double, 3> wind_ned_m_s{};
 };
 
 class HostPlant {
@@ -45,16 +48,25 @@ class HostPlant {
   /// The control-oriented view (h, h', x, x', y, y', phi, phi', ...): what is measured and
   /// what the barriers are checked on.
   virtual model::PlantState ControlView(const double* x) const = 0;
-  /// The input over a segment starting at (t, x) for the controller's (noisy) command.
-  virtual HeldInput Command(double t, const double* x, const model::PlantInput& u) const = 0;
+  /// The input over a segment starting at (t, x) for the controller's (noisy) command, with
+  /// the wind held over the segment (NED [m/s]; full vehicle only: the allocation's airspeed,
+  /// the observers' elevon terms and the plant's aerodynamics see it).
+  virtual HeldInput Command(double t, const double* x, const model::PlantInput& u,
+                            const std::array<double, 3>& wind_ned_m_s) const = 0;
+  /// The same with the scenario's steady wind (no gust).
+  HeldInput Command(double t, const double* x, const model::PlantInput& u) const {
+    return Command(t, x, u, SteadyWind());
+  }
+  /// The scenario's steady [wind] (zero for the control-oriented model).
+  virtual std::array<double, 3> SteadyWind() const { return {}; }
   /// dx/dt with a held input and the injected channel disturbances d (doc 01 s4 order);
   /// segment_t selects the piece of piecewise schedules (model::ControlPlant).
   virtual void Derivative(double t, const double* x, const HeldInput& u,
                           const std::array<double, 6>& d, double segment_t, double* xdot) const = 0;
   /// d/dt of the control-oriented view along xdot (for the effective disturbance).
   virtual model::PlantState ControlViewRate(const double* x, const double* xdot) const = 0;
-  /// Airspeed magnitude [m/s] (0 for the control-oriented model).
-  virtual double Airspeed(const double* x) const = 0;
+  /// Airspeed magnitude [m/s] in the wind `wind_ned_m_s` (0 for the control-oriented model).
+  virtual double Airspeed(const double* x, const std::array<double, 3>& wind_ned_m_s) const = 0;
 };
 
 /// Makes the scenario's plant.

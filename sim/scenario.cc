@@ -59,6 +59,16 @@ bool NoiseConfig::Any() const {
          velocity_std_m_s > 0 || attitude_std_rad > 0 || rate_std_rad_s > 0;
 }
 
+DrydenParameters Scenario::Dryden() const {
+  const auto& w = wind_ned_m_s;
+  const double horizontal = std::hypot(w[0], w[1]);
+  // V: the transition's cruise airspeed (the flight condition it is flown to), else the
+  // speed at which the steady wind carries the field past the vehicle.
+  const double v = reference.type == "transition" ? reference.airspeed_m_s : std::hypot(horizontal, w[2]);
+  const double heading = horizontal > 0 ? std::atan2(w[1], w[0]) : 0.0;
+  return MakeDrydenParameters(*turbulence, reference.altitude_m, v, heading);
+}
+
 const GainSet& Scenario::Gains(const std::string& name) const {
   const std::string& want = name.empty() ? default_gains : name;
   std::string known;
@@ -272,6 +282,20 @@ void ReadNoise(ConfigReader& t, NoiseConfig* n) {
   n->velocity_std_m_s = t.Number("velocity_std_m_s", 0.0);
   n->attitude_std_rad = t.Number("attitude_std_rad", 0.0);
   n->rate_std_rad_s = t.Number("rate_std_rad_s", 0.0);
+  n->u1_bias_N = t.Number("u1_bias_N", 0.0);
+  n->ux_bias = t.Number("ux_bias", 0.0);
+  n->uy_bias = t.Number("uy_bias", 0.0);
+  n->moment_bias_Nm[0] = t.Number("mx_bias_Nm", 0.0);
+  n->moment_bias_Nm[1] = t.Number("my_bias_Nm", 0.0);
+  n->moment_bias_Nm[2] = t.Number("mz_bias_Nm", 0.0);
+  n->velocity_bias_m_s = t.Number("velocity_bias_m_s", 0.0);
+  n->attitude_bias_rad = t.Number("attitude_bias_rad", 0.0);
+  n->rate_bias_rad_s = t.Number("rate_bias_rad_s", 0.0);
+  n->position_quantum_m = t.Number("position_quantum_m", 0.0);
+  n->velocity_quantum_m_s = t.Number("velocity_quantum_m_s", 0.0);
+  n->attitude_quantum_rad = t.Number("attitude_quantum_rad", 0.0);
+  n->rate_quantum_rad_s = t.Number("rate_quantum_rad_s", 0.0);
+  n->measurement_delay_samples = t.Integer("measurement_delay_samples", 0);
   t.Finish();
 }
 
@@ -497,6 +521,16 @@ Scenario Read(ConfigReader& root) {
     s.wind_ned_m_s = {t->Number("north_m_s", 0.0), t->Number("east_m_s", 0.0), t->Number("down_m_s", 0.0)};
     t->Finish();
   }
+  if (auto t = root.OptTable("turbulence")) {  // Dryden gusts, full vehicle only (ValidateOrThrow)
+    TurbulenceConfig c;
+    c.wind_speed_20ft_m_s = t->Number("wind_speed_20ft_m_s");
+    c.enabled = t->Bool("enabled", c.enabled);
+    c.min_altitude_m = t->Number("min_altitude_m", c.min_altitude_m);
+    c.min_airspeed_m_s = t->Number("min_airspeed_m_s", c.min_airspeed_m_s);
+    if (t->Has("airspeed_m_s")) c.airspeed_m_s = t->Number("airspeed_m_s");
+    t->Finish();
+    s.turbulence = c;
+  }
   if (auto t = root.OptTable("pid")) s.pid = ReadPid(*t);
   if (auto t = root.OptTable("disturbance")) ReadDisturbance(*t, &s.disturbance);
   if (auto t = root.OptTable("noise")) ReadNoise(*t, &s.noise);
@@ -594,6 +628,20 @@ void ValidateOrThrow(const NoiseConfig& n, std::string_view where) {
   Check(where, "velocity_std_m_s", n.velocity_std_m_s, nonneg, "m/s");
   Check(where, "attitude_std_rad", n.attitude_std_rad, nonneg, "rad");
   Check(where, "rate_std_rad_s", n.rate_std_rad_s, nonneg, "rad/s");
+  Check(where, "u1_bias_N", n.u1_bias_N, Range::Closed(-100, 100), "N");
+  Check(where, "ux_bias", n.ux_bias, Range::Closed(-1, 1));
+  Check(where, "uy_bias", n.uy_bias, Range::Closed(-1, 1));
+  Check(where, "mx_bias_Nm", n.moment_bias_Nm[0], Range::Closed(-10, 10), "N m");
+  Check(where, "my_bias_Nm", n.moment_bias_Nm[1], Range::Closed(-10, 10), "N m");
+  Check(where, "mz_bias_Nm", n.moment_bias_Nm[2], Range::Closed(-10, 10), "N m");
+  Check(where, "velocity_bias_m_s", n.velocity_bias_m_s, Range::Closed(-10, 10), "m/s");
+  Check(where, "attitude_bias_rad", n.attitude_bias_rad, Range::Closed(-std::numbers::pi / 8, std::numbers::pi / 8), "rad");
+  Check(where, "rate_bias_rad_s", n.rate_bias_rad_s, Range::Closed(-1, 1), "rad/s");
+  Check(where, "position_quantum_m", n.position_quantum_m, Range::Closed(0, 1), "m");
+  Check(where, "velocity_quantum_m_s", n.velocity_quantum_m_s, Range::Closed(0, 1), "m/s");
+  Check(where, "attitude_quantum_rad", n.attitude_quantum_rad, Range::Closed(0, 0.1), "rad");
+  Check(where, "rate_quantum_rad_s", n.rate_quantum_rad_s, Range::Closed(0, 1), "rad/s");
+  CheckInteger(where, "measurement_delay_samples", n.measurement_delay_samples, 0, 100);
 }
 
 void ValidateOrThrow(const GainSet& g, std::string_view where) {
@@ -735,6 +783,13 @@ void ValidateOrThrow(const Scenario& s) {
     const char* wind[3] = {"north_m_s", "east_m_s", "down_m_s"};
     Check("wind", wind[i], s.wind_ned_m_s[i], Range::Closed(-50, 50), "m/s");
   }
+  if (s.turbulence && s.full_vehicle) {
+    ValidateOrThrow(*s.turbulence, "turbulence");
+    // The low-altitude model (MIL-F-8785C, h < 1000 ft); above it the medium/high-altitude
+    // model applies, which is not implemented: refused, not extrapolated.
+    Check("reference", "altitude_m", s.reference.altitude_m, Range::AtMost(1000 * 0.3048), "m",
+          "1000 ft, the [turbulence] low-altitude model's ceiling");
+  }
   // Fields that do not apply to the chosen plant are errors, never ignored (issue 9).
   const auto must_be_zero = [](const char* where, std::string field, double v, const char* why) {
     if (v != 0.0) FailField(where, field, FormatNumber(v), std::string("no value: it does not apply, ") + why);
@@ -744,6 +799,11 @@ void ValidateOrThrow(const Scenario& s) {
     for (int i = 0; i < 3; ++i) must_be_zero("noise", std::string("m") + "xyz"[i] + "_std_Nm", s.noise.moment_std_Nm[i], why);
     must_be_zero("noise", "attitude_std_rad", s.noise.attitude_std_rad, why);
     must_be_zero("noise", "rate_std_rad_s", s.noise.rate_std_rad_s, why);
+    for (int i = 0; i < 3; ++i) must_be_zero("noise", std::string("m") + "xyz"[i] + "_bias_Nm", s.noise.moment_bias_Nm[i], why);
+    must_be_zero("noise", "attitude_bias_rad", s.noise.attitude_bias_rad, why);
+    must_be_zero("noise", "rate_bias_rad_s", s.noise.rate_bias_rad_s, why);
+    must_be_zero("noise", "attitude_quantum_rad", s.noise.attitude_quantum_rad, why);
+    must_be_zero("noise", "rate_quantum_rad_s", s.noise.rate_quantum_rad_s, why);
     for (int i = model::kRoll; i <= model::kYaw; ++i) {
       if (!s.disturbance.terms[i].empty()) {
         FailField("disturbance", model::ChannelName(i), std::to_string(s.disturbance.terms[i].size()) + " terms",
@@ -758,9 +818,15 @@ void ValidateOrThrow(const Scenario& s) {
     const char* why = "ux and uy are the inputs of plant = \"position_only\"; this plant's are u1 and the moments";
     must_be_zero("noise", "ux_std", s.noise.ux_std, why);
     must_be_zero("noise", "uy_std", s.noise.uy_std, why);
+    must_be_zero("noise", "ux_bias", s.noise.ux_bias, why);
+    must_be_zero("noise", "uy_bias", s.noise.uy_bias, why);
   }
   if (!s.full_vehicle) {
-    const char* why = "wind and [plant_options] act on plant = \"full\" only";
+    const char* why = "wind, [turbulence] and [plant_options] act on plant = \"full\" only";
+    if (s.turbulence) {
+      FailField("turbulence", "wind_speed_20ft_m_s", FormatNumber(s.turbulence->wind_speed_20ft_m_s) + " m/s",
+                std::string("no [turbulence]: ") + why);
+    }
     for (int i = 0; i < 3; ++i) {
       must_be_zero("wind", std::array<const char*, 3>{"north_m_s", "east_m_s", "down_m_s"}[i], s.wind_ned_m_s[i], why);
     }

@@ -21,6 +21,7 @@
 #include "controller/transition_manager.h"
 #include "model/control_plant.h"
 #include "model/full_plant.h"
+#include "sim/turbulence.h"
 
 namespace tricert::sim {
 
@@ -118,19 +119,52 @@ struct DisturbanceConfig {
   std::array<double, 6> DerivativeAt(double t) const;
 };
 
-/// Zero-mean Gaussian noise held over each sample period, plus constant biases.
+/// The sensors and actuators ([noise]): zero-mean Gaussian noise held over each sample
+/// period, constant biases, quantisation and a delay of whole samples on the measurement.
+///
+/// The reading the sensors take at sample k from the true state x_k, per component i:
+///   reading_i = Q_i(x_k,i + bias_i + std_i n_k,i),  Q_i(v) = q_i round(v / q_i)  (q_i > 0;
+///   round to nearest, halves away from zero as std::round; q_i = 0: no quantisation),
+/// and the controller's measurement at sample k is the reading of sample max(k - d, 0),
+/// d = measurement_delay_samples (the first d samples see the reading of sample 0). With a
+/// quantum or a delay the sensor is sampled: the reading is taken at the sample instants and
+/// held over the interval in continuous mode too (SampledSensor()). The applied input over
+/// sample k is the command plus its bias and its noise of sample k.
 struct NoiseConfig {
   /// Input noise std: u1 [N], then ux, uy (position-only plant) or Mx, My, Mz [N m].
   double u1_std_N{0.0};
   double ux_std{0.0};
   double uy_std{0.0};
   std::array<double, 3> moment_std_Nm{};
+  /// Input biases, added to the command like the noise: u1 [N], in [-100, 100]; ux, uy
+  /// (position-only plant), in [-1, 1]; Mx, My, Mz [N m] (cascade, full), in [-10, 10].
+  double u1_bias_N{0.0};
+  double ux_bias{0.0};
+  double uy_bias{0.0};
+  std::array<double, 3> moment_bias_Nm{};
   double position_std_m{0.0};     ///< on measured h, x, y
-  double position_bias_m{0.0};    ///< added to measured h, x, y
+  double position_bias_m{0.0};    ///< added to measured h, x, y [m], finite
   double velocity_std_m_s{0.0};   ///< on measured h', x', y'
+  double velocity_bias_m_s{0.0};  ///< added to measured h', x', y' [m/s], in [-10, 10]
   double attitude_std_rad{0.0};   ///< on measured phi, theta, psi
+  double attitude_bias_rad{0.0};  ///< added to measured phi, theta, psi [rad], in [-pi/8, pi/8]
   double rate_std_rad_s{0.0};     ///< on measured Euler rates
+  double rate_bias_rad_s{0.0};    ///< added to measured Euler rates [rad/s], in [-1, 1]
+  /// Quantisation steps of the measured values (0 = none): h, x, y [m] in [0, 1]; h', x', y'
+  /// [m/s] in [0, 1]; phi, theta, psi [rad] in [0, 0.1]; Euler rates [rad/s] in [0, 1].
+  double position_quantum_m{0.0};
+  double velocity_quantum_m_s{0.0};
+  double attitude_quantum_rad{0.0};
+  double rate_quantum_rad_s{0.0};
+  /// The measurement's delay in whole samples, in [0, 100].
+  std::int64_t measurement_delay_samples{0};
+  /// Random noise on any measurement or input (it jumps at every sample).
   bool Any() const;
+  /// A quantised or delayed sensor: the reading is taken at sample instants and held.
+  bool SampledSensor() const {
+    return position_quantum_m > 0 || velocity_quantum_m_s > 0 || attitude_quantum_rad > 0 ||
+           rate_quantum_rad_s > 0 || measurement_delay_samples > 0;
+  }
 };
 
 /// Full vehicle: the force the observers are told the actuators applied (their known input,
@@ -172,6 +206,8 @@ struct Scenario {
   /// plant = "full": the full vehicle of doc 01 s3 through the allocation (cascade control).
   bool full_vehicle{false};
   std::array<double, 3> wind_ned_m_s{};  ///< steady wind (full vehicle) [m/s]
+  /// [turbulence] (full vehicle): Dryden gusts added to the steady wind (sim/turbulence.h).
+  std::optional<TurbulenceConfig> turbulence;
   /// Full vehicle: switch parts of the physics off to isolate a mechanism ([plant_options]).
   model::FullPlantOptions full_options;
   /// Full vehicle: the observers' known input ([controller] observer_force, observer_actuators).
@@ -223,6 +259,17 @@ struct Scenario {
   std::array<double, 6> ModelDamping() const;
   /// The controller configuration with the gain set's gains, kb and damping filled in.
   controller::ControllerConfig ControllerFor(const GainSet& gains) const;
+  /// True when [turbulence] adds a gust: enabled with W20 > 0.
+  bool TurbulenceActive() const {
+    return turbulence && turbulence->enabled && turbulence->wind_speed_20ft_m_s > 0;
+  }
+  /// The Dryden model's parameters of this flight (TurbulenceConfig's rules: the reference's
+  /// altitude, V = the transition's cruise airspeed or the steady wind's speed, the gust axes
+  /// along the steady wind's horizontal direction or north). @pre turbulence is set.
+  DrydenParameters Dryden() const;
+  /// The held inputs jump at every sample (random noise, a sampled sensor's reading, a
+  /// gust): the continuous-mode integration restarts there (sim/stiffness.h).
+  bool RestartsEverySample() const { return noise.Any() || noise.SampledSensor() || TurbulenceActive(); }
   /// Number of channels the plant flies (3 position-only, 6 cascade).
   int NumChannels() const { return plant == model::PlantKind::kCascade ? 6 : 3; }
 };

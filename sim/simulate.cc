@@ -143,7 +143,7 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
   s.allocation_status = u.allocation_status;
   s.allocation_shortfall = u.allocation_shortfall;
   s.collective_tilt_rad = u.collective_tilt_rad;
-  s.airspeed_m_s = plant.Airspeed(x);
+  s.airspeed_m_s = plant.Airspeed(x, u.wind_ned_m_s);
   return s;
 }
 
@@ -258,17 +258,18 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
         // The measured stiffness test (sim/stiffness.h) on the loop as it starts; the
         // choice is the flight's method, and the budget's tightened rerun flies it too.
         const StiffnessEstimate est = EstimateStiffness(continuous_sys, loop.continuous_size(), 0.0, z.data());
-        r.method_choice = ChooseContinuousMethod(est, dt, /*restarts_every_sample=*/scenario.noise.Any());
+        r.method_choice = ChooseContinuousMethod(est, dt, /*restarts_every_sample=*/scenario.RestartsEverySample());
         cfg.continuous_method = r.method_choice->method;
       }
       r.method = cfg.continuous_method;
       integ = factory(continuous_sys, loop.continuous_size(), 0.0, z.data(), cfg);
       r.integrator = integ->name();
-      // Held noise jumps at every sample, the tilt rate at the schedule's ends: restart there
+      // Held noise, a sampled sensor's reading and the turbulence's gust jump at every sample,
+      // the tilt rate at the schedule's ends: restart there
       // (never integrate across a jump); elsewhere the closed loop is smooth and one
       // integration runs through, with dense output at the samples.
       auto jumps_at = [&](std::int64_t k) {
-        return scenario.noise.Any() || scenario.tilt.IsBreakpoint(time_of(k));
+        return scenario.RestartsEverySample() || scenario.tilt.IsBreakpoint(time_of(k));
       };
       std::int64_t next_jump = 0;  // index of the next jump after the current sample
       auto next_jump_after = [&](std::int64_t k) {

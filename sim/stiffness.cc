@@ -70,7 +70,7 @@ MethodChoice ChooseContinuousMethod(const StiffnessEstimate& estimate, double sa
                (estimate.converged ? "" : " (row-sum bound on rho: the eigenvalues did not converge)");
   } else {
     c.reason = s + " <= " + FormatNumber(c.threshold) + ": not stiff, " +
-               (restarts_every_sample ? "ARKODE ERK Dormand-Prince (one-step: the held noise restarts it at every sample)"
+               (restarts_every_sample ? "ARKODE ERK Dormand-Prince (one-step: the held noise, sensor reading or gust restarts it at every sample)"
                                       : "CVODE Adams (runs through the samples)");
   }
   return c;

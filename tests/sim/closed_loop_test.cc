@@ -5,14 +5,17 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
 #include "controller/attitude_reference.h"
 #include "model/full_plant.h"
 #include "tests/common/compare.h"
 #include "tests/common/files.h"
+#include "sim/simulate.h"
 
 namespace tricert::sim {
 namespace {
@@ -87,6 +90,121 @@ TEST(ObserverInputTest, IsDoc01sDefinitionAtEverySampleOfTheHoverCircle) {
   });
   EXPECT_EQ(n, 400);
   EXPECT_GT(side_force_samples, n / 2);
+}
+
+// ---- The sensor and actuator models of [noise] (NoiseConfig) ----
+
+/// A made-up true state of sample k: every component different and moving.
+model::PlantState TrueState(std::int64_t k) {
+  model::PlantState x;
+  for (int i = 0; i < 12; ++i) x[i] = 0.0123 * (i + 1) * static_cast<double>(k) + 0.001 * i - 0.02;
+  return x;
+}
+
+TEST(SensorModelTest, BiasQuantisationAndDelayAppearInTheMeasurementExactly) {
+  // GIVEN the noise-free Case 1 (cascade) with a bias per group, a quantum per group and a
+  // measurement delay of 3 samples
+  Scenario s = LoadScenario(testing::kCase1);
+  auto& n = s.noise;
+  n.position_bias_m = 0.011;
+  n.velocity_bias_m_s = -0.02;
+  n.attitude_bias_rad = 0.003;
+  n.rate_bias_rad_s = -0.004;
+  n.position_quantum_m = 0.05;
+  n.velocity_quantum_m_s = 0.02;
+  n.attitude_quantum_rad = 0.001;
+  n.rate_quantum_rad_s = 0.01;
+  n.measurement_delay_samples = 3;
+  ASSERT_TRUE(n.SampledSensor());
+  ASSERT_TRUE(s.RestartsEverySample());
+  const ClosedLoop loop(s, "", s.seed);
+  const std::array<double, 4> bias = {0.011, -0.02, 0.003, -0.004}, q = {0.05, 0.02, 0.001, 0.01};
+  const auto group = [](int i) { return i < 6 ? i % 2 : 2 + i % 2; };  // h, h', ..., phi, phi', ...
+  for (std::int64_t k = 0; k < 12; ++k) {
+    // WHEN the measurement of sample k is taken from the true state of sample k
+    const auto y = loop.Measure(k, TrueState(k));
+    // THEN it is the reading of sample max(k - 3, 0): q round((x + bias) / q), per component
+    const model::PlantState x = TrueState(std::max<std::int64_t>(k - 3, 0));
+    for (int i = 0; i < 12; ++i) {
+      const int g = group(i);
+      const double expected = q[g] * std::round((x[i] + bias[g]) / q[g]);
+      ASSERT_EQ(y[i], expected) << "sample " << k << " component " << i;
+    }
+    // AND asking again for sample k (the continuous right-hand side does, with the state
+    // inside the interval) returns the same held reading, whatever the state
+    const auto again = loop.Measure(k, TrueState(k + 100));
+    for (int i = 0; i < 12; ++i) ASSERT_EQ(std::bit_cast<std::uint64_t>(again[i]), std::bit_cast<std::uint64_t>(y[i]));
+  }
+  // AND skipping a sample is a caller's error, not a silently stale reading
+  EXPECT_THROW((void)loop.Measure(14, TrueState(14)), std::logic_error);
+}
+
+TEST(SensorModelTest, InputBiasesAreAddedToTheCommand) {
+  // GIVEN Case 1 with input biases on u1 and the moments
+  Scenario s = LoadScenario(testing::kCase1);
+  s.noise.u1_bias_N = 1.5;
+  s.noise.moment_bias_Nm = {0.1, -0.2, 0.05};
+  const ClosedLoop loop(s, "", s.seed);
+  controller::ControllerOutput<double> out{};
+  out.u1_N = 90.0;
+  out.moment_Nm = {1.0, 2.0, 3.0};
+  // WHEN the applied input of a sample is formed
+  const model::PlantInput u = loop.AppliedInput(5, out);
+  // THEN each bias is added to its command
+  EXPECT_EQ(u.u1_N, 90.0 + 1.5);
+  EXPECT_EQ(u.moment_Nm[0], 1.0 + 0.1);
+  EXPECT_EQ(u.moment_Nm[1], 2.0 - 0.2);
+  EXPECT_EQ(u.moment_Nm[2], 3.0 + 0.05);
+}
+
+TEST(SensorModelTest, ZeroNewFieldsFlyBitIdenticalToTheScenarioWithoutThem) {
+  // GIVEN the noisy Case 2 as shipped, and with every new [noise] field written as 0
+  const Scenario shipped = LoadScenario(testing::kCase2);
+  const Scenario zeros = LoadScenarioFromString(
+      testing::ReadTextWithLine(testing::kCase2, "[noise]",
+                                "[noise]\nvelocity_bias_m_s = 0.0\nu1_bias_N = 0.0\nux_bias = 0.0\nuy_bias = 0.0\n"
+                                "position_quantum_m = 0.0\nvelocity_quantum_m_s = 0.0\nmeasurement_delay_samples = 0\n"),
+      "case2_zeros.toml");
+  ASSERT_FALSE(zeros.noise.SampledSensor());
+  for (Mode mode : {Mode::kSampled, Mode::kContinuous}) {
+    SCOPED_TRACE(ModeName(mode));
+    RunOptions o;
+    o.mode = mode;
+    o.record = true;
+    // WHEN both fly (continuous: a sampled sensor would change where the integration restarts)
+    const SimulationResult a = Simulate(shipped, o), b = Simulate(zeros, o);
+    // THEN every recorded state and input is bit-identical, and so is the integration's work
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    EXPECT_EQ(a.stats.rhs_evals, b.stats.rhs_evals);
+    for (std::size_t k = 0; k < a.samples.size(); ++k) {
+      for (int i = 0; i < 12; ++i) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(a.samples[k].x[i]), std::bit_cast<std::uint64_t>(b.samples[k].x[i])) << k;
+      }
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.samples[k].e1_meas[0]), std::bit_cast<std::uint64_t>(b.samples[k].e1_meas[0]));
+    }
+  }
+}
+
+TEST(SensorModelTest, BadValuesNameFieldValueAndRange) {
+  struct Case { std::string from, to, says; };
+  const std::vector<Case> cases = {
+      {"[noise]", "[noise]\nmeasurement_delay_samples = 101", "noise.measurement_delay_samples = 101: expected an integer in [0, 100]"},
+      {"[noise]", "[noise]\nposition_quantum_m = -0.1", "noise.position_quantum_m = -0.1 m: expected a value in [0, 1] m"},
+      {"[noise]", "[noise]\nvelocity_bias_m_s = 20.0", "noise.velocity_bias_m_s = 20 m/s: expected a value in [-10, 10] m/s"},
+      {"[noise]", "[noise]\nattitude_bias_rad = 0.01", "noise.attitude_bias_rad"},  // position-only: no attitude
+      {"[noise]", "[noise]\nmx_bias_Nm = 0.01", "noise.mx_bias_Nm"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.says);
+    std::string m = "(no error)";
+    try {
+      LoadScenarioFromString(testing::ReadTextWithLine(testing::kCase2, c.from, c.to), "noise.toml");
+    } catch (const ConfigError& e) {
+      m = e.what();
+    }
+    EXPECT_NE(m.find(c.says), std::string::npos) << m;
+    EXPECT_NE(m.find("noise.toml:"), std::string::npos) << m;
+  }
 }
 
 }  // namespace
