@@ -52,7 +52,11 @@ Wrench CalcRotorWrench(const VehicleParams& p, const ActuatorCommand& act) noexc
     const double thrust = p.thrust_coeff_N_s2 * w2;
     const Vec3 f{thrust * d[0], thrust * d[1], thrust * d[2]};
     AddTo(&w.force_N, f);
-    AddTo(&w.moment_Nm, Cross(RotorPosition(p, i), f));
+    Vec3 arm = RotorPosition(p, i);  // about the nominal CG; about the true CG below
+    if (p.cg_offset_m != Vec3{}) {
+      for (int k = 0; k < 3; ++k) arm[k] -= p.cg_offset_m[k];
+    }
+    AddTo(&w.moment_Nm, Cross(arm, f));
     AddTo(&w.moment_Nm, d, -p.rotor_spin[i] * p.torque_coeff_Nm_s2 * w2);
   }
   return w;
@@ -65,6 +69,7 @@ Wrench CalcActuatorWrench(const VehicleParams& p, const ActuatorCommand& act,
       CalcAerodynamics(p.aero, p.AeroRef(), airspeed, omega, act.elevon_rad[0], act.elevon_rad[1]);
   AddTo(&w.force_N, a.force_body_N);
   AddTo(&w.moment_Nm, a.moment_body_Nm);
+  if (p.cg_offset_m != Vec3{}) AddTo(&w.moment_Nm, Cross(p.cg_offset_m, a.force_body_N), -1.0);  // about the true CG
   return w;
 }
 
@@ -121,6 +126,9 @@ WrenchBreakdown FullPlant::Forces(const FullState& x, const ActuatorCommand& act
     const AeroOutput a = CalcAerodynamics(params_.aero, params_.AeroRef(), air, omega,
                                           act.elevon_rad[0], act.elevon_rad[1]);
     b.aero = {a.force_body_N, a.moment_body_Nm};
+    // The coefficients give the moment about the nominal CG; about the true CG at c:
+    // M_cg = M_ref + (0 - c) x F.
+    if (params_.cg_offset_m != Vec3{}) AddTo(&b.aero.moment_Nm, Cross(params_.cg_offset_m, a.force_body_N), -1.0);
   }
   if (options_.linear_damping) {
     const Vec3 v_ned = ToNed(r, vb);

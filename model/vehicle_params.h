@@ -44,6 +44,14 @@ struct VehicleParams {
   double front_rotor_spacing_m{1.0};   ///< L1, between the two front rotors [m]. T2.
   double front_rotor_offset_m{0.350};  ///< L2, front pair ahead of the CG [m]. T2 (doc01 s2).
   double rear_rotor_offset_m{0.532};   ///< L3, rear rotor behind the CG [m]. T2.
+  /// The true CG relative to the nominal one, body FRD [m], each component in [-0.1, 0.1]
+  /// (default 0). The rotor positions above and the aerodynamic moments are given about the
+  /// nominal CG (the reference point); the full plant (model/full_plant.h) takes its moments
+  /// about the true CG: rotor arms r_i - c, aerodynamic moment M_ref - c x F_aero (gravity
+  /// acts at the CG). The inertia stays the one given (about the CG). The controller's
+  /// allocation (controller::FromVehicle) keeps the nominal geometry: the point of
+  /// dispersing the CG is that the controller does not know it.
+  std::array<double, 3> cg_offset_m{};
   double rear_cant_rad{0.349065850};   ///< gamma3 = 20 deg, rear thrust line to body z. T2.
   /// Plane of the rear cant. Documented default kYZ (doc01 s2, s8).
   RearCantPlane rear_cant_plane{RearCantPlane::kYZ};

@@ -29,6 +29,7 @@ void ValidateOrThrow(const VehicleParams& p, std::string_view where) {
                                             p.inertia_fixed_wing_kg_m2[0] * p.inertia_fixed_wing_kg_m2[2]));
   Check(where, "Jxz_kg_m2", p.Jxz_kg_m2, Range::Open(-jxz_max, jxz_max), "kg m^2", "sqrt(Jx Jz)");
   Check(where, "front_rotor_spacing_m", p.front_rotor_spacing_m, pos, "m");
+  CheckXyz(where, "cg_offset_m", p.cg_offset_m, Range::Closed(-0.1, 0.1), "m");
   Check(where, "front_rotor_offset_m", p.front_rotor_offset_m, pos, "m");
   Check(where, "rear_rotor_offset_m", p.rear_rotor_offset_m, pos, "m");
   Check(where, "rear_cant_rad", p.rear_cant_rad, Range::Open(-kHalfPi, kHalfPi), "rad");

@@ -160,6 +160,7 @@ void ReadVehicle(ConfigReader& t, model::VehicleParams* p) {
   p->elevon_max_rad = t.Angle("elevon_max", p->elevon_max_rad);
   p->elevon_rate_limit_rad_s = t.Number("elevon_rate_limit_rad_s", p->elevon_rate_limit_rad_s);
   p->Jxz_kg_m2 = t.Number("Jxz_kg_m2", p->Jxz_kg_m2);
+  ReadTriple(t, "cg_offset_m", &p->cg_offset_m);  // full vehicle only (ValidateOrThrow)
   t.Finish();
 }
 
@@ -829,6 +830,10 @@ void ValidateOrThrow(const Scenario& s) {
     }
     for (int i = 0; i < 3; ++i) {
       must_be_zero("wind", std::array<const char*, 3>{"north_m_s", "east_m_s", "down_m_s"}[i], s.wind_ned_m_s[i], why);
+    }
+    for (int i = 0; i < 3; ++i) {
+      must_be_zero("vehicle", std::string("cg_offset_m.") + "xyz"[i], s.vehicle.cg_offset_m[i],
+                   "the CG offset moves the full vehicle's rotor arms; plant = \"full\" only");
     }
     const model::FullPlantOptions defaults;
     if (s.full_options.aerodynamics != defaults.aerodynamics || s.full_options.ideal_actuators != defaults.ideal_actuators ||

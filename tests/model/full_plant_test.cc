@@ -157,6 +157,50 @@ TEST(FullPlantTest, RotorWrenchMatchesAHandComputation) {
   EXPECT_TRUE(CompareNear(wx.moment_Nm[2], q * c3, 0, e));
 }
 
+TEST(FullPlantTest, ACgAheadOfTheNominalOnePitchesTheHoveringVehicleNoseDown) {
+  // GIVEN the vehicle level at rest with rotor thrusts that carry its weight and balance
+  // pitch about the nominal CG: 2 T_f L2 = T_r cos(g3) L3, 2 T_f + T_r cos(g3) = m g
+  // (aerodynamics off: at rest they add nothing), and the same vehicle with its true CG
+  // dx = 5 cm ahead of the nominal one
+  VehicleParams p;
+  const double w = p.mass_kg * p.gravity_m_s2;
+  const double c3 = std::cos(p.rear_cant_rad);
+  const double tf = w / (2.0 * (1.0 + p.front_rotor_offset_m / p.rear_rotor_offset_m));
+  const double tr = 2.0 * tf * p.front_rotor_offset_m / (p.rear_rotor_offset_m * c3);
+  Hovering h;
+  h.u.rotor_speed_rad_s = {std::sqrt(tf / p.thrust_coeff_N_s2), std::sqrt(tf / p.thrust_coeff_N_s2),
+                           std::sqrt(tr / p.thrust_coeff_N_s2)};
+  for (int i = 0; i < 3; ++i) h.x[full_state::kRotor0 + i] = h.u.rotor_speed_rad_s[i];
+  VehicleParams shifted = p;
+  constexpr double kDx = 0.05;
+  shifted.cg_offset_m = {kDx, 0.0, 0.0};
+  // WHEN the rotors' wrench and the pitch acceleration are computed about each CG
+  const Wrench nominal = CalcRotorWrench(p, h.u);
+  const Wrench moved = CalcRotorWrench(shifted, h.u);
+  const FullState f0 = Derivative(FullPlant(p, NoAero(true)), h.x, h.u);
+  const FullState f1 = Derivative(FullPlant(shifted, NoAero(true)), h.x, h.u);
+  // THEN about the nominal CG the thrusts' pitch moments cancel (the rear rotor's drag torque
+  // is left), and the moved CG adds the weight's arm: Delta M_y = -dx m g (nose down: the
+  // thrust now acts behind the CG); roll is unchanged and yaw gains -dx F_y (the rear cant's
+  // side force acting dx further behind the CG)
+  const double tol = Tolerance<double>::Rel(16) * w;
+  const double wr2 = h.u.rotor_speed_rad_s[2] * h.u.rotor_speed_rad_s[2];
+  const double reaction_y = -p.rotor_spin[2] * p.torque_coeff_Nm_s2 * wr2 * std::sin(p.rear_cant_rad);
+  EXPECT_TRUE(CompareNear(nominal.moment_Nm[1], reaction_y, 0, tol));  // the arms balance; the rear drag torque's y part
+  EXPECT_TRUE(CompareNear(moved.moment_Nm[1] - nominal.moment_Nm[1], -kDx * w, 0, tol));
+  EXPECT_TRUE(CompareNear(moved.moment_Nm[0], nominal.moment_Nm[0], 0, 0));
+  EXPECT_TRUE(CompareNear(moved.moment_Nm[2] - nominal.moment_Nm[2], -kDx * nominal.force_N[1], 0, tol));
+  EXPECT_LT(moved.moment_Nm[1] - nominal.moment_Nm[1], 0.0);
+  // AND the body pitch acceleration changes by -dx m g / J_y, the forces not at all
+  const double jy = p.inertia_rotor_mode_kg_m2[1];
+  EXPECT_TRUE(CompareNear(f1[full_state::kQ] - f0[full_state::kQ], -kDx * w / jy, 1e-12, 1e-12));
+  for (int k : {full_state::kU, full_state::kV, full_state::kW}) EXPECT_EQ(f1[k], f0[k]);
+  // AND a zero offset is the nominal vehicle bit for bit
+  shifted.cg_offset_m = {};
+  const Wrench zero = CalcRotorWrench(shifted, h.u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(zero.moment_Nm[i], nominal.moment_Nm[i]);
+}
+
 TEST(FullPlantTest, EachMomentGivesTheRateOfTheRightSign) {
   // GIVEN hover at 500 rad/s per rotor, level, at rest, aero off, ideal actuators
   const FullPlant plant(VehicleParams{}, NoAero(true));

@@ -715,6 +715,21 @@ TEST(HostileScenarioTest, FieldsThatDoNotApplyToThePlantAreErrors) {
   }
 }
 
+TEST(HostileScenarioTest, TheCgOffsetIsRangeCheckedAndFullVehicleOnly) {
+  const std::string hover = kSourceDir + "/scenarios/paper_case1_full_hover.toml";
+  // GIVEN a CG offset within +-0.1 m on the full vehicle: it loads, in body FRD metres
+  const Scenario s = LoadScenarioFromString(Edit(hover, "[tilt]", "[vehicle]\ncg_offset_m = { x = 0.03, z = -0.01 }\n\n[tilt]"),
+                                            "cg.toml");
+  EXPECT_EQ(s.vehicle.cg_offset_m, (std::array<double, 3>{0.03, 0.0, -0.01}));
+  // AND beyond it, or on another plant, it is refused naming the field, value and range
+  std::string m = LoadError(Edit(hover, "[tilt]", "[vehicle]\ncg_offset_m = { y = 0.2 }\n\n[tilt]"));
+  EXPECT_NE(m.find("hostile.toml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("vehicle.cg_offset_m.y = 0.2 m: expected a value in [-0.1, 0.1] m"), std::string::npos) << m;
+  m = LoadError(Edit(kCase1, "[barrier]", "[vehicle]\ncg_offset_m = { x = 0.02 }\n\n[barrier]"));
+  EXPECT_NE(m.find("vehicle.cg_offset_m.x = 0.02: expected no value"), std::string::npos) << m;
+  EXPECT_NE(m.find("hostile.toml:"), std::string::npos) << m;
+}
+
 TEST(HostileScenarioTest, AMisspeltKeyIsUnknownNotAMissingOne) {
   const std::string m = LoadError(Edit(kCase1, "altitude_m = 0.5", "altitude_deg = 0.5"));
   EXPECT_NE(m.find("unknown field barrier.altitude_deg"), std::string::npos) << m;
