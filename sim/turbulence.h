@@ -35,6 +35,11 @@
 /// direction is the steady [wind]'s horizontal direction, north when that is calm. The gust
 /// in NED is R_z(chi) (u_g, v_g, 0) + (0, 0, w_g), chi the mean wind's heading, and is added
 /// to the steady [wind]; the plant holds the sum over each sample interval.
+///
+/// libm: the white noise is libm-free (common/rng.h), and the recursion is + and x only; the
+/// filters' coefficients (exp, expm1, pow for the scales, sqrt) and the heading's cos and sin
+/// are computed once per flight with the platform's libm, so across libms the gust may differ
+/// in its last bits (glibc's exp, pow, cos and sin are correctly rounded in nearly all cases).
 
 #include <array>
 #include <cstdint>
