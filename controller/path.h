@@ -125,6 +125,21 @@ T CoordinatedHeadingOffset(const T& phi, const T& theta) noexcept {
   return atan(T(tan(phi) * sin(theta)));
 }
 
+/// The wind correction angle: the heading minus the course at which the air-relative
+/// velocity of airspeed Va, plus the wind (north, east), tracks the course: -asin(w_n / Va)
+/// with w_n the wind's component across the course (> 0 blowing to its right: crab left, into
+/// it). |w_n / Va| is limited to 0.5 (30 deg); *limited says when it was.
+template <typename T>
+T WindCorrectionAngle(const T& chi, const T& wind_north, const T& wind_east, const T& airspeed,
+                      bool* limited) noexcept {
+  using std::asin;
+  using std::cos;
+  using std::sin;
+  const T w_n = -wind_north * sin(chi) + wind_east * cos(chi);
+  const T ratio = w_n / Max(airspeed, T(1));
+  return -asin(Clamp(ratio, T(-0.5), T(0.5), limited));
+}
+
 /// Components of a horizontal NED vector (north, east) along the path's tangent and normal
 /// at course chi, and back.
 template <typename T>

@@ -79,11 +79,16 @@ ControllerOutput<T> TransitionController<T>::CalcOutput(const Measurement<T>& y,
   // and after the hand-back tracks the x hold (transition_manager.h).
   // On a path (Reference::path) x is along-track and y cross-track (controller/path.h).
   const PathCoordinates<T> pc = PathCoordinatesOf(y, ref);
-  // The heading: the path's course, turned in wing-borne flight by the sideslip-free offset
-  // atan(tan(phi) sin(theta)) (path.h CoordinatedHeadingOffset) weighted by the blend factor
-  // (0 below the blend airspeed: continuous at the transition's start and at the hand-back):
-  // banked and pitched, a nose on the course flies with sideslip V sin(phi) sin(theta).
-  const T yaw_ref = ref.path.active ? T(pc.course + blend * CoordinatedHeadingOffset(y[6], y[8])) : ref.yaw;
+  // The heading: the path's course, turned in wing-borne flight (weighted by the blend
+  // factor: 0 below the blend airspeed, so continuous at the transition's start and at the
+  // hand-back) into the known wind by the wind correction angle, and by the sideslip-free
+  // offset atan(tan(phi) sin(theta)) (path.h): a nose on the ground course slips by the crab
+  // angle in a crosswind, and by V sin(phi) sin(theta) banked and pitched.
+  bool wca_limited = false;
+  const T wca = WindCorrectionAngle(pc.course, ref.wind_ned_m_s[0], ref.wind_ned_m_s[1], air.airspeed_m_s, &wca_limited);
+  if (wca_limited && IsLess(T(0), blend)) out.status |= kAttitudeRefSaturated;
+  const T yaw_ref =
+      ref.path.active ? T(pc.course + blend * T(wca + CoordinatedHeadingOffset(y[6], y[8]))) : ref.yaw;
   out.input[0] = {y[0], y[1], ref.pos[0], ref.pos_dot[0]};
   out.input[1] = {pc.x[0], pc.x[1], pc.r[0], pc.r[1]};
   out.input[2] = {pc.x[2], pc.x[3], pc.r[2], pc.r[3]};

@@ -9,6 +9,7 @@
 /// Header-only dependencies on purpose (no Eigen): model/vehicle_params.h includes it.
 
 #include <array>
+#include <utility>
 
 namespace tricert::model {
 
@@ -97,6 +98,38 @@ struct AeroCoefficients {
   /// Table E.2 exactly as printed (cm0 = -0.02338, cl_delta_e = -0.36), with this
   /// project's drag and post-stall forms: the reference the defaults are compared against.
   static AeroCoefficients BeardMcLainAerosonde();
+};
+
+/// The coefficients a scenario's [vehicle.aero] may set, by name (each a member of
+/// AeroCoefficients; ValidateOrThrow checks their signs and ranges).
+inline constexpr std::pair<const char*, double AeroCoefficients::*> kAeroFields[] = {
+    {"cl0", &AeroCoefficients::cl0},
+    {"cl_alpha", &AeroCoefficients::cl_alpha},
+    {"cl_q", &AeroCoefficients::cl_q},
+    {"cl_delta_e", &AeroCoefficients::cl_delta_e},
+    {"cd_p", &AeroCoefficients::cd_p},
+    {"cd_q", &AeroCoefficients::cd_q},
+    {"cd_delta_e", &AeroCoefficients::cd_delta_e},
+    {"oswald_e", &AeroCoefficients::oswald_e},
+    {"cm0", &AeroCoefficients::cm0},
+    {"cm_alpha", &AeroCoefficients::cm_alpha},
+    {"cm_q", &AeroCoefficients::cm_q},
+    {"cm_delta_e", &AeroCoefficients::cm_delta_e},
+    {"cy0", &AeroCoefficients::cy0},
+    {"cy_beta", &AeroCoefficients::cy_beta},
+    {"cy_p", &AeroCoefficients::cy_p},
+    {"cy_r", &AeroCoefficients::cy_r},
+    {"cy_delta_a", &AeroCoefficients::cy_delta_a},
+    {"c_ell0", &AeroCoefficients::c_ell0},
+    {"c_ell_beta", &AeroCoefficients::c_ell_beta},
+    {"c_ell_p", &AeroCoefficients::c_ell_p},
+    {"c_ell_r", &AeroCoefficients::c_ell_r},
+    {"c_ell_delta_a", &AeroCoefficients::c_ell_delta_a},
+    {"cn0", &AeroCoefficients::cn0},
+    {"cn_beta", &AeroCoefficients::cn_beta},
+    {"cn_p", &AeroCoefficients::cn_p},
+    {"cn_r", &AeroCoefficients::cn_r},
+    {"cn_delta_a", &AeroCoefficients::cn_delta_a},
 };
 
 /// Reference geometry and air density of the aerodynamic model.

@@ -56,6 +56,21 @@ void ValidateOrThrow(const VehicleParams& p, std::string_view where) {
   Check(where, "elevon_rate_limit_rad_s", p.elevon_rate_limit_rad_s, pos, "rad/s");
   Check(where, "elevon_time_constant_s", p.elevon_time_constant_s, pos, "s");
   Check(where, "air_density_kg_m3", p.air_density_kg_m3, pos, "kg/m^3");
+  // The aerodynamic coefficients (model/aerodynamics.h): the signs the model's stability
+  // rests on, and magnitudes below 100 (Table E.2's are below 4); the rest finite.
+  const AeroCoefficients& a = p.aero;
+  const std::string aw = std::string(where) + ".aero";
+  const Range any = Range::Closed(-100, 100);
+  for (const auto& [key, field] : kAeroFields) Check(aw, key, a.*field, any);
+  Check(aw, "cl_alpha", a.cl_alpha, Range::LeftOpen(0, 100));
+  Check(aw, "cd_p", a.cd_p, Range::Closed(0, 100));
+  Check(aw, "oswald_e", a.oswald_e, Range::LeftOpen(0, 1));
+  Check(aw, "cm_alpha", a.cm_alpha, Range::RightOpen(-100, 0));
+  Check(aw, "cm_q", a.cm_q, Range::RightOpen(-100, 0));
+  Check(aw, "cm_delta_e", a.cm_delta_e, Range::RightOpen(-100, 0));
+  Check(aw, "c_ell_p", a.c_ell_p, Range::RightOpen(-100, 0));
+  Check(aw, "cn_beta", a.cn_beta, Range::LeftOpen(0, 100));
+  Check(aw, "cn_r", a.cn_r, Range::RightOpen(-100, 0));
 }
 
 void ValidateOrThrow(const TiltSchedule& t, std::string_view where) {

@@ -217,7 +217,9 @@ void ValidateOrThrow(const Dispersion& d, std::string_view where) {
 sim::Scenario LoadDocument(const Campaign& c, const toml::table& doc) {
   std::ostringstream os;
   os << toml::toml_formatter{doc};
-  return sim::LoadScenarioFromString(os.str(), c.base_file.string());
+  // The controller stays designed for the base scenario's vehicle: a dispersed [vehicle]
+  // changes the plant, not what the controller knows.
+  return sim::LoadScenarioFromString(os.str(), c.base_file.string(), c.nominal.vehicle);
 }
 
 /// The base document with `values` written at the dispersions' fields.

@@ -47,7 +47,7 @@ class ControlOrientedPlant final : public HostPlant {
 /// The allocation of the vehicle; with a transition manager its elevon blend uses the
 /// manager's blend and transition airspeeds (one pair of speeds for both blends).
 controller::AllocationConfig AllocationFor(const Scenario& s) {
-  controller::AllocationConfig c = controller::FromVehicle(s.vehicle);
+  controller::AllocationConfig c = controller::FromVehicle(s.DesignVehicle());
   c.front_pair = s.front_pair;
   c.airmode = s.airmode;
   if (s.transition) {
@@ -176,7 +176,9 @@ class FullVehicle final : public HostPlant {
     a.rotor_speed_rad_s = act.rotor_speed_rad_s;
     a.tilt_rad = act.tilt_rad;
     a.elevon_rad = act.elevon_rad;
-    const model::Vec3 rotors = model::CalcRotorWrench(s_.vehicle, a).force_N;
+    // The observers' model of the actuators: the vehicle the controller is designed for.
+    const model::VehicleParams& design = s_.DesignVehicle();
+    const model::Vec3 rotors = model::CalcRotorWrench(design, a).force_N;
     if (s_.observer_feed.force == ObserverForce::kRotorForce) {
       h->observer_force_body_N = rotors;
     } else {  // doc 01 s6: the controller's inputs only (u1 along -z_b; the commanded tilt's)
@@ -184,7 +186,7 @@ class FullVehicle final : public HostPlant {
       if (tilt_commanded) {  // the front pair's force along +x_b (not an x-z cant's rear rotor)
         model::ActuatorCommand front = a;
         front.rotor_speed_rad_s[2] = 0.0;
-        forward = model::CalcRotorWrench(s_.vehicle, front).force_N[0];
+        forward = model::CalcRotorWrench(design, front).force_N[0];
       }
       h->observer_force_body_N = {forward, 0.0, -wrench[0]};
     }
@@ -196,9 +198,9 @@ class FullVehicle final : public HostPlant {
       const model::FullState xs = Full(x);
       const auto air = plant_.AirspeedBody(xs, wind_ned_m_s);
       const model::Vec3 omega{xs[kP], xs[kQ], xs[kR]};
-      const auto with = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega,
-                                                a.elevon_rad[0], a.elevon_rad[1]);
-      const auto without = model::CalcAerodynamics(s_.vehicle.aero, s_.vehicle.AeroRef(), air, omega, 0.0, 0.0);
+      const auto with = model::CalcAerodynamics(design.aero, design.AeroRef(), air, omega, a.elevon_rad[0],
+                                                a.elevon_rad[1]);
+      const auto without = model::CalcAerodynamics(design.aero, design.AeroRef(), air, omega, 0.0, 0.0);
       for (int i = 0; i < 3; ++i) h->observer_force_body_N[i] += with.force_body_N[i] - without.force_body_N[i];
     }
     h->observer_moment_Nm = {wrench[1], wrench[2], wrench[3]};

@@ -178,6 +178,17 @@ void ReadVehicle(ConfigReader& t, model::VehicleParams* p) {
   p->elevon_rate_limit_rad_s = t.Number("elevon_rate_limit_rad_s", p->elevon_rate_limit_rad_s);
   p->Jxz_kg_m2 = t.Number("Jxz_kg_m2", p->Jxz_kg_m2);
   ReadTriple(t, "cg_offset_m", &p->cg_offset_m);  // full vehicle only (ValidateOrThrow)
+  // Rotors and actuators (Table 2), so that a campaign can disperse them.
+  p->thrust_coeff_N_s2 = t.Number("thrust_coeff_N_s2", p->thrust_coeff_N_s2);
+  p->torque_coeff_Nm_s2 = t.Number("torque_coeff_Nm_s2", p->torque_coeff_Nm_s2);
+  p->servo_time_constant_s = t.Number("servo_time_constant_s", p->servo_time_constant_s);
+  p->rotor_time_constant_s = t.Number("rotor_time_constant_s", p->rotor_time_constant_s);
+  p->elevon_time_constant_s = t.Number("elevon_time_constant_s", p->elevon_time_constant_s);
+  p->air_density_kg_m3 = t.Number("air_density_kg_m3", p->air_density_kg_m3);
+  if (auto a = t.OptTable("aero")) {  // [vehicle.aero]: model/aerodynamics.h, full vehicle only
+    for (const auto& [key, field] : model::kAeroFields) p->aero.*field = a->Number(key, p->aero.*field);
+    a->Finish();
+  }
   t.Finish();
 }
 
@@ -341,7 +352,7 @@ TransitionSettings ReadTransition(ConfigReader& t, const Scenario& s) {
   c.alpha_max_transition_rad = t.Angle("alpha_max_transition", c.alpha_max_transition_rad);
   c.alpha_max_rad = t.Angle("alpha_max", c.alpha_max_rad);
   c.airspeed_gain_1_s = t.Number("airspeed_gain_1_s", c.airspeed_gain_1_s);
-  c.forward_thrust_max_N = t.Number("forward_thrust_max_N", 2.0 * s.vehicle.rotor_max_thrust_N);
+  c.forward_thrust_max_N = t.Number("forward_thrust_max_N", 2.0 * s.DesignVehicle().rotor_max_thrust_N);
   c.known_aero = t.Bool("known_aero", c.known_aero);
   ts.wind_known = t.Bool("wind_known", ts.wind_known);
   ts.max_altitude_loss_m = t.Number("max_altitude_loss_m", ts.max_altitude_loss_m);
@@ -349,12 +360,12 @@ TransitionSettings ReadTransition(ConfigReader& t, const Scenario& s) {
   ts.cruise_airspeed_min_m_s = t.Number("cruise_airspeed_min_m_s", ts.cruise_airspeed_min_m_s);
   ts.cruise_airspeed_max_m_s = t.Number("cruise_airspeed_max_m_s", ts.cruise_airspeed_max_m_s);
   t.Finish();
-  c = controller::TransitionAeroFromVehicle(s.vehicle, c);
-  c.fixed_wing_cos_guard = controller::FromVehicle(s.vehicle).front_cos_guard;
+  c = controller::TransitionAeroFromVehicle(s.DesignVehicle(), c);
+  c.fixed_wing_cos_guard = controller::FromVehicle(s.DesignVehicle()).front_cos_guard;
   return ts;
 }
 
-Scenario Read(ConfigReader& root) {
+Scenario Read(ConfigReader& root, const model::VehicleParams* design) {
   Scenario s;
   s.file = root.file();
   {
@@ -397,6 +408,10 @@ Scenario Read(ConfigReader& root) {
     t->Finish();
   }
   if (auto t = root.OptTable("vehicle")) ReadVehicle(*t, &s.vehicle);
+  // What the controller is designed for: every term derived below from the vehicle is the
+  // design vehicle's (explicit [controller] and [transition] values still override).
+  if (design != nullptr) s.design_vehicle = *design;
+  const model::VehicleParams& dv = s.DesignVehicle();
   if (auto t = root.OptTable("tilt")) {
     s.tilt.start_rad = t->Angle("start", 0.0);
     s.tilt.end_rad = t->Angle("end", 0.0);
@@ -434,10 +449,10 @@ Scenario Read(ConfigReader& root) {
   }
   if (auto t = root.OptTable("transition")) s.transition = ReadTransition(*t, s);
   auto& c = s.controller;
-  c.mass_kg = s.vehicle.mass_kg;
-  c.gravity_m_s2 = s.vehicle.gravity_m_s2;
-  c.inertia_kg_m2 = s.vehicle.inertia_rotor_mode_kg_m2;
-  c.thrust_max_N = 3 * s.vehicle.rotor_max_thrust_N;
+  c.mass_kg = dv.mass_kg;
+  c.gravity_m_s2 = dv.gravity_m_s2;
+  c.inertia_kg_m2 = dv.inertia_rotor_mode_kg_m2;
+  c.thrust_max_N = 3 * dv.rotor_max_thrust_N;
   c.ideal_attitude = s.plant == model::PlantKind::kPositionOnly;
   c.channels[0].barrier_clamp_fraction = 0.95;
   root.Alias("controller.channel.altitude.barrier_clamp_fraction", "controller.barrier_clamp_fraction");
@@ -564,8 +579,8 @@ Scenario Read(ConfigReader& root) {
   return s;
 }
 
-Scenario Load(ConfigReader& root) {
-  Scenario s = Read(root);
+Scenario Load(ConfigReader& root, const model::VehicleParams* design = nullptr) {
+  Scenario s = Read(root, design);
   try {
     ValidateOrThrow(s);
   } catch (const ConfigError& e) {
@@ -706,6 +721,7 @@ void ValidateOrThrow(const Scenario& s) {
   Check("scenario", "divergence_stop_ratio", s.divergence_stop_ratio, Range::Above(1));
   ValidateOrThrow(s.integration, "integration");
   model::ValidateOrThrow(s.vehicle, "vehicle");
+  if (s.design_vehicle) model::ValidateOrThrow(*s.design_vehicle, "design_vehicle");
   model::ValidateOrThrow(s.tilt, "tilt");
   ValidateOrThrow(s.reference, "reference");
   const double dt = s.integration.sample_period_s;
@@ -889,6 +905,24 @@ void ValidateOrThrow(const Scenario& s) {
       must_be_zero("vehicle", std::string("cg_offset_m.") + "xyz"[i], s.vehicle.cg_offset_m[i],
                    "the CG offset moves the full vehicle's rotor arms; plant = \"full\" only");
     }
+    // The wing's coefficients and the actuators' lags exist on the full vehicle only.
+    const model::VehicleParams nominal;
+    for (const auto& [key, field] : model::kAeroFields) {
+      if (s.vehicle.aero.*field != nominal.aero.*field) {
+        FailField("vehicle", std::string("aero.") + key, FormatNumber(s.vehicle.aero.*field),
+                  "no value: it does not apply, the wing's aerodynamics act on plant = \"full\" only");
+      }
+    }
+    const std::pair<const char*, double model::VehicleParams::*> lags[] = {
+        {"servo_time_constant_s", &model::VehicleParams::servo_time_constant_s},
+        {"rotor_time_constant_s", &model::VehicleParams::rotor_time_constant_s},
+        {"elevon_time_constant_s", &model::VehicleParams::elevon_time_constant_s}};
+    for (const auto& [key, field] : lags) {
+      if (s.vehicle.*field != nominal.*field) {
+        FailField("vehicle", key, FormatNumber(s.vehicle.*field) + " s",
+                  "no value: it does not apply, the actuators' lags are the full vehicle's (plant = \"full\")");
+      }
+    }
     const model::FullPlantOptions defaults;
     if (s.full_options.aerodynamics != defaults.aerodynamics || s.full_options.ideal_actuators != defaults.ideal_actuators ||
         s.full_options.inertia_rate_term != defaults.inertia_rate_term) {
@@ -946,6 +980,12 @@ Scenario LoadScenario(const std::filesystem::path& path) {
 Scenario LoadScenarioFromString(const std::string& text, const std::string& name) {
   ConfigReader root = ConfigReader::ParseString(text, name);
   return Load(root);
+}
+
+Scenario LoadScenarioFromString(const std::string& text, const std::string& name,
+                                const model::VehicleParams& design_vehicle) {
+  ConfigReader root = ConfigReader::ParseString(text, name);
+  return Load(root, &design_vehicle);
 }
 
 }  // namespace tricert::sim

@@ -235,7 +235,14 @@ struct Scenario {
   double duration_s{12.0};
   std::uint64_t seed{1};
   IntegrationConfig integration;
-  model::VehicleParams vehicle;
+  model::VehicleParams vehicle;  ///< the vehicle flown (the plant)
+  /// The vehicle the controller is designed for, when it is not `vehicle`: the controller's
+  /// mass, inertia and default thrust limit, the allocation's geometry and coefficients, the
+  /// transition manager's wing terms and the observers' model of the actuators come from it.
+  /// A Monte-Carlo campaign sets it to its base scenario's vehicle, so that a dispersed
+  /// [vehicle] changes the plant and not what the controller knows (doc 04).
+  std::optional<model::VehicleParams> design_vehicle;
+  const model::VehicleParams& DesignVehicle() const { return design_vehicle ? *design_vehicle : vehicle; }
   model::TiltSchedule tilt;
   ReferenceConfig reference;
   model::PlantState initial{};               ///< plant state at t = 0
@@ -316,5 +323,8 @@ void ValidateOrThrow(const Scenario& scenario);
 Scenario LoadScenario(const std::filesystem::path& path);
 /// Same from text (tests); `name` stands for the file in messages.
 Scenario LoadScenarioFromString(const std::string& text, const std::string& name);
+/// Same, with the controller designed for `design_vehicle` (Scenario::design_vehicle).
+Scenario LoadScenarioFromString(const std::string& text, const std::string& name,
+                                const model::VehicleParams& design_vehicle);
 
 }  // namespace tricert::sim

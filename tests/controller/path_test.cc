@@ -179,6 +179,25 @@ TEST(PathTest, CoordinatedHeadingHasNoSideslip) {
   EXPECT_GT(CoordinatedHeadingOffset(0.2, 0.14), 0.0);  // into a right turn, nose up
 }
 
+TEST(PathTest, WindCorrectionAngleTracksTheCourseThroughTheAir) {
+  // The air velocity at the crabbed heading plus the wind points along the course.
+  for (double chi : {0.0, 0.7, -2.0}) {
+    for (const auto& w : {std::array<double, 2>{0.0, 3.0}, std::array<double, 2>{-2.0, 1.0}, std::array<double, 2>{4.0, -4.0}}) {
+      bool limited = false;  // set (never cleared) when the ratio is limited
+      const double psi = chi + WindCorrectionAngle(chi, w[0], w[1], 18.0, &limited);
+      EXPECT_FALSE(limited);
+      const double gn = 18.0 * std::cos(psi) + w[0], ge = 18.0 * std::sin(psi) + w[1];
+      EXPECT_NEAR(-gn * std::sin(chi) + ge * std::cos(chi), 0.0, 1e-12) << chi;  // no cross-track speed
+    }
+  }
+  // A wind from the west on a north course: crab left, into it.
+  bool limited = false;
+  EXPECT_LT(WindCorrectionAngle(0.0, 0.0, 3.0, 18.0, &limited), 0.0);
+  // A crosswind above half the airspeed: limited to 30 deg, and said so.
+  EXPECT_NEAR(WindCorrectionAngle(0.0, 0.0, 12.0, 18.0, &limited), -std::asin(0.5), 1e-15);
+  EXPECT_TRUE(limited);
+}
+
 TEST(PathTest, FloatAgreesWithDoubleToItsPrecision) {
   const PathLeg<double> d = RightTurn();
   PathLeg<float> f;

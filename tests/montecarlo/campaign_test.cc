@@ -149,6 +149,36 @@ TEST_F(CampaignTest, RunIsAPureFunctionOfSeedAndIndex) {
   EXPECT_EQ(a.scenario->disturbance.terms[0][0].cos_amp, std::get<double>(a.values[1]));
 }
 
+TEST_F(CampaignTest, ADispersedVehicleChangesThePlantNotWhatTheControllerKnows) {
+  // GIVEN the mass and the roll inertia dispersed
+  const Campaign c = Load(CampaignText("runs = 10\nseed = 3", R"(
+[[dispersion]]
+field = "vehicle.mass_kg"
+dist = "uniform"
+lo = 8.0
+hi = 10.0
+
+[[dispersion]]
+field = "vehicle.inertia_rotor_mode_kg_m2.x"
+dist = "uniform"
+lo = 1.8
+hi = 2.4
+)"));
+  const RunSetup r = SetupRun(c, 4);
+  ASSERT_EQ(r.status, SetupStatus::kReady) << r.error;
+  const sim::Scenario& s = *r.scenario;
+  // THEN the plant flies the drawn values
+  EXPECT_EQ(s.vehicle.mass_kg, std::get<double>(r.values[0]));
+  EXPECT_EQ(s.vehicle.inertia_rotor_mode_kg_m2[0], std::get<double>(r.values[1]));
+  EXPECT_NE(s.vehicle.mass_kg, c.nominal.vehicle.mass_kg);
+  // and the controller, its allocation and its observers' model keep the base vehicle's
+  ASSERT_TRUE(s.design_vehicle.has_value());
+  EXPECT_EQ(s.DesignVehicle().mass_kg, c.nominal.vehicle.mass_kg);
+  EXPECT_EQ(s.controller.mass_kg, c.nominal.controller.mass_kg);
+  EXPECT_EQ(s.controller.inertia_kg_m2, c.nominal.controller.inertia_kg_m2);
+  EXPECT_EQ(s.controller.thrust_max_N, c.nominal.controller.thrust_max_N);
+}
+
 TEST_F(CampaignTest, InvalidDrawFailsItsRunWithRunFieldAndValue) {
   // GIVEN a noise level drawn on both sides of 0 (its centre, 0.01, is valid)
   const Campaign c = Load(CampaignText("runs = 50\nseed = 2",

@@ -730,6 +730,34 @@ TEST(HostileScenarioTest, TheCgOffsetIsRangeCheckedAndFullVehicleOnly) {
   EXPECT_NE(m.find("hostile.toml:"), std::string::npos) << m;
 }
 
+TEST(HostileScenarioTest, RotorActuatorAndAeroCoefficientsAreReadCheckedAndFullVehicleOnly) {
+  const std::string hover = kSourceDir + "/scenarios/paper_case1_full_hover.toml";
+  // GIVEN kf, km, the lags and two aerodynamic coefficients on the full vehicle: they load
+  const Scenario s = LoadScenarioFromString(
+      Edit(hover, "[tilt]",
+           "[vehicle]\nthrust_coeff_N_s2 = 8.2e-5\ntorque_coeff_Nm_s2 = 1.7e-6\nservo_time_constant_s = 0.04\n"
+           "rotor_time_constant_s = 0.02\n\n[vehicle.aero]\ncl_alpha = 3.6\ncn_r = -0.3\n\n[tilt]"),
+      "coeffs.toml");
+  EXPECT_EQ(s.vehicle.thrust_coeff_N_s2, 8.2e-5);
+  EXPECT_EQ(s.vehicle.torque_coeff_Nm_s2, 1.7e-6);
+  EXPECT_EQ(s.vehicle.servo_time_constant_s, 0.04);
+  EXPECT_EQ(s.vehicle.rotor_time_constant_s, 0.02);
+  EXPECT_EQ(s.vehicle.aero.cl_alpha, 3.6);
+  EXPECT_EQ(s.vehicle.aero.cn_r, -0.3);
+  // AND a destabilising sign, an unknown coefficient, or a full-vehicle-only field on the
+  // cascade plant is refused naming the field, the value and what was expected
+  std::string m = LoadError(Edit(hover, "[tilt]", "[vehicle.aero]\ncm_alpha = 0.2\n\n[tilt]"));
+  EXPECT_NE(m.find("vehicle.aero.cm_alpha = 0.2: expected a value in [-100, 0)"), std::string::npos) << m;
+  m = LoadError(Edit(hover, "[tilt]", "[vehicle.aero]\ncl_beta = 0.2\n\n[tilt]"));
+  EXPECT_NE(m.find("unknown field vehicle.aero.cl_beta"), std::string::npos) << m;
+  m = LoadError(Edit(kCase1, "[barrier]", "[vehicle.aero]\ncl_alpha = 3.6\n\n[barrier]"));
+  EXPECT_NE(m.find("vehicle.aero.cl_alpha = 3.6: expected no value"), std::string::npos) << m;
+  m = LoadError(Edit(kCase1, "[barrier]", "[vehicle]\nservo_time_constant_s = 0.05\n\n[barrier]"));
+  EXPECT_NE(m.find("vehicle.servo_time_constant_s = 0.05 s: expected no value"), std::string::npos) << m;
+  m = LoadError(Edit(hover, "[tilt]", "[vehicle]\nthrust_coeff_N_s2 = -1e-5\n\n[tilt]"));
+  EXPECT_NE(m.find("vehicle.thrust_coeff_N_s2 = -1e-05"), std::string::npos) << m;
+}
+
 TEST(HostileScenarioTest, AMisspeltKeyIsUnknownNotAMissingOne) {
   const std::string m = LoadError(Edit(kCase1, "altitude_m = 0.5", "altitude_deg = 0.5"));
   EXPECT_NE(m.find("unknown field barrier.altitude_deg"), std::string::npos) << m;
