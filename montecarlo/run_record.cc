@@ -91,12 +91,22 @@ std::optional<verify::Verdict> ParseVerdict(const std::string& name) {
 
 double RunRecord::Margin() const {
   double m = std::numeric_limits<double>::infinity();
-  for (const auto& ch : channels) m = std::min(m, 1.0 - ch.max_ratio);
+  for (const auto& ch : channels) {
+    if (std::isnan(ch.max_ratio)) return std::numeric_limits<double>::quiet_NaN();  // never ranked as safe
+    m = std::min(m, 1.0 - ch.max_ratio);
+  }
   return m;
 }
 
 bool RunRecord::Violated() const {
   return std::any_of(channels.begin(), channels.end(), [](const ChannelRecord& ch) { return ch.blf == verify::Verdict::kFail; });
+}
+
+bool WorseRun(double ma, std::uint64_t ia, double mb, std::uint64_t ib) noexcept {
+  const bool an = std::isnan(ma), bn = std::isnan(mb);
+  if (an != bn) return an;
+  if (!an && ma != mb) return ma < mb;
+  return ia < ib;
 }
 
 RunRecord MakeRecord(const Campaign& c, const RunSetup& setup, const verify::CheckedFlight& f) {

@@ -61,11 +61,16 @@ struct RunRecord {
   std::vector<std::string> values;  ///< the drawn values as written (FormatValue)
   std::string error;
 
-  /// min over channels of (1 - max_ratio): the robustness margin (< 0: a barrier crossed).
+  /// min over channels of (1 - max_ratio): the robustness margin (< 0: a barrier crossed);
+  /// NaN when a channel's ratio is NaN.
   double Margin() const;
   /// Some channel's true error crossed its barrier (a BLF-* fail).
   bool Violated() const;
 };
+
+/// The order of worst runs (summary.json's worst runs, the recheck): a NaN margin (a diverged
+/// flight, never ranked as safe) first, then the smaller margin, ties by the smaller index.
+bool WorseRun(double margin_a, std::uint64_t index_a, double margin_b, std::uint64_t index_b) noexcept;
 
 /// Flies run i (SetupRun, then verify::CheckFlight with RunCheckOptions) and keeps only what
 /// the row needs: the samples are dropped once the metrics are computed. `cancel`: the

@@ -176,13 +176,7 @@ CampaignSummary Summarise(const Campaign& c, const std::vector<RunRecord>& recor
     x.values = r.values;
     w.push_back(std::move(x));
   }
-  std::sort(w.begin(), w.end(), [](const WorstRun& a, const WorstRun& b) {
-    // NaN margins (a diverged flight) first: never ranked as safe
-    const bool an = std::isnan(a.margin), bn = std::isnan(b.margin);
-    if (an != bn) return an;
-    if (!an && a.margin != b.margin) return a.margin < b.margin;
-    return a.index < b.index;
-  });
+  std::sort(w.begin(), w.end(), [](const WorstRun& a, const WorstRun& b) { return WorseRun(a.margin, a.index, b.margin, b.index); });
   if (w.size() > 10) w.resize(10);
   s.worst = std::move(w);
   return s;
