@@ -275,6 +275,7 @@ Campaign Load(ConfigReader& r, const std::filesystem::path& file, const std::str
   c.integration_budget = r.Bool("integration_budget", true);
   c.attainability = r.Bool("attainability", true);
   c.max_draws = static_cast<int>(r.Integer("max_draws", 100, 1, 1000));
+  c.recheck_worst = static_cast<int>(r.Integer("recheck_worst", 20, 0, kRecheckMax));
   try {
     c.require = verify::RequirementFilter::Parse(r.String("require", "all"), "require");
   } catch (const ConfigError& e) {

@@ -69,6 +69,9 @@ struct Dispersion {
 inline constexpr std::uint64_t kAttemptStride = 1u << 16;
 /// The counter of a run's noise seed (sim::RunOptions::seed), apart from every draw.
 inline constexpr std::uint64_t kNoiseSeedCounter = std::uint64_t{1} << 40;
+/// The most runs a campaign's recheck re-flies (montecarlo/recheck.h): the recheck_worst
+/// smallest margins and the barrier failures together, worst first.
+inline constexpr int kRecheckMax = 200;
 
 struct BaseDocument;  // the base scenario's parsed TOML (toml++ kept out of this header)
 
@@ -85,6 +88,10 @@ struct Campaign {
   /// tightened one the dearest (measured in scenarios/README.md).
   bool integration_budget{true};
   bool attainability{true};  ///< the ATTAIN check in every run (default true)
+  /// When a run check is off (integration_budget or attainability false): after the runs,
+  /// re-fly this many smallest-margin runs, and every barrier failure, with every check
+  /// (montecarlo/recheck.h); in [0, kRecheckMax], 0 = no recheck.
+  int recheck_worst{20};
   int max_draws{100};        ///< attempts per run before it counts as rejected, in [1, 1000]
   verify::RequirementFilter require;  ///< which requirements decide each run's verdict
   std::vector<Dispersion> dispersions;

@@ -45,6 +45,7 @@ TEST_F(CampaignTest, LoadsTheDispersionsWithTheirNominalValues) {
   EXPECT_TRUE(CompareNear(c.dispersions[1].std, 0.1, 1e-15, 0));  // std_relative 0.2
   EXPECT_EQ(c.runs, 10u);
   EXPECT_EQ(c.name, "c");
+  EXPECT_EQ(c.recheck_worst, 20);  // the default
 }
 
 TEST_F(CampaignTest, BadFilesNameFileLineColumnFieldValueAndExpected) {
@@ -65,6 +66,9 @@ TEST_F(CampaignTest, BadFilesNameFileLineColumnFieldValueAndExpected) {
   EXPECT_NE(order.find("c.toml:8:6: dispersion[0].hi = 1: expected a value > 2"), std::string::npos) << order;
   const std::string runs = Error(CampaignText("runs = 0\nseed = 1", ""));
   EXPECT_NE(runs.find("c.toml:2:8"), std::string::npos) << runs;
+  const std::string recheck = Error(CampaignText("runs = 3\nseed = 1\nrecheck_worst = 201", ""));
+  EXPECT_NE(recheck.find("c.toml:4:17: recheck_worst = 201: expected an integer in [0, 200]"), std::string::npos) << recheck;
+  EXPECT_NE(Error(CampaignText("runs = 3\nseed = 1\nrecheck_worst = -1", "")).find("c.toml:4:17"), std::string::npos);
   const std::string unknown = Error(CampaignText("runs = 3\nseed = 1\nthreads = 2", ""));
   EXPECT_NE(unknown.find("threads"), std::string::npos) << unknown;
   const std::string path = Error(CampaignText("runs = 3\nseed = 1", "[[dispersion]]\nfield = \"vehicle..mass\"\ndist = \"list\"\nvalues = [1]\n"));
