@@ -200,6 +200,7 @@ std::string SummaryText(const CampaignSummary& s) {
   if (s.any_violation.x == 0 && s.flown > 0) {
     t += "  no violation: p <= " + FormatMeasured(s.any_violation.upper_one_sided, 4) + " at 95 % (one-sided)\n";
   }
+  if (s.recheck) t += "  recheck: " + s.recheck->statement + "\n";
   if (!s.worst.empty()) {
     t += "  worst run: " + std::to_string(s.worst.front().index) + " (margin " + FormatMeasured(s.worst.front().margin, 4) + ", " +
          s.worst.front().channel + ")\n";

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "montecarlo/campaign.h"
+#include "montecarlo/recheck.h"
 #include "montecarlo/run_record.h"
 
 namespace tricert::montecarlo {
@@ -87,6 +88,9 @@ struct CampaignSummary {
   std::vector<WorstRun> worst;         ///< the 10 smallest margins, smallest first (index breaks ties)
   std::vector<std::string> dispersion_fields;
   std::vector<std::string> invalid_examples;  ///< the first 5 invalid runs' errors
+  /// The recheck of the runs with every check (montecarlo/recheck.h): set by the caller
+  /// (Recheck flies; Summarise does not), written when present.
+  std::optional<RecheckReport> recheck;
 };
 
 /// The summary of every run's record (sorted by index): a pure function of the rows, so the

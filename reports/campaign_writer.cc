@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "model/control_plant.h"
 #include "verify/verdict.h"
 
 namespace tricert::reports {
@@ -64,7 +65,50 @@ json CampaignSummaryJson(const montecarlo::CampaignSummary& s) {
                  {"values", vals}});
   }
   j["worst_runs"] = w;
+  if (s.recheck) j["recheck"] = RecheckJson(*s.recheck);
   if (!s.invalid_examples.empty()) j["invalid_examples"] = s.invalid_examples;
+  return j;
+}
+
+json RecheckJson(const montecarlo::RecheckReport& r) {
+  json j;
+  j["status"] = montecarlo::RecheckStatusName(r.status);
+  j["statement"] = r.statement;
+  j["rule"] = r.rule;
+  j["recheck_worst"] = r.requested;
+  j["cap"] = r.cap;
+  j["barrier_failures_in_rows"] = r.barrier_failures;
+  j["barrier_failures_not_rechecked"] = r.failures_left_out;
+  j["rechecked"] = r.runs.size();
+  j["smallest_margin_not_rechecked"] = r.smallest_margin_not_rechecked ? Finite(*r.smallest_margin_not_rechecked) : json(nullptr);
+  j["largest_budget_ratio"] = Finite(r.largest_budget_ratio);
+  j["largest_budget_ratio_definition"] =
+      "max over the re-checked runs and channels of budget_factor x (largest e1 difference of the reruns) / kb: the "
+      "integration error in the units of the margin";
+  j["disagreeing_runs"] = r.disagreeing;
+  json runs = json::array();
+  for (const auto& x : r.runs) {
+    json why = json::array();
+    if (x.pick.smallest) why.push_back("smallest margin #" + std::to_string(x.pick.rank + 1));
+    if (x.pick.barrier_failed) why.push_back("barrier fail");
+    json blf = json::object();
+    for (std::size_t i = 0; i < x.blf.size() && i < x.row_blf.size(); ++i) {
+      blf[model::ChannelName(static_cast<int>(i))] = {{"row", verify::VerdictName(x.row_blf[i])}, {"recheck", verify::VerdictName(x.blf[i])}};
+    }
+    json e = {{"run", x.pick.index},
+              {"margin", Finite(x.pick.margin)},
+              {"why", why},
+              {"int_budget", {{"verdict", verify::VerdictName(x.budget)}, {"summary", x.budget_summary}, {"budget_ratio", Finite(x.budget_ratio)}}},
+              {"attain", {{"verdict", verify::VerdictName(x.attain)}, {"summary", x.attain_summary}}},
+              {"verdict", verify::VerdictName(x.verdict)},
+              {"barrier_verdict", {{"row", verify::VerdictName(x.row_barrier)}, {"recheck", verify::VerdictName(x.barrier)}}},
+              {"blf", blf},
+              {"same_flight", x.same_flight},
+              {"agrees", x.agrees}};
+    if (!x.agrees) e["disagreement"] = x.disagreement;
+    runs.push_back(std::move(e));
+  }
+  j["runs"] = runs;
   return j;
 }
 

@@ -14,6 +14,8 @@
 namespace tricert::reports {
 
 nlohmann::ordered_json CampaignSummaryJson(const montecarlo::CampaignSummary& s);
+/// summary.json's "recheck" block (montecarlo/recheck.h).
+nlohmann::ordered_json RecheckJson(const montecarlo::RecheckReport& r);
 nlohmann::ordered_json FalsifyJson(const montecarlo::Campaign& c, const montecarlo::FalsifyResult& r);
 
 }  // namespace tricert::reports

@@ -2,6 +2,7 @@
 tricert_add_test(montecarlo_campaign_test SOURCES campaign_test.cc LIBS tricert_montecarlo Boost::headers)
 tricert_add_test(montecarlo_statistics_test SOURCES statistics_test.cc LIBS tricert_montecarlo)
 tricert_add_test(montecarlo_runner_test SOURCES runner_test.cc LIBS tricert_montecarlo tricert_reports)
+tricert_add_test(montecarlo_recheck_test SOURCES recheck_test.cc LIBS tricert_montecarlo tricert_reports)
 # The command line as a subprocess: a campaign killed (SIGKILL) and resumed, replay, falsify.
 tricert_add_test(montecarlo_cli_test SOURCES cli_test.cc LIBS nlohmann_json::nlohmann_json LABELS e2e)
 add_dependencies(montecarlo_cli_test tricert)
