@@ -43,7 +43,14 @@ std::uint64_t HoeffdingRuns(double eps, double delta) {
 std::string PlanText(const Campaign& c) {
   std::string s = c.name + ": " + std::to_string(c.runs) + " runs of " + c.nominal.name + " (seed " + std::to_string(c.seed) +
                   ", " + std::to_string(c.dispersions.size()) + " dispersions" +
-                  (c.integration_budget ? "" : ", integration budget off: INT-BUDGET not run, barrier verdicts not budgeted") + ")\n";
+                  (c.integration_budget ? "" : ", integration budget off: INT-BUDGET not run in the runs") +
+                  (c.attainability ? "" : ", attainability check off") + ")\n";
+  if (!c.integration_budget || !c.attainability) {
+    s += c.recheck_worst > 0
+             ? "  then re-checked with every check: the " + std::to_string(c.recheck_worst) +
+                   " smallest-margin runs and every barrier failure (at most " + std::to_string(kRecheckMax) + ")\n"
+             : "  no recheck (recheck_worst = 0): the barrier verdicts are not budgeted\n";
+  }
   s += "  with no barrier failure, it bounds p <= " + FormatMeasured(SmallestBoundableP(c.runs), 4) +
        " at 95 % (one-sided; about 3/n)\n";
   if (c.target_p) {

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -39,6 +40,7 @@
 #include "montecarlo/campaign.h"
 #include "montecarlo/distributed.h"
 #include "montecarlo/falsify.h"
+#include "montecarlo/recheck.h"
 #include "montecarlo/runner.h"
 #include "montecarlo/statistics.h"
 #include "reports/campaign_writer.h"
@@ -275,7 +277,11 @@ int MonteCarlo(const std::string& file, const std::string& out, unsigned threads
     o.barrier = g.barrier;
     const montecarlo::CampaignRun run = montecarlo::RunCampaign(c, o);
     if (g.rank == 0) {
-      const montecarlo::CampaignSummary s = montecarlo::Summarise(c, run.records);
+      montecarlo::CampaignSummary s = montecarlo::Summarise(c, run.records);
+      // the recheck of the merged rows (rank 0's threads): the same whatever flew the rows
+      const auto t0 = std::chrono::steady_clock::now();
+      s.recheck = montecarlo::Recheck(c, run.records, o.threads, o.cancel);
+      const double recheck_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       WriteFileAtomically(PathUnder(out, "summary.json"), reports::CampaignSummaryJson(s).dump(2) + "\n");
       std::fputs(montecarlo::SummaryText(s).c_str(), stdout);
       std::printf("  flew %llu runs in %.1f s (%.1f runs/s on %d threads%s)%s\n  wrote %s/runs.csv and summary.json\n",
@@ -283,6 +289,9 @@ int MonteCarlo(const std::string& file, const std::string& out, unsigned threads
                   run.wall_s > 0 ? static_cast<double>(run.flown_here) / run.wall_s : 0.0, o.threads,
                   g.size > 1 ? (", rank 0 of " + std::to_string(g.size)).c_str() : "",
                   run.resumed ? (", " + std::to_string(run.resumed) + " found done").c_str() : "", out.c_str());
+      if (!s.recheck->runs.empty()) {
+        std::printf("  re-checked %zu runs with every check in %.1f s\n", s.recheck->runs.size(), recheck_s);
+      }
     }
     if (g.barrier) g.barrier();
     return kExitPass;
