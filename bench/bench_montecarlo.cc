@@ -1,7 +1,9 @@
 /// @file
 /// Campaign throughput (issue 12 item 7): runs per second of the shipped Case 2 campaign
-/// (scenarios/paper_case2_campaign.toml, every run a full checked flight: envelopes,
-/// integration budget, attainability) on 1 and 2 threads, and their ratio (the scaling; target
+/// (scenarios/paper_case2_campaign.toml: every run a checked flight with the envelopes; the
+/// file turns the integration budget and attainability off in the runs, and the recheck of
+/// the worst runs, montecarlo/recheck.h, is not measured here) on 1 and 2 threads, and their
+/// ratio (the scaling; target
 /// >= 1.8x on 2 free cores). Not a timing test: it measures, it does not judge. Each
 /// iteration flies runs [0, N) through montecarlo::ForEachRun (no files), N = --runs (default
 /// 40), after one warm-up run.
