@@ -43,7 +43,14 @@ std::uint64_t HoeffdingRuns(double eps, double delta) {
 std::string PlanText(const Campaign& c) {
   std::string s = c.name + ": " + std::to_string(c.runs) + " runs of " + c.nominal.name + " (seed " + std::to_string(c.seed) +
                   ", " + std::to_string(c.dispersions.size()) + " dispersions" +
-                  (c.integration_budget ? "" : ", integration budget off: INT-BUDGET not run, barrier verdicts not budgeted") + ")\n";
+                  (c.integration_budget ? "" : ", integration budget off: INT-BUDGET not run in the runs") +
+                  (c.attainability ? "" : ", attainability check off") + ")\n";
+  if (!c.integration_budget || !c.attainability) {
+    s += c.recheck_worst > 0
+             ? "  then re-checked with every check: the " + std::to_string(c.recheck_worst) +
+                   " smallest-margin runs and every barrier failure (at most " + std::to_string(kRecheckMax) + ")\n"
+             : "  no recheck (recheck_worst = 0): the barrier verdicts are not budgeted\n";
+  }
   s += "  with no barrier failure, it bounds p <= " + FormatMeasured(SmallestBoundableP(c.runs), 4) +
        " at 95 % (one-sided; about 3/n)\n";
   if (c.target_p) {
@@ -176,13 +183,7 @@ CampaignSummary Summarise(const Campaign& c, const std::vector<RunRecord>& recor
     x.values = r.values;
     w.push_back(std::move(x));
   }
-  std::sort(w.begin(), w.end(), [](const WorstRun& a, const WorstRun& b) {
-    // NaN margins (a diverged flight) first: never ranked as safe
-    const bool an = std::isnan(a.margin), bn = std::isnan(b.margin);
-    if (an != bn) return an;
-    if (!an && a.margin != b.margin) return a.margin < b.margin;
-    return a.index < b.index;
-  });
+  std::sort(w.begin(), w.end(), [](const WorstRun& a, const WorstRun& b) { return WorseRun(a.margin, a.index, b.margin, b.index); });
   if (w.size() > 10) w.resize(10);
   s.worst = std::move(w);
   return s;
@@ -206,6 +207,7 @@ std::string SummaryText(const CampaignSummary& s) {
   if (s.any_violation.x == 0 && s.flown > 0) {
     t += "  no violation: p <= " + FormatMeasured(s.any_violation.upper_one_sided, 4) + " at 95 % (one-sided)\n";
   }
+  if (s.recheck) t += "  recheck: " + s.recheck->statement + "\n";
   if (!s.worst.empty()) {
     t += "  worst run: " + std::to_string(s.worst.front().index) + " (margin " + FormatMeasured(s.worst.front().margin, 4) + ", " +
          s.worst.front().channel + ")\n";
