@@ -284,9 +284,10 @@ int MonteCarlo(const std::string& file, const std::string& out, unsigned threads
       const double recheck_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       WriteFileAtomically(PathUnder(out, "summary.json"), reports::CampaignSummaryJson(s).dump(2) + "\n");
       std::fputs(montecarlo::SummaryText(s).c_str(), stdout);
-      std::printf("  flew %llu runs in %.1f s (%.1f runs/s on %d threads%s)%s\n  wrote %s/runs.csv and summary.json\n",
+      std::printf("  flew %llu runs in %.1f s (%.1f runs/s on %d thread%s%s)%s\n  wrote %s/runs.csv and summary.json\n",
                   static_cast<unsigned long long>(run.flown_here), run.wall_s,
                   run.wall_s > 0 ? static_cast<double>(run.flown_here) / run.wall_s : 0.0, o.threads,
+                  o.threads == 1 ? "" : "s",
                   g.size > 1 ? (", rank 0 of " + std::to_string(g.size)).c_str() : "",
                   run.resumed ? (", " + std::to_string(run.resumed) + " found done").c_str() : "", out.c_str());
       if (!s.recheck->runs.empty()) {
