@@ -14,11 +14,11 @@ option(TRICERT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(TRICERT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TRICERT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TRICERT_FUZZ "Build the libFuzzer targets (clang; every library with the fuzzer's coverage and ASan + UBSan)" OFF)
-# The controller also instantiated and tested on the interval and MPFR types (common/scalars.h;
-# Boost.Interval, Boost.Multiprecision, MPFR). Test builds only: the flight list is double, float.
-include(CMakeDependentOption)
-cmake_dependent_option(TRICERT_EXTENDED_SCALARS "Controller scalar list with interval and MPFR (tests)" ON
-                       "TRICERT_BUILD_TESTS" OFF)
+# The host controller also instantiated on the analysis types (common/scalars.h: the interval,
+# MPFR, and firmware/'s fixed point and float32 error enclosure): the tests and the firmware
+# numerics analysis (`tricert numerics`, firmware/) need them. The flight list is double,
+# float; the freestanding check and the Cortex-M7 build never see the others.
+option(TRICERT_EXTENDED_SCALARS "Controller scalar list with the analysis types (tests, tricert numerics)" ON)
 
 # Floating-point contraction is pinned everywhere (doc 05: the firmware comparison needs it).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
@@ -60,6 +60,7 @@ add_subdirectory(model)
 add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(verify)
+add_subdirectory(firmware)
 add_subdirectory(montecarlo)
 add_subdirectory(reports)
 add_subdirectory(tools/tricert)

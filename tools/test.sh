@@ -18,7 +18,7 @@ cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit
 
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DTRICERT_FUZZ=ON \
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DTRICERT_FUZZ=ON -DTRICERT_EXTENDED_SCALARS=OFF \
   -DTRICERT_BUILD_TESTS=OFF -DTRICERT_BUILD_BENCH=OFF -DTRICERT_FUZZ_SECONDS="${TRICERT_FUZZ_SECONDS:-30}"
 cmake --build build-fuzz -j"$jobs" --target tricert_fuzz_scenario tricert_fuzz_cli
 ctest --test-dir build-fuzz --output-on-failure
