@@ -163,9 +163,9 @@ std::string ProofText(const verify::ChannelProof& c) {
   const verify::DecayProblem& p = c.problem;
   const verify::ProofResult& r = c.proof;
   std::string o = Fmt("%s  %s  gains %s: V' + rho V - M <= 0 over |e1| <= %g, |e2| <= %g, |dtilde| <= %g, |ef| <= %g "
-                      "(xi %g, r_d %g), rho %g (paper %g, %s), M %g\n",
+                      "(xi %g, r_d %g, input error %g), rho %g (paper %g, %s), M %g\n",
                       c.scenario.c_str(), c.channel.c_str(), c.gains.c_str(), p.kb * (1 - p.eps), p.e2_max, p.dtilde_max,
-                      p.ef_max, p.xi, p.r_d, p.rho, c.analysis.rho, c.analysis.binding, p.m);
+                      p.ef_max, p.xi, p.r_d, p.input_error, p.rho, c.analysis.rho, c.analysis.binding, p.m);
   o += Fmt("  %zu boxes proved, %zu refuted, %zu inconclusive (%zu enclosures, %.3f s, %.0f boxes/s)\n", r.proved,
            r.refuted, r.inconclusive, r.evaluated, r.seconds, r.boxes_per_second);
   if (r.counterexample) {
@@ -199,8 +199,8 @@ std::string ProofText(const verify::ChannelProof& c) {
   if (c.rho_search.any_proved) o += "  invariant set at largest rho:   " + c.at_largest_rho.why + "\n";
   const auto& a = c.assumptions;
   o += Fmt("  the flight (continuous): V(0) %g, sup|d'| %g (assumed %g), sup|alpha''| %g (assumed %g), "
-           "sup|v_applied - v| %g (assumed 0): %s\n",
-           c.flight.v0, a.xi_observed, p.xi, a.r_d_observed, p.r_d, a.input_mismatch_observed,
+           "sup|v_applied - v| %g (assumed %g): %s\n",
+           c.flight.v0, a.xi_observed, p.xi, a.r_d_observed, p.r_d, a.input_mismatch_observed, p.input_error,
            a.held ? "assumptions held" : "assumptions NOT held along this flight: the certificate does not cover it");
   const char* v = c.verdict == verify::Verdict::kPass ? "proved" : c.verdict == verify::Verdict::kFail ? "refuted" : "inconclusive";
   o += Fmt("  verdict: %s\n", v);

@@ -65,10 +65,10 @@ json ProofJson(const verify::ChannelProof& c) {
       {"channel", c.channel},
       {"gains", c.gains},
       {"verdict", verdict},
-      {"inequality", "V' + rho V - M <= 0 with the exact closed-loop V' (doc 01 s5), |d'| <= xi, |alpha''| <= r_d"},
+      {"inequality", "V' + rho V - M <= 0 with the exact closed-loop V' (doc 01 s5), |d'| <= xi, |alpha''| <= r_d, |v_applied - v| <= input_error"},
       {"problem", {{"c_a", p.gains.c_a}, {"c_b", p.gains.c_b}, {"l", p.gains.l}, {"tau_s", p.gains.tau_s},
                    {"kb", p.kb}, {"e1_max", p.kb * (1 - p.eps)}, {"e2_max", p.e2_max}, {"dtilde_max", p.dtilde_max},
-                   {"ef_max", p.ef_max}, {"xi", p.xi}, {"r_d", p.r_d}, {"rho", p.rho}, {"m", p.m},
+                   {"ef_max", p.ef_max}, {"xi", p.xi}, {"r_d", p.r_d}, {"input_error", p.input_error}, {"rho", p.rho}, {"m", p.m},
                    {"paper_rho", c.analysis.rho}, {"paper_rho_binding", c.analysis.binding}}},
       {"result", {{"proved_boxes", r.proved}, {"refuted_boxes", r.refuted}, {"inconclusive_boxes", r.inconclusive},
                   {"enclosures", r.evaluated}, {"seconds", r.seconds}, {"boxes_per_second", r.boxes_per_second}}},
@@ -87,11 +87,12 @@ json ProofJson(const verify::ChannelProof& c) {
        {{"at_rho_m", CertificateJson(c.at_rho_m)},
         {"at_smallest_m", CertificateJson(c.at_smallest_m)},
         {"at_largest_rho", c.rho_search.any_proved ? CertificateJson(c.at_largest_rho) : json(nullptr)},
-        {"assumptions", "the control-oriented closed loop of doc 01 s5, continuous-time law, the law's input applied as "
-                        "commanded (no saturation; in the cascade, the attitude at its reference), "
+        {"assumptions", "the control-oriented closed loop of doc 01 s5, continuous-time law, the law's input applied within "
+                        "input_error of what it commands (no saturation; in the cascade, the attitude at its reference), "
                         "|d'(t)| <= xi and |alpha''(t)| <= r_d for all t, V(0) of the scenario's initial state"},
         {"flight", {{"gains", c.gains}, {"mode", "continuous"}, {"v0", Finite(c.flight.v0)},
                     {"xi_observed", c.assumptions.xi_observed}, {"r_d_observed", c.assumptions.r_d_observed},
+                    {"input_mismatch_assumed", c.assumptions.input_mismatch_assumed},
                     {"input_mismatch_observed", c.assumptions.input_mismatch_observed},
                     {"assumptions_held", c.assumptions.held}}}}},
       {"boxes", boxes},

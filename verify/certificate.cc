@@ -1,5 +1,6 @@
 #include "verify/certificate.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/config_reader.h"
@@ -31,7 +32,8 @@ InvariantCertificate CertifyInvariantSet(const DecayProblem& p, const ProofResul
     c.e1_bound = c.e1_extent;
     c.why = "{V <= " + FormatMeasured(c.level, 4) + "} lies in the proved box: |e1(t)| <= " + FormatMeasured(c.e1_bound, 4) +
             " (" + FormatMeasured(c.e1_bound / p.kb, 4) + " kb) for all t, for every |d'| <= " + FormatNumber(p.xi) +
-            ", |alpha''| <= " + FormatNumber(p.r_d);
+            ", |alpha''| <= " + FormatNumber(p.r_d) +
+            (p.input_error > 0.0 ? " and |v_applied - v| <= " + FormatNumber(p.input_error) : std::string());
   } else if (!c.proved) {
     c.why = "the decay inequality was not proved over the box";
   } else {
@@ -50,8 +52,10 @@ AssumptionCheck CheckAssumptions(const DecayProblem& p, const EnvelopeReport& fl
   a.xi_observed = flight.xi_observed;
   a.r_d_observed = flight.r_d_observed;
   a.v0_flight = flight.v0;
+  a.input_mismatch_assumed = p.input_error;
   a.input_mismatch_observed = flight.input_mismatch_max;
-  a.held = flight.xi_observed <= p.xi && flight.r_d_observed <= p.r_d && flight.input_mismatch_max <= 1e-9;
+  a.held = flight.xi_observed <= p.xi && flight.r_d_observed <= p.r_d &&
+           flight.input_mismatch_max <= std::max(p.input_error, 1e-9);
   return a;
 }
 

@@ -41,10 +41,13 @@ InvariantCertificate CertifyInvariantSet(const DecayProblem& p, const ProofResul
 struct AssumptionCheck {
   double xi_assumed{0}, xi_observed{0};
   double r_d_assumed{0}, r_d_observed{0};
-  /// sup |v_applied - v| along the flight: the theory assumes 0 (the law's input applied).
+  /// sup |v_applied - v| along the flight, against the problem's input_error (the theorem
+  /// assumes 0: the law's input applied; issue 13 bounds the firmware's rounding of it).
+  double input_mismatch_assumed{0};
   double input_mismatch_observed{0};
   double v0_flight{0};  ///< V(0) of the flight
-  bool held{false};     ///< xi and r_d within their assumed values, mismatch <= 1e-9
+  /// xi and r_d within their assumed values, mismatch <= max(input_error, 1e-9)
+  bool held{false};
 };
 AssumptionCheck CheckAssumptions(const DecayProblem& p, const EnvelopeReport& flight);
 

@@ -74,6 +74,7 @@ class MarginTerms {
         e2_coef_(half_rho_ - p.gains.c_b),
         dtilde_(p.xi, half_rho_ - p.gains.l),
         ef_(p.r_d, half_rho_ - I(1.0) / p.gains.tau_s),
+        nu_(p.input_error),
         m_(p.m) {}
 
   /// The e1 terms of F: -c_a e1^2/cos(s)^2 + rho (kb^2/pi) tan(s), rewritten (doc 02 s2) as
@@ -88,10 +89,11 @@ class MarginTerms {
 
   /// The (e2, dtilde, ef) terms of F with the exogenous inputs maximised (doc 01 s5):
   /// (rho/2 - c_b) e2^2 + e2 (dtilde + ef) + [xi |dtilde| + (rho/2 - l) dtilde^2]
-  /// + [r_d |ef| + (rho/2 - 1/tau) ef^2]; e2 dtilde + e2 ef is factored (subdistributivity)
-  /// and each bracket is enclosed as one function of one variable.
+  /// + [r_d |ef| + (rho/2 - 1/tau) ef^2] + nu |e2|; e2 dtilde + e2 ef is factored
+  /// (subdistributivity) and each bracket is enclosed as one function of one variable.
   I Quadratic(const I& e2, const I& dt, const I& ef) const {
-    return e2_coef_ * boost::numeric::square(e2) + e2 * (dt + ef) + dtilde_(dt) + ef_(ef);
+    return e2_coef_ * boost::numeric::square(e2) + e2 * (dt + ef) + dtilde_(dt) + ef_(ef) +
+           nu_ * boost::numeric::abs(e2);
   }
 
   I Margin(const DecayBox& b) const { return Margin(Barrier(I(b.lo[0], b.hi[0])), b); }
@@ -105,14 +107,14 @@ class MarginTerms {
   const DecayProblem& p_;
   I pi_, kb2_, two_kb2_, rho_kb2_over_pi_, half_rho_, e2_coef_;
   AbsQuadratic<I> dtilde_, ef_;
-  I m_;
+  I nu_, m_;
 };
 
 void CheckProblem(const DecayProblem& p) {
   if (!(p.kb > 0.0) || !(p.eps > 0.0 && p.eps < 1.0) || !(p.gains.tau_s > 0.0) ||
       !(p.e2_max >= 0.0 && p.dtilde_max >= 0.0 && p.ef_max >= 0.0) || !(p.xi >= 0.0) ||
-      !(p.r_d >= 0.0)) {
-    throw std::invalid_argument("DecayProblem: need kb > 0, 0 < eps < 1, tau > 0, box and bounds >= 0");
+      !(p.r_d >= 0.0) || !(p.input_error >= 0.0 && std::isfinite(p.input_error))) {
+    throw std::invalid_argument("DecayProblem: need kb > 0, 0 < eps < 1, tau > 0, box and bounds >= 0, finite input_error");
   }
 }
 
@@ -137,7 +139,8 @@ double BarrierPoint(const DecayProblem& p, double e1) {
 double QuadraticPoint(const DecayProblem& p, double e2, double dt, double ef) {
   const double half_rho = p.rho / 2.0;
   return (half_rho - p.gains.c_b) * e2 * e2 + e2 * dt + e2 * ef + p.xi * std::abs(dt) +
-         (half_rho - p.gains.l) * dt * dt + p.r_d * std::abs(ef) + (half_rho - 1.0 / p.gains.tau_s) * ef * ef;
+         (half_rho - p.gains.l) * dt * dt + p.r_d * std::abs(ef) + (half_rho - 1.0 / p.gains.tau_s) * ef * ef +
+         p.input_error * std::abs(e2);
 }
 
 /// A memo of a function of the box's e1 range: F's e1 terms depend on e1 only, and a box split
@@ -330,13 +333,13 @@ void BranchAndBound(const DecayProblem& p, const DecayBox& root, const ProofLimi
 
 double PaperM(double xi, double r_d) { return xi * xi / 2.0 + r_d * r_d / 4.0; }
 
-double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar) {
+double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar, double dv) {
   const auto [e1, e2, dt, ef] = x;
   const double kb = p.kb;
   const double c = std::cos(TangentBlfArgument(e1, kb));
   const double v = TangentBlfLyapunov(e1, e2, dt, ef, kb);
   const double vdot = -p.gains.c_a * e1 * e1 / (c * c) - p.gains.c_b * e2 * e2 + e2 * dt + e2 * ef +
-                      dt * dd - p.gains.l * dt * dt - ef * ef / p.gains.tau_s - ef * ar;
+                      dt * dd - p.gains.l * dt * dt - ef * ef / p.gains.tau_s - ef * ar + e2 * dv;
   return vdot + p.rho * v - p.m;
 }
 

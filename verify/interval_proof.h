@@ -20,7 +20,10 @@
 namespace tricert::verify {
 
 /// The inequality and its box: |e1| <= kb (1 - eps), |e2| <= e2_max, |dtilde| <= dtilde_max,
-/// |ef| <= ef_max; the exogenous |d'| <= xi, |alpha''| <= r_d.
+/// |ef| <= ef_max; the exogenous |d'| <= xi, |alpha''| <= r_d, and the input as applied
+/// within input_error of the law's: e2' = ... + dv with |dv| <= input_error (issue 13: the
+/// float32 or fixed-point error of the computed input term, firmware/float32_bound.h; 0 is
+/// the theorem's setting, the input applied exactly as commanded).
 struct DecayProblem {
   controller::ChannelGains gains;
   double kb{0.35};
@@ -30,6 +33,7 @@ struct DecayProblem {
   double ef_max{1.0};
   double xi{0.5};
   double r_d{0.5};
+  double input_error{0.0};  ///< nu: |v_applied - v| <= nu [channel's input unit], >= 0
   double rho{0.0};
   double m{0.0};
 };
@@ -40,13 +44,16 @@ double PaperM(double xi, double r_d);
 /// A point (e1, e2, dtilde, ef).
 using DecayPoint = std::array<double, 4>;
 
-/// F = V' + rho V - M at a point with given d', alpha'', in the original form of doc 01 s5
-/// (plain double; used to test the rewrite).
-double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar);
+/// F = V' + rho V - M at a point with given d', alpha'' and input error dv (e2' gains + dv,
+/// so V' gains e2 dv), in the original form of doc 01 s5 (plain double; used to test the
+/// rewrite).
+double DecayMarginOriginal(const DecayProblem& p, const DecayPoint& x, double dd, double ar,
+                           double dv = 0.0);
 
-/// max over |d'| <= xi, |alpha''| <= r_d of F at a point, in the rewritten form of doc 02 s2
-/// (plain double): the e1 terms as (1/cos^2 s)(-c_a e1^2 + rho (kb^2/pi) sin s cos s),
-/// dtilde d' <= |dtilde| xi, -ef alpha'' <= |ef| r_d.
+/// max over |d'| <= xi, |alpha''| <= r_d, |dv| <= input_error of F at a point, in the
+/// rewritten form of doc 02 s2 (plain double): the e1 terms as
+/// (1/cos^2 s)(-c_a e1^2 + rho (kb^2/pi) sin s cos s), dtilde d' <= |dtilde| xi,
+/// -ef alpha'' <= |ef| r_d, e2 dv <= |e2| input_error.
 double DecayMarginPoint(const DecayProblem& p, const DecayPoint& x);
 
 /// A box of (e1, e2, dtilde, ef).

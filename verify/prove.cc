@@ -36,6 +36,7 @@ void Validate(const ProveRequest& q, const sim::Scenario& s) {
   Check("", "--ef-max", q.ef_max, Range::Positive());
   Check("", "--xi", q.xi, Range::NonNegative());
   Check("", "--r-d", q.r_d, Range::NonNegative());
+  Check("", "--input-error", q.input_error, Range::NonNegative());
   if (q.rho) Check("", "--rho", *q.rho, Range::NonNegative());
   if (q.m) Check("", "--m", *q.m, Range::NonNegative());
   CheckInteger("", "--max-depth", q.max_depth, 1, 200);
@@ -63,6 +64,7 @@ ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {
   p.ef_max = q.ef_max;
   p.xi = q.xi;
   p.r_d = q.r_d;
+  p.input_error = q.input_error;
   out.analysis = controller::AnalyzeGains(p.gains);
   p.rho = q.rho.value_or(out.analysis.rho);
   p.m = q.m.value_or(PaperM(q.xi, q.r_d));

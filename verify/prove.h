@@ -26,6 +26,9 @@ struct ProveRequest {
   double e2_max{1.0}, dtilde_max{1.0}, ef_max{1.0};  ///< box half-widths, > 0
   double xi{0.5};               ///< assumed bound on |d'|, >= 0
   double r_d{0.5};              ///< assumed bound on |alpha''|, >= 0
+  /// Assumed bound on |v_applied - v|, the input term's error (e.g. the firmware's float32
+  /// error, `tricert numerics`), >= 0; 0 = applied as commanded (the theorem's setting).
+  double input_error{0.0};
   std::optional<double> rho;    ///< default: the paper's rho of the gains; >= 0
   std::optional<double> m;      ///< default: the paper's xi^2/2 + r_d^2/4; >= 0
   int max_depth{60};            ///< in [1, 200]

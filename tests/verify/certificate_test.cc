@@ -78,6 +78,12 @@ TEST(CertificateTest, AssumptionsAreComparedWithTheFlight) {
   EXPECT_TRUE(CheckAssumptions(p, flight).held);
   flight.input_mismatch_max = 1e-3;  // the law's input not applied as commanded
   EXPECT_FALSE(CheckAssumptions(p, flight).held);
+  DecayProblem with_error = p;  // ... unless the problem allows that much input error
+  with_error.input_error = 1e-3;
+  EXPECT_TRUE(CheckAssumptions(with_error, flight).held);
+  EXPECT_EQ(CheckAssumptions(with_error, flight).input_mismatch_assumed, 1e-3);
+  with_error.input_error = 0.9e-3;
+  EXPECT_FALSE(CheckAssumptions(with_error, flight).held);
   flight.input_mismatch_max = 0.0;
   flight.r_d_observed = 0.51;
   const AssumptionCheck a = CheckAssumptions(p, flight);

@@ -60,6 +60,37 @@ TEST(IntervalProofTest, RewriteEqualsOriginalAtPoints) {
   }
 }
 
+// Issue 13: an input error |dv| <= nu adds e2 dv to V', whose maximum is nu |e2|; the
+// rewrite, the enclosure and the proof all carry it, and it can only make the proof harder.
+TEST(IntervalProofTest, InputErrorEntersAsNuAbsE2) {
+  DecayProblem p = StatedProblem(IaobsRoll(), 0.3285);
+  p.input_error = 0.05;
+  std::mt19937_64 gen(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 5000; ++i) {
+    const DecayPoint x = RandomPoint(p, gen);
+    const double worst = DecayMarginOriginal(p, x, std::copysign(p.xi, x[2]), -std::copysign(p.r_d, x[3]),
+                                             std::copysign(p.input_error, x[1]));
+    ASSERT_TRUE(CompareNear(DecayMarginPoint(p, x), worst, 1e-12, 1e-12));
+    EXPECT_LE(DecayMarginOriginal(p, x, u(gen) * p.xi, u(gen) * p.r_d, u(gen) * p.input_error), worst + 1e-12);
+    DecayProblem exact = p;
+    exact.input_error = 0.0;
+    EXPECT_GE(DecayMarginPoint(p, x), DecayMarginPoint(exact, x));
+    const Interval e = DecayMarginEnclosure(p, DecayBox{x, x, 0});
+    EXPECT_LE(e.lower(), DecayMarginPoint(p, x) + 1e-12);
+    EXPECT_GE(e.upper(), DecayMarginPoint(p, x) - 1e-12);
+  }
+  // Large enough, the input error refutes what the exact input proves (at the paper's M).
+  DecayProblem q = StatedProblem(IaobsRoll(), 0.3285);
+  ASSERT_TRUE(ProveDecay(q).Proved());
+  q.input_error = 10.0;
+  const ProofResult r = ProveDecay(q);
+  EXPECT_FALSE(r.Proved());
+  EXPECT_TRUE(r.counterexample.has_value());
+  q.input_error = -1.0;
+  EXPECT_THROW(ProveDecay(q), std::invalid_argument);
+}
+
 TEST(IntervalProofTest, EnclosureContainsPointValues) {
   const DecayProblem p = StatedProblem(IaobsRoll(), 0.3285);
   std::mt19937_64 gen(12);

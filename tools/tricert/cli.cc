@@ -455,6 +455,8 @@ Invocation Parse(const std::vector<std::string>& args) {
   prv->add_option("--ef-max", v.prove.ef_max, "Box: |ef| bound, > 0 (default 1)");
   prv->add_option("--xi", v.prove.xi, "Bound on |d'|, >= 0 (default 0.5)");
   prv->add_option("--r-d", v.prove.r_d, "Bound on |alpha''|, >= 0 (default 0.5)");
+  prv->add_option("--input-error", v.prove.input_error,
+                  "Bound on |v_applied - v|, the input term's error (the firmware's rounding: tricert numerics), >= 0 (default 0)");
   auto* rho_opt = prv->add_option("--rho", rho_value, "Decay rate to prove, >= 0 (default: the paper's rho of the gains)");
   auto* m_opt = prv->add_option("--m", m_value, "M, >= 0 (default: the paper's xi^2/2 + r_d^2/4)");
   std::string depth_text, boxes_text, iterations_text;
