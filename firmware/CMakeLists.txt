@@ -9,3 +9,49 @@
 add_library(tricert_firmware_freestanding_check OBJECT freestanding_check.cc)
 target_compile_options(tricert_firmware_freestanding_check PRIVATE
   -fno-exceptions -fno-rtti -Wdouble-promotion -Wfloat-equal -Wconversion -Werror)
+
+# ---- The Cortex-M7 build (target/, doc 05), when the cross tools are found -------------------
+find_program(TRICERT_ARM_GXX arm-none-eabi-g++)
+find_program(TRICERT_ARM_SIZE arm-none-eabi-size)
+find_program(TRICERT_ARM_NM arm-none-eabi-nm)
+find_program(TRICERT_QEMU_ARM qemu-system-arm)
+set(TRICERT_FIRMWARE_DIR "")
+if(NOT TRICERT_ARM_GXX)
+  message(STATUS "firmware: arm-none-eabi-g++ not found: the Cortex-M7 build and its tests are skipped")
+elseif(NOT TRICERT_QEMU_ARM)
+  message(STATUS "firmware: qemu-system-arm not found: the Cortex-M7 build and its tests are skipped")
+else()
+  include(ExternalProject)
+  set(TRICERT_FIRMWARE_DIR ${CMAKE_BINARY_DIR}/firmware/target)
+  # Its own configure with the toolchain file; BUILD_ALWAYS so that its Ninja decides what
+  # is out of date (a controller .cc or header edited rebuilds the ELFs on the next
+  # `cmake --build build`); nothing to install.
+  ExternalProject_Add(tricert_firmware_target
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/target
+    BINARY_DIR ${TRICERT_FIRMWARE_DIR}
+    CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_CURRENT_SOURCE_DIR}/target/arm-none-eabi.cmake -DCMAKE_BUILD_TYPE=
+    CMAKE_GENERATOR ${CMAKE_GENERATOR}
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND ""
+    USES_TERMINAL_BUILD ON)
+endif()
+set(TRICERT_FIRMWARE_DIR ${TRICERT_FIRMWARE_DIR} PARENT_SCOPE)
+
+# `tricert firmware-check`: the inputs recorded from a scenario, the emulator runs and the
+# comparison with the host float32 emulation; the ELF and tool paths baked in ("" when the
+# cross build is skipped: the check then says not run).
+add_library(tricert_firmware_check firmware_check.cc record_inputs.cc)
+target_link_libraries(tricert_firmware_check PUBLIC tricert_sim tricert_verify tricert_common tricert_controller
+  PRIVATE nlohmann_json::nlohmann_json)
+set(_qemu "")
+set(_size "")
+set(_nm "")
+if(TRICERT_FIRMWARE_DIR)
+  set(_qemu ${TRICERT_QEMU_ARM})
+  set(_size ${TRICERT_ARM_SIZE})
+  set(_nm ${TRICERT_ARM_NM})
+  add_dependencies(tricert_firmware_check tricert_firmware_target)
+endif()
+target_compile_definitions(tricert_firmware_check PRIVATE
+  TRICERT_FIRMWARE_DIR="${TRICERT_FIRMWARE_DIR}" TRICERT_QEMU="${_qemu}" TRICERT_ARM_SIZE="${_size}"
+  TRICERT_ARM_NM="${_nm}")

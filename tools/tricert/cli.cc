@@ -3,7 +3,8 @@
 //
 // Exit codes (verify::ExitCode): 0 every required requirement passed, 1 one failed,
 // 2 bad input (usage, scenario file, a flag's value), 3 inconclusive (or a required check
-// did not run, or the integration failed), 128 + signal when interrupted.
+// did not run, or the integration failed), 128 + signal when interrupted; firmware-check
+// exits 4 when no firmware build could run (cross tools, QEMU or the ELFs missing).
 
 #include "tools/tricert/cli.h"
 
@@ -36,6 +37,7 @@
 #include "common/output_folder.h"
 #include "common/validate.h"
 #include "controller/gains.h"
+#include "firmware/firmware_check.h"
 #include "model/trim.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/distributed.h"
@@ -355,6 +357,16 @@ int Falsify(const std::string& file, std::uint64_t budget, std::optional<std::ui
   return kExitPass;
 }
 
+/// `tricert firmware-check`: the Cortex-M7 build run in QEMU against the host float32
+/// emulation (firmware/firmware_check.h); the report printed and written into --out.
+int FirmwareCheck(const std::string& file, const firmware::FirmwareCheckOptions& options, const std::string& out) {
+  const auto s = sim::LoadScenario(file);
+  const firmware::FirmwareCheckResult r = firmware::RunFirmwareCheck(s, options, out);
+  std::fputs(firmware::FirmwareCheckMarkdown(r).c_str(), stdout);
+  std::printf("  wrote %s/firmware_check.json and firmware_check.md\n", out.c_str());
+  return firmware::FirmwareCheckExitCode(r.verdict);
+}
+
 /// An unsigned integer flag: digits only (no sign, no wrap), at most `max`.
 std::uint64_t ParseUnsigned(const std::string& flag, const std::string& text, std::uint64_t max) {
   const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
@@ -399,7 +411,7 @@ void CheckFinite(const std::string& flag, double v, bool positive) {
 Invocation Parse(const std::vector<std::string>& args) {
   CLI::App app{"tricert: certifies the state-constrained flight controller of a tilt-rotor tricopter.\n"
                "Exit codes: 0 every required requirement passed, 1 one failed, 2 bad input, 3 inconclusive\n"
-               "(or a required check not run), 128 + signal when interrupted."};
+               "(or a required check not run), 4 firmware-check could not run, 128 + signal when interrupted."};
   app.set_version_flag("--version", std::string("tricert ") + reports::kVersion + " (" + reports::kGitRevision + ")");
   app.require_subcommand(1);
 
@@ -497,6 +509,21 @@ Invocation Parse(const std::vector<std::string>& args) {
   fz->add_option("--seed", seed_text, "CMA-ES seed, an integer in [0, 2^63 - 1] (default: the campaign's)");
   fz->add_option("--out", v.out, "Output folder: falsify.json, worst_point.toml")->required();
 
+  auto* fw = app.add_subcommand("firmware-check", "Run the Cortex-M7 firmware build (four variants: -O2/-Os x -ffp-contract "
+                                "off/fast) in qemu-system-arm on the scenario's recorded and envelope inputs; compare bit "
+                                "for bit with the host float32 emulation; instructions per step, flash, RAM, stack. "
+                                "Exit 4 when it could not run");
+  fw->add_option("scenario", v.file, "Scenario TOML file")->required();
+  fw->add_option("--out", v.out, "Output folder: firmware_check.json, firmware_check.md, one folder per controller")->required();
+  std::string fw_envelope_text, fw_repeat_text, fw_dir_text, fw_qemu_text;
+  double fw_timeout_s = 0.0, fw_rate_hz = 0.0;
+  auto* fw_timeout = fw->add_option("--timeout", fw_timeout_s, "Wall time one emulator run may take before it is killed [s], > 0 (default 120)");
+  fw->add_option("--envelope", fw_envelope_text, "Envelope inputs per controller, in [0, 100000] (default 300)");
+  fw->add_option("--repeat", fw_repeat_text, "Calls of the step per timed record, in [1, 4096] (default 8; resolution 40/N instructions)");
+  auto* fw_rate = fw->add_option("--rate", fw_rate_hz, "Controller rate for the CPU share [Hz], > 0 (default 1 / the scenario's sample period)");
+  fw->add_option("--firmware-dir", fw_dir_text, "Folder of the harness ELFs (default: the build's firmware/target)");
+  fw->add_option("--qemu", fw_qemu_text, "qemu-system-arm to run (default: the one found at configure time)");
+
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
       if (sub->get_name() == name) return true;
@@ -505,7 +532,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   };
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !known(args[0])) {
     throw UsageExit(2, "tricert: unknown subcommand '" + args[0] +
-                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify (see --help)\n", true);
+                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, firmware-check (see --help)\n", true);
   }
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
@@ -517,7 +544,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   }
   for (CLI::App* sub : app.get_subcommands()) v.command = sub->get_name();
   if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove" ||
-      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify") {
+      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify" || v.command == "firmware-check") {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
   if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
@@ -544,6 +571,24 @@ Invocation Parse(const std::vector<std::string>& args) {
   if (!depth_text.empty()) v.prove.max_depth = static_cast<int>(ParseUnsigned("--max-depth", depth_text, 200));
   if (!boxes_text.empty()) v.prove.max_boxes = ParseUnsigned("--max-boxes", boxes_text, 1000000000ULL);
   if (!iterations_text.empty()) v.prove.search_iterations = static_cast<int>(ParseUnsigned("--search-iterations", iterations_text, 60));
+  if (fw_timeout->count() > 0) {
+    CheckFinite("--timeout", fw_timeout_s, true);
+    v.firmware.timeout_s = fw_timeout_s;
+  }
+  if (fw_rate->count() > 0) {
+    CheckFinite("--rate", fw_rate_hz, true);
+    v.firmware.rate_hz = fw_rate_hz;
+  }
+  if (!fw_envelope_text.empty()) v.firmware.envelope_inputs = static_cast<int>(ParseUnsigned("--envelope", fw_envelope_text, 100000));
+  if (!fw_repeat_text.empty()) {
+    const std::uint64_t r = ParseUnsigned("--repeat", fw_repeat_text, 4096);
+    if (r < 1) throw ConfigError("--repeat = " + fw_repeat_text + ": expected an integer in [1, 4096]");
+    v.firmware.repeat = static_cast<std::uint32_t>(r);
+  }
+  if (!fw_dir_text.empty()) {
+    for (auto& b : v.firmware.builds) b.elf = std::filesystem::path(fw_dir_text) / ("harness_" + b.name + ".elf");
+  }
+  if (!fw_qemu_text.empty()) v.firmware.qemu = fw_qemu_text;
   v.check.require = verify::RequirementFilter::Parse(require);
   return v;
 }
@@ -558,7 +603,8 @@ int Execute(const Invocation& v) {
   if (v.command == "montecarlo") return MonteCarlo(v.file, v.out, v.threads, v.resume);
   if (v.command == "replay") return Replay(v.file, v.run_index, v.out, v.max_memory_bytes);
   if (v.command == "falsify") return Falsify(v.file, v.budget, v.seed, v.out);
-  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify");
+  if (v.command == "firmware-check") return FirmwareCheck(v.file, v.firmware, v.out);
+  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, firmware-check");
 }
 
 int Main(int argc, char** argv) {
