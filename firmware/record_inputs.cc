@@ -151,12 +151,12 @@ std::vector<StepInput<double>> EnvelopeInputs(const sim::Scenario& s, const std:
     } else if (ch == 5) {
       r = in.yaw;
     }
-    in.y[xi] = r + e1;
-    if (i % 4 == 3) {
-      in.y[6] = (2.0 * uniform(k, 1) - 1.0) * 1.2;
-      in.y[8] = (2.0 * uniform(k, 2) - 1.0) * 1.2;
+    if (i % 4 == 3) {  // large angles, except the channel pushed to its barrier
+      if (ch != 3) in.y[6] = (2.0 * uniform(k, 1) - 1.0) * 1.2;
+      if (ch != 4) in.y[8] = (2.0 * uniform(k, 2) - 1.0) * 1.2;
       for (std::uint64_t j = 0; j < 3; ++j) in.y[7 + 2 * j] = (2.0 * uniform(k | ((j + 1) << 40), 3) - 1.0) * 3.0;
     }
+    in.y[xi] = r + e1;
     out.push_back(in);
   }
   return out;

@@ -20,6 +20,10 @@ PACKAGES=(
   libpagmo-dev                                      # montecarlo/ falsification (CMA-ES)
   libopenmpi-dev openmpi-bin                        # montecarlo/ campaigns across MPI ranks (TRICERT_MPI)
   clang libclang-rt-14-dev                          # fuzz/ (libFuzzer, ASan, UBSan)
+  gcc-arm-none-eabi                                 # firmware/target: the Cortex-M7 cross compiler (GCC 12.2)
+  libnewlib-arm-none-eabi                           # its C library: newlib-nano, libm, rdimon semihosting
+  libstdc++-arm-none-eabi-dev                       # the C++ headers only (<array>, <cstdint>; no libstdc++ linked)
+  qemu-system-arm                                   # tricert firmware-check: runs the ELFs on mps2-an500 (Cortex-M7)
 )
 
 missing=()
