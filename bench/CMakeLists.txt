@@ -40,3 +40,10 @@ add_executable(tricert_bench_montecarlo bench_montecarlo.cc)
 target_link_libraries(tricert_bench_montecarlo PRIVATE tricert_montecarlo benchmark::benchmark)
 target_compile_definitions(tricert_bench_montecarlo PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_montecarlo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# tricert firmware-check end to end on paper_case1 (issue 13): wall time, and instructions
+# per controller step of the -O2 and -Os float32 builds, flash and RAM, as counters.
+add_executable(tricert_bench_firmware bench_firmware_check.cc)
+target_link_libraries(tricert_bench_firmware PRIVATE tricert_firmware_check benchmark::benchmark)
+target_compile_definitions(tricert_bench_firmware PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(tricert_bench_firmware PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
