@@ -23,6 +23,7 @@ elseif(NOT TRICERT_QEMU_ARM)
 else()
   include(ExternalProject)
   set(TRICERT_FIRMWARE_DIR ${CMAKE_BINARY_DIR}/firmware/target)
+  message(STATUS "firmware: the Cortex-M7 build (${TRICERT_ARM_GXX}) into ${TRICERT_FIRMWARE_DIR}, run with ${TRICERT_QEMU_ARM}")
   # Its own configure with the toolchain file; BUILD_ALWAYS so that its Ninja decides what
   # is out of date (a controller .cc or header edited rebuilds the ELFs on the next
   # `cmake --build build`); nothing to install.
