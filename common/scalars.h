@@ -11,8 +11,9 @@
 /// The list: double (reference) and float (the STM32F7 build) always; in test builds
 /// (CMake TRICERT_EXTENDED_SCALARS, on with TRICERT_BUILD_TESTS, which defines the macro
 /// of the same name for the controller and the tests) also tricert::Interval
-/// (common/interval.h: rigorous enclosures) and tricert::Mpfr (common/mpfr_scalar.h: 50
-/// digits, the ground truth). Their headers are included only then, so the firmware's
+/// (common/interval.h: rigorous enclosures), tricert::Mpfr (common/mpfr_scalar.h: 50
+/// digits, the ground truth) and tricert::firmware::Fixed<16> (firmware/fixed_point.h:
+/// Q15.16, saturating, its events counted). Their headers are included only then, so the firmware's
 /// freestanding build never sees Boost or MPFR.
 ///
 /// Rules inside `T` code: constants as `T(0.5)` or `Cast<T>(config_double)`, constants that
@@ -143,18 +144,21 @@ class UndecidedScope {
 }  // namespace tricert
 
 #if defined(TRICERT_EXTENDED_SCALARS)
-// Host test builds only: the interval and MPFR types (Boost, MPFR), and the list with them.
+// Host test builds only: the interval and MPFR types (Boost, MPFR), the Q format, and the
+// list with them.
 #include "common/interval.h"
 #include "common/mpfr_scalar.h"
-/// The controller scalar list of a test build: double, float, the interval type and MPFR.
+#include "firmware/fixed_point.h"
+/// The controller scalar list of a test build: double, float, the interval type, MPFR and
+/// Q15.16 (firmware/fixed_point.h: saturating, rounding to nearest; the libfixmath format).
 #define TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(...) \
   template __VA_ARGS__<double>;                        \
   template __VA_ARGS__<float>;                         \
   template __VA_ARGS__<::tricert::Interval>;           \
-  template __VA_ARGS__<::tricert::Mpfr>;
+  template __VA_ARGS__<::tricert::Mpfr>;               \
+  template __VA_ARGS__<::tricert::firmware::Fixed<16>>;
 #else
 /// The controller scalar list: double (reference) and float (the STM32F7 build).
-/// A fixed-point type joins here in a later issue.
 #define TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(...) \
   template __VA_ARGS__<double>;                        \
   template __VA_ARGS__<float>;
