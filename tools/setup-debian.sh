@@ -11,6 +11,7 @@ PACKAGES=(
   libboost-dev                                      # Boost.Odeint (benchmark peer), Interval
   librandom123-dev                                  # Philox4x32-10 counter-based streams (common/rng.h)
   libmpfr-dev                                       # correctly rounded interval bounds (doc 02 s2)
+  libfixmath-dev                                    # Q16.16 reference library: cross-check of firmware/fixed_point.h (doc 05)
   libcgal-dev                                       # convex hulls of the attainable moment set (doc 02 s4)
   libcli11-dev                                      # command line
   nlohmann-json3-dev                                # result.json
