@@ -34,13 +34,17 @@ inline ::testing::AssertionResult CompareNear(double actual, double expected, do
 
 /// The same for any other scalar of the list (tests/common/scalar_types.h): every value
 /// `actual` stands for (both ends of an interval) is within the tolerance of `expected`.
+/// For a Q format the relative tolerance applies to max(|expected|, 1): its rounding error
+/// is absolute (half an LSB = eps/2 per rounding at every magnitude), so "ops roundings"
+/// (Tolerance<T>::Rel/VsDouble(ops) = ops eps) means ops LSB below magnitude 1.
 template <typename T>
   requires(!std::is_arithmetic_v<T>)
 ::testing::AssertionResult CompareNear(const T& actual, double expected, double rel_tol,
                                        double abs_tol) {
   const double lo = LowerBound(actual), hi = UpperBound(actual);
   const double diff = std::max(std::abs(lo - expected), std::abs(hi - expected));
-  const double allowed = abs_tol + rel_tol * std::abs(expected);
+  const double scale = kIsFixed<T> ? std::max(std::abs(expected), 1.0) : std::abs(expected);
+  const double allowed = abs_tol + rel_tol * scale;
   if (std::isfinite(lo) && std::isfinite(hi) && std::isfinite(expected) && diff <= allowed) {
     return ::testing::AssertionSuccess();
   }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <type_traits>
 
 #include "common/scalars.h"
@@ -18,16 +19,25 @@ namespace tricert::testing {
 using FlightScalars = ::testing::Types<double, float>;
 
 /// The types coarser than the double reference, whose rounding dominates a comparison with
-/// it, so that a first-order rounding bound derived for them can be checked: float (a
-/// Q format joins here).
+/// it, so that a first-order rounding bound derived for them can be checked: float. (Q15.16
+/// is not here: its error is absolute, one LSB per rounding at every magnitude, not the
+/// relative error these bounds are derived for; its typed tests are in ControllerScalars,
+/// whose CompareNear gives it the absolute floor below.)
 using ReducedPrecisionScalars = ::testing::Types<float>;
 
 #if defined(TRICERT_EXTENDED_SCALARS)
+/// Q15.16 (firmware/fixed_point.h), the controller list's fixed-point type.
+using Q16 = ::tricert::firmware::Fixed<16>;
 /// Every controller scalar: the controller's typed tests against the double reference.
-using ControllerScalars = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr>;
+using ControllerScalars = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr, Q16>;
+/// The same without the Q format, for the tests that cannot hold in Q15.16 for a physical
+/// reason (each says which; the allocation's rotor thrust kf w^2 and speeds ~1e3 rad/s
+/// exceed its range of 32768).
+using ControllerScalarsInRange = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr>;
 inline constexpr bool kExtendedScalars = true;
 #else
 using ControllerScalars = FlightScalars;
+using ControllerScalarsInRange = FlightScalars;
 inline constexpr bool kExtendedScalars = false;
 #endif
 
@@ -63,4 +73,21 @@ double ToDouble(const T& x) {
 template <typename T>
 inline constexpr bool kIsInterval = ScalarTraits<T>::kCanBeUndecided;
 
+/// True for a Q format (firmware/fixed_point.h): its rounding error is absolute.
+template <typename T>
+inline constexpr bool kIsFixed = false;
+template <int F, ::tricert::firmware::FixedRounding R>
+inline constexpr bool kIsFixed<::tricert::firmware::Fixed<F, R>> = true;
+
 }  // namespace tricert::testing
+
+#if defined(TRICERT_EXTENDED_SCALARS)
+namespace tricert::firmware {
+/// A Q-format value in a test message: its exact value and its raw word (test-only: the
+/// header itself stays free of iostreams).
+template <int F, FixedRounding R>
+std::ostream& operator<<(std::ostream& os, const Fixed<F, R>& x) {
+  return os << static_cast<double>(x) << " (raw " << x.raw() << ")";
+}
+}  // namespace tricert::firmware
+#endif

@@ -1262,7 +1262,11 @@ TYPED_TEST(AllocationFloatTest, MatchesTheDoubleReference) {
 
 template <typename T>
 class AllocationEveryScalarTest : public ::testing::Test {};
-TYPED_TEST_SUITE(AllocationEveryScalarTest, ::tricert::testing::ControllerScalars);
+// Not Q15.16: the allocation cannot run in its range (max 32768). The rotor speed is
+// sqrt(T_i / kf) with T_i / kf ~ 3.7e5 (rad/s)^2 at hover and w_max^2 = 9.4e5, so the product
+// saturates, and kf = 8.0e-5 N s^2 is 5 LSB (4.8% off). AllocationFixedPointTest below shows
+// that the saturation is counted (the hazard the numerics analysis reports).
+TYPED_TEST_SUITE(AllocationEveryScalarTest, ::tricert::testing::ControllerScalarsInRange);
 
 TYPED_TEST(AllocationEveryScalarTest, FeasibleDemandsMatchTheDoubleReference) {
   using T = TypeParam;
@@ -1317,7 +1321,8 @@ TYPED_TEST(AllocationEveryScalarTest, FeasibleDemandsMatchTheDoubleReference) {
 
 template <typename T>
 class FrontPairEveryScalarTest : public ::testing::Test {};
-TYPED_TEST_SUITE(FrontPairEveryScalarTest, ::tricert::testing::ControllerScalars);
+// Not Q15.16, for the reason given at AllocationEveryScalarTest (w^2 beyond its range).
+TYPED_TEST_SUITE(FrontPairEveryScalarTest, ::tricert::testing::ControllerScalarsInRange);
 
 TYPED_TEST(FrontPairEveryScalarTest, AlignmentKeepsTheWrenchAndRemovesTheForceAcrossTheCollective) {
   using T = TypeParam;
@@ -1443,6 +1448,37 @@ TYPED_TEST(AllocationEveryScalarTest, HugeAndTinyInputsUseTheTypesGuards) {
   EXPECT_EQ(big.status & kInputInvalid, 0u);
   EXPECT_NE(big.status & kThrustReduced, 0u);
 }
+
+#if defined(TRICERT_EXTENDED_SCALARS)
+// ---- Q15.16: where the allocation leaves the range, and that it is counted ----
+
+TEST(AllocationFixedPointTest, RotorSpeedSquaredSaturatesAndIsCounted) {
+  using Q16 = ::tricert::testing::Q16;
+  const double q16_max = static_cast<double>(Q16::Max());
+  // GIVEN the shipped allocation and a hover demand (88.25 N, no moment), whose rotor speeds
+  // the double allocation finds with w^2 = T_i / kf beyond Q15.16's largest value
+  const AllocationConfig c;
+  const ControlAllocator<double> ref(c);
+  const auto exp = ref.Allocate(Demand<double>(88.25, 0, 0, 0));
+  ASSERT_GT(exp.rotor_speed_rad_s[0] * exp.rotor_speed_rad_s[0], q16_max);
+  // WHEN allocated in Q15.16, the event counters reset before the step
+  const ControlAllocator<Q16> alloc(c);
+  auto& events = ::tricert::firmware::FixedEventCounters();
+  events.Reset();
+  const auto out = alloc.Allocate(Demand<Q16>(88.25, 0, 0, 0));
+  // THEN the step counted saturations (the hazard is reported, not hidden), and the rotor
+  // speed it returns is the square root of the saturated value, sqrt(32768) = 181 rad/s,
+  // not the 600-odd rad/s the demand needs: the thrust it achieves is far below the demand
+  std::printf("[ measured ] Q15.16 hover allocation: %llu overflow events; w0 = %.2f rad/s "
+              "(double: %.2f), achieved thrust %.2f N (double: %.2f N)\n",
+              static_cast<unsigned long long>(events.overflow),
+              static_cast<double>(out.rotor_speed_rad_s[0]), exp.rotor_speed_rad_s[0],
+              static_cast<double>(out.achieved[0]), exp.achieved[0]);
+  EXPECT_GT(events.overflow, 0u);
+  EXPECT_LE(static_cast<double>(out.rotor_speed_rad_s[0]), std::sqrt(q16_max) + 1.0);
+  EXPECT_LT(static_cast<double>(out.achieved[0]), 0.5 * exp.achieved[0]);
+}
+#endif
 
 }  // namespace
 }  // namespace tricert::controller
