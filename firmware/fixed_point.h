@@ -125,9 +125,10 @@ constexpr I64 DivRound(I64 n, I64 d) noexcept {
   return FloorDiv(n, d);
 }
 
-/// round(a b / 2^62) (to nearest), for |a b| < 2^124: the product of two Q.62 values through
-/// a 128-bit product built from 32-bit halves (no __int128: the Cortex-M has none).
-constexpr I64 MulQ62(I64 a, I64 b) noexcept {
+/// round(|a b| / 2^62) with the sign of a b (ties away from zero), for |a b| < 2^124: the
+/// product of two Q.62 values through a 128-bit product built from 32-bit halves (the
+/// Cortex-M has no __int128).
+constexpr I64 MulQ62Portable(I64 a, I64 b) noexcept {
   const bool negative = (a < 0) != (b < 0);
   const U64 ua = a < 0 ? U64(0) - static_cast<U64>(a) : static_cast<U64>(a);
   const U64 ub = b < 0 ? U64(0) - static_cast<U64>(b) : static_cast<U64>(b);
@@ -143,6 +144,22 @@ constexpr I64 MulQ62(I64 a, I64 b) noexcept {
   if (lo < half) ++hi;
   const U64 m = (hi << 2) | (lo >> 62);
   return negative ? -static_cast<I64>(m) : static_cast<I64>(m);
+}
+
+/// MulQ62Portable, through the host's 128-bit multiply where there is one (the same bits:
+/// tests/firmware/fixed_point_test.cc compares the two).
+constexpr I64 MulQ62(I64 a, I64 b) noexcept {
+#if defined(__SIZEOF_INT128__)
+  const bool negative = (a < 0) != (b < 0);
+  const U64 ua = a < 0 ? U64(0) - static_cast<U64>(a) : static_cast<U64>(a);
+  const U64 ub = b < 0 ? U64(0) - static_cast<U64>(b) : static_cast<U64>(b);
+  const unsigned __int128 p =
+      static_cast<unsigned __int128>(ua) * ub + (static_cast<unsigned __int128>(1) << 61);
+  const U64 r = static_cast<U64>(p >> 62);
+  return negative ? -static_cast<I64>(r) : static_cast<I64>(r);
+#else
+  return MulQ62Portable(a, b);
+#endif
 }
 
 /// floor(sqrt(n)), digit by digit (two bits of n per result bit).
@@ -394,7 +411,7 @@ class Fixed {
   static constexpr double kLsb = 1.0 / kScale;
 
   static constexpr std::int32_t FromDouble(double v) noexcept {
-    if (v != v) {
+    if (!(v <= 0.0) && !(v > 0.0)) {  // NaN (no == on a double: -Wfloat-equal)
       fixed_detail::CountDomain();
       return 0;
     }

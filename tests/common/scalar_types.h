@@ -76,8 +76,10 @@ inline constexpr bool kIsInterval = ScalarTraits<T>::kCanBeUndecided;
 /// True for a Q format (firmware/fixed_point.h): its rounding error is absolute.
 template <typename T>
 inline constexpr bool kIsFixed = false;
+#if defined(TRICERT_EXTENDED_SCALARS)
 template <int F, ::tricert::firmware::FixedRounding R>
 inline constexpr bool kIsFixed<::tricert::firmware::Fixed<F, R>> = true;
+#endif
 
 }  // namespace tricert::testing
 

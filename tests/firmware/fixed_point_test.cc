@@ -174,6 +174,23 @@ TYPED_TEST(FixedConversionTest, RoundTripsAreExact) {
   EXPECT_EQ(events().domain, 1u);
 }
 
+TEST(FixedMulQ62Test, HostAndPortableProductsAgreeBitForBit) {
+  // GIVEN random Q.62 operands (|a| < 2, |b| < 1/2 as the polynomials use them, and edges)
+  // THEN the host's 128-bit product and the 32-bit-halves product the Cortex-M uses agree
+  std::mt19937_64 rng(62);
+  for (int i = 0; i < 100000; ++i) {
+    const auto a = static_cast<std::int64_t>(rng()) >> static_cast<int>(1 + rng() % 40);
+    const auto b = static_cast<std::int64_t>(rng()) >> static_cast<int>(2 + rng() % 40);
+    ASSERT_EQ(fixed_detail::MulQ62(a, b), fixed_detail::MulQ62Portable(a, b)) << a << " " << b;
+  }
+  const std::int64_t half = std::int64_t{1} << 61, one = std::int64_t{1} << 62;
+  for (std::int64_t a : {std::int64_t{0}, std::int64_t{1}, std::int64_t{-1}, half, -half, one, -one, one + 1}) {
+    for (std::int64_t b : {std::int64_t{1}, std::int64_t{-1}, std::int64_t{3}, half, -half, half + 1}) {
+      EXPECT_EQ(fixed_detail::MulQ62(a, b), fixed_detail::MulQ62Portable(a, b)) << a << " " << b;
+    }
+  }
+}
+
 // --- math against MPFR --------------------------------------------------------------------
 
 /// What one function did over the sampled points.
