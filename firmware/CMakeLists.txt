@@ -56,3 +56,19 @@ endif()
 target_compile_definitions(tricert_firmware_check PRIVATE
   TRICERT_FIRMWARE_DIR="${TRICERT_FIRMWARE_DIR}" TRICERT_QEMU="${_qemu}" TRICERT_ARM_SIZE="${_size}"
   TRICERT_ARM_NM="${_nm}")
+
+# Debian's libfixmath (Q16.16, libfixmath-dev; doc 05: the reference fixed-point library):
+# only the cross-check of tests/firmware/fixed_point_test.cc links it; fixed_point.h and the
+# analysis do not need it.
+find_path(TRICERT_LIBFIXMATH_INCLUDE_DIR fix16.h PATH_SUFFIXES libfixmath)
+find_library(TRICERT_LIBFIXMATH_LIBRARY NAMES libfixmath)
+if(TRICERT_LIBFIXMATH_INCLUDE_DIR AND TRICERT_LIBFIXMATH_LIBRARY)
+  add_library(TricertLibfixmath INTERFACE)
+  target_include_directories(TricertLibfixmath SYSTEM INTERFACE ${TRICERT_LIBFIXMATH_INCLUDE_DIR})
+  target_link_libraries(TricertLibfixmath INTERFACE ${TRICERT_LIBFIXMATH_LIBRARY})
+  target_compile_definitions(TricertLibfixmath INTERFACE TRICERT_HAVE_LIBFIXMATH=1)
+  message(STATUS "libfixmath: ${TRICERT_LIBFIXMATH_LIBRARY} (the fixed-point cross-check)")
+elseif(TRICERT_BUILD_TESTS)
+  message(FATAL_ERROR "libfixmath not found: the fixed-point cross-check needs it "
+                      "(apt-get install libfixmath-dev, or bash tools/setup-debian.sh)")
+endif()
