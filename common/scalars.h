@@ -146,12 +146,15 @@ class UndecidedScope {
 // Host test builds only: the interval and MPFR types (Boost, MPFR), and the list with them.
 #include "common/interval.h"
 #include "common/mpfr_scalar.h"
-/// The controller scalar list of a test build: double, float, the interval type and MPFR.
+#include "firmware/float32_enclosure.h"
+/// The controller scalar list of a test build: double, float, the interval type, MPFR and
+/// the float32 error enclosure (firmware/float32_enclosure.h).
 #define TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(...) \
   template __VA_ARGS__<double>;                        \
   template __VA_ARGS__<float>;                         \
   template __VA_ARGS__<::tricert::Interval>;           \
-  template __VA_ARGS__<::tricert::Mpfr>;
+  template __VA_ARGS__<::tricert::Mpfr>;               \
+  template __VA_ARGS__<::tricert::firmware::Float32Enclosure>;
 #else
 /// The controller scalar list: double (reference) and float (the STM32F7 build).
 /// A fixed-point type joins here in a later issue.

@@ -24,7 +24,8 @@ using ReducedPrecisionScalars = ::testing::Types<float>;
 
 #if defined(TRICERT_EXTENDED_SCALARS)
 /// Every controller scalar: the controller's typed tests against the double reference.
-using ControllerScalars = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr>;
+using ControllerScalars = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr,
+                                          ::tricert::firmware::Float32Enclosure>;
 inline constexpr bool kExtendedScalars = true;
 #else
 using ControllerScalars = FlightScalars;
@@ -44,6 +45,9 @@ double UpperBound(const T& x) {
 #if defined(TRICERT_EXTENDED_SCALARS)
 inline double LowerBound(const ::tricert::Interval& x) { return x.lower(); }
 inline double UpperBound(const ::tricert::Interval& x) { return x.upper(); }
+/// A float32 enclosure stands for every float value it allows: the ends of real + err.
+inline double LowerBound(const ::tricert::firmware::Float32Enclosure& x) { return x.Float().lower(); }
+inline double UpperBound(const ::tricert::firmware::Float32Enclosure& x) { return x.Float().upper(); }
 #endif
 
 /// One double as the scalar T (exact for every type of the list but float, which rounds to
@@ -59,7 +63,8 @@ double ToDouble(const T& x) {
   return 0.5 * LowerBound(x) + 0.5 * UpperBound(x);
 }
 
-/// True for the interval type (its results are enclosures; tests check containment too).
+/// True for the interval types (Interval, Float32Enclosure: their results are enclosures;
+/// tests check containment too).
 template <typename T>
 inline constexpr bool kIsInterval = ScalarTraits<T>::kCanBeUndecided;
 
