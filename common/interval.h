@@ -142,3 +142,9 @@ inline Interval Clamp(const Interval& v, const Interval& lo, const Interval& hi,
 }
 
 }  // namespace tricert
+
+#if defined(TRICERT_EXTENDED_SCALARS)
+// The extended list's float32 error enclosure (common/scalars.h) builds on Interval: included
+// here, after Interval, so that it is complete whichever header a file includes first.
+#include "firmware/float32_enclosure.h"
+#endif

@@ -146,7 +146,9 @@ class UndecidedScope {
 // Host test builds only: the interval and MPFR types (Boost, MPFR), and the list with them.
 #include "common/interval.h"
 #include "common/mpfr_scalar.h"
-#include "firmware/float32_enclosure.h"
+// firmware/float32_enclosure.h (Float32Enclosure below) is included at the end of
+// common/interval.h: it builds on Interval, and interval.h includes this file before
+// defining Interval, so an include here would see Interval incomplete.
 /// The controller scalar list of a test build: double, float, the interval type, MPFR and
 /// the float32 error enclosure (firmware/float32_enclosure.h).
 #define TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(...) \

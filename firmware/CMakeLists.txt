@@ -9,3 +9,13 @@
 add_library(tricert_firmware_freestanding_check OBJECT freestanding_check.cc)
 target_compile_options(tricert_firmware_freestanding_check PRIVATE
   -fno-exceptions -fno-rtti -Wdouble-promotion -Wfloat-equal -Wconversion -Werror)
+
+# The rigorous float32 error bound of the step over an input box (float32_bound.h: the step
+# on firmware::Float32Enclosure, bisected where undecided). Host side; -frounding-math as
+# common/CMakeLists.txt explains (the enclosure's interval arithmetic rounds outward).
+if(TRICERT_EXTENDED_SCALARS)
+  add_library(tricert_float32_bound float32_bound.cc)
+  target_link_libraries(tricert_float32_bound PUBLIC tricert_controller tricert_interval
+                        tricert_extended_scalars)
+  target_compile_options(tricert_float32_bound PRIVATE -frounding-math)
+endif()

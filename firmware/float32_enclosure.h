@@ -285,7 +285,7 @@ inline Float32Enclosure sqrt(const Float32Enclosure& x) noexcept {
   // den contains 0 only when both x and x^ may be 0; then |sqrt(x^) - sqrt(x)| <= sqrt(|ex|)
   // (the square root is 1/2-Hoelder with constant 1 on [0, inf)).
   const Interval prop = bn::zero_in(den) ? Interval(-1.0, 1.0) * bn::sqrt(bn::abs(x.err()))
-                                         : bn::intersect(x.err() / den, sf - real);
+                                         : detail_f32::Propagated(x.err() / den, sf - real);
   return Float32Enclosure::Rounded(real, prop, sf, 0.0);
 }
 
