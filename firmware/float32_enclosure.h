@@ -126,16 +126,17 @@ class Float32Enclosure {
   static constexpr double kUlpFloor = 2 * kUnderflow;
 
   /// Zero, exactly (real [0, 0], err [0, 0]).
-  Float32Enclosure() noexcept : real_(0.0), err_(0.0) {}
+  Float32Enclosure() noexcept : real_(0.0), err_(0.0), flt_(0.0) {}
   /// The constant v as the chip holds it: real [v, v], err [float(v) - v] (exact in
   /// double). An overflowing float(v) raises kFloat32Overflow.
-  explicit Float32Enclosure(double v) noexcept : real_(v), err_(0.0) {
+  explicit Float32Enclosure(double v) noexcept : real_(v), err_(0.0), flt_(0.0) {
     const float f = static_cast<float>(v);
     if (!std::isfinite(f)) {
       Raise(kFloat32Overflow);
-      err_ = Interval::whole();
+      err_ = flt_ = Interval::whole();
     } else {
       err_ = Interval(static_cast<double>(f) - v);
+      flt_ = Interval(static_cast<double>(f));
     }
   }
   /// An integer constant: its double (exact below 2^53), then as above.
@@ -144,7 +145,8 @@ class Float32Enclosure {
   /// An input of the analysis: the real value ranges over `real`, the float32 value over
   /// real + err (both supplied by the caller, e.g. err = [0, 0] for inputs that are
   /// already floats). Raises the hazard flags if err is unbounded.
-  Float32Enclosure(const Interval& real, const Interval& err) noexcept : real_(real), err_(err) {
+  Float32Enclosure(const Interval& real, const Interval& err) noexcept
+      : real_(real), err_(err), flt_(real + err) {
     Check();
   }
 
@@ -152,10 +154,15 @@ class Float32Enclosure {
   const Interval& real() const noexcept { return real_; }
   /// The enclosure of the float32 error (float result minus the real value).
   const Interval& err() const noexcept { return err_; }
-  /// The enclosure of the float32 value: real + err.
-  Interval Float() const noexcept { return real_ + err_; }
+  /// The enclosure of the float32 value: real + err, intersected with the direct
+  /// enclosure of the float value that each rule also carries (so that, e.g., the float
+  /// max(x, 0) is known to be >= 0, which real + err alone cannot say over a box).
+  Interval Float() const noexcept {
+    const Interval f = boost::numeric::intersect(flt_, real_ + err_);
+    return boost::numeric::empty(f) ? flt_ : f;
+  }
 
-  Float32Enclosure operator-() const noexcept { return Raw(-real_, -err_); }
+  Float32Enclosure operator-() const noexcept { return Make(-real_, -err_, -flt_); }
   friend Float32Enclosure operator+(const Float32Enclosure& a, const Float32Enclosure& b) noexcept {
     if (!a.Bounded() || !b.Bounded()) return Unbounded(a.real_ + b.real_);
     return Rounded(a.real_ + b.real_, a.err_ + b.err_, a.Float() + b.Float(), 0.0);
@@ -198,12 +205,18 @@ class Float32Enclosure {
   // The building blocks of the rules (used by the functions of this header).
   /// The pair as given (no check): exact operations and hazard results.
   static Float32Enclosure Raw(const Interval& real, const Interval& err) noexcept {
-    return Float32Enclosure(RawTag{}, real, err);
+    return Float32Enclosure(RawTag{}, real, err, real + err);
+  }
+  /// The triple (real, err, float value), err tightened to err n (flt - real): for every
+  /// point x^ - x lies in both (no check: exact operations).
+  static Float32Enclosure Make(const Interval& real, const Interval& err, const Interval& flt) noexcept {
+    const Interval e = boost::numeric::intersect(err, flt - real);
+    return Float32Enclosure(RawTag{}, real, boost::numeric::empty(e) ? err : e, flt);
   }
   /// A result computed from an operand that had already overflowed: err stays the whole
   /// line (the flag was raised where it happened).
   static Float32Enclosure Unbounded(const Interval& real) noexcept {
-    return Raw(real, Interval::whole());
+    return Float32Enclosure(RawTag{}, real, Interval::whole(), Interval::whole());
   }
   /// True when err is finite (no overflow upstream).
   bool Bounded() const noexcept {
@@ -217,7 +230,12 @@ class Float32Enclosure {
   static Float32Enclosure Rounded(const Interval& real, const Interval& prop, const Interval& pre,
                                   double tiny) noexcept {
     const Interval r = Interval(kUnitRoundoff) * Interval(boost::numeric::norm(pre)) + Interval(tiny);
-    Float32Enclosure z(RawTag{}, real, prop + Sym(r.upper()));
+    const Interval w = Sym(r.upper());
+    // Rounding to nearest is monotone with fl(0) = 0: it keeps the sign of the exact result.
+    Interval flt = pre + w;
+    if (0.0 <= pre.lower()) flt = boost::numeric::intersect(flt, Interval(0.0, flt.upper()));
+    if (pre.upper() <= 0.0) flt = boost::numeric::intersect(flt, Interval(flt.lower(), 0.0));
+    Float32Enclosure z = Make(real, prop + w, flt);
     z.Check();
     return z;
   }
@@ -227,7 +245,8 @@ class Float32Enclosure {
                                double k) noexcept {
     const Interval r =
         Interval(k) * (Interval(kUlpSlope) * Interval(boost::numeric::norm(fx)) + Interval(kUlpFloor));
-    Float32Enclosure z(RawTag{}, real, prop + Sym(r.upper()));
+    const Interval w = Sym(r.upper());
+    Float32Enclosure z = Make(real, prop + w, fx + w);
     z.Check();
     return z;
   }
@@ -239,17 +258,18 @@ class Float32Enclosure {
     if (!(std::isfinite(real_.lower()) && std::isfinite(real_.upper()) && Bounded() &&
           m < static_cast<double>(FLT_MAX))) {
       Raise(kFloat32Overflow);
-      err_ = Interval::whole();
+      err_ = flt_ = Interval::whole();
     }
   }
 
  private:
   struct RawTag {};
-  Float32Enclosure(RawTag, const Interval& real, const Interval& err) noexcept
-      : real_(real), err_(err) {}
+  Float32Enclosure(RawTag, const Interval& real, const Interval& err, const Interval& flt) noexcept
+      : real_(real), err_(err), flt_(flt) {}
 
   Interval real_;
   Interval err_;
+  Interval flt_;  // a direct enclosure of the float value (Float())
 };
 
 namespace detail_f32 {
@@ -427,15 +447,17 @@ inline bool CertainlyLess(const Float32Enclosure& a, const Float32Enclosure& b) 
 inline Float32Enclosure Min(const Float32Enclosure& a, const Float32Enclosure& b) noexcept {
   if (detail_f32::CertainlyLess(a, b)) return a;
   if (detail_f32::CertainlyLess(b, a)) return b;
-  return Float32Enclosure::Raw(boost::numeric::min(a.real(), b.real()),
-                               detail_f32::ErrHull(a.err(), b.err()));
+  return Float32Enclosure::Make(boost::numeric::min(a.real(), b.real()),
+                                detail_f32::ErrHull(a.err(), b.err()),
+                                boost::numeric::min(a.Float(), b.Float()));
 }
 /// max: the same argument (max is monotone and translation-covariant).
 inline Float32Enclosure Max(const Float32Enclosure& a, const Float32Enclosure& b) noexcept {
   if (detail_f32::CertainlyLess(a, b)) return b;
   if (detail_f32::CertainlyLess(b, a)) return a;
-  return Float32Enclosure::Raw(boost::numeric::max(a.real(), b.real()),
-                               detail_f32::ErrHull(a.err(), b.err()));
+  return Float32Enclosure::Make(boost::numeric::max(a.real(), b.real()),
+                                detail_f32::ErrHull(a.err(), b.err()),
+                                boost::numeric::max(a.Float(), b.Float()));
 }
 /// |v| (exact in float): | |a^| - |a| | <= |ea|, so err lies in hull(Ea, -Ea); when the
 /// sign of both a and a^ is certain, err is Ea (>= 0) or -Ea (<= 0).
@@ -444,7 +466,7 @@ inline Float32Enclosure Abs(const Float32Enclosure& v) noexcept {
   const Interval vf = v.Float();
   if (0.0 <= v.real().lower() && 0.0 <= vf.lower()) return v;
   if (v.real().upper() <= 0.0 && vf.upper() <= 0.0) return -v;
-  return Float32Enclosure::Raw(bn::abs(v.real()), bn::hull(v.err(), -v.err()));
+  return Float32Enclosure::Make(bn::abs(v.real()), bn::hull(v.err(), -v.err()), bn::abs(vf));
 }
 /// clamp(v, lo, hi) = min(max(v, lo), hi) (the flight Clamp, for lo <= hi): real by exact
 /// hulls; err by Min's rule twice, so it lies in the hull of Ev, Elo and Ehi (each bound
@@ -466,8 +488,9 @@ inline Float32Enclosure Clamp(const Float32Enclosure& v, const Float32Enclosure&
   if (all_below) return lo;
   if (all_above) return hi;
   if (!some_out) return v;
-  return Float32Enclosure::Raw(bn::min(bn::max(v.real(), lo.real()), hi.real()),
-                               bn::hull(v.err(), bn::hull(lo.err(), hi.err())));
+  return Float32Enclosure::Make(bn::min(bn::max(v.real(), lo.real()), hi.real()),
+                                bn::hull(v.err(), bn::hull(lo.err(), hi.err())),
+                                bn::min(bn::max(vf, lf), hf));
 }
 
 /// Prints "real [lo, hi] err [lo, hi]" (test messages).

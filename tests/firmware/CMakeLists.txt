@@ -4,3 +4,9 @@ if(TRICERT_EXTENDED_SCALARS)
   tricert_add_test(firmware_float32_enclosure_test SOURCES float32_enclosure_test.cc
                    LIBS tricert_float32_bound tricert_controller tricert_interval tricert_extended_scalars)
 endif()
+# GCC 12.2 -O3's SLP vectorizer drops the double -> float -> double rounding of the test
+# inputs here, as in tests/controller/blf_controller_test.cc (see tests/controller/
+# CMakeLists.txt): measured, HoverInput's state came out unrounded (s16 = -0.0086235936807733757,
+# not a float), so float and MPFR stepped from different inputs and the enclosure test failed.
+# With -fno-tree-slp-vectorize the inputs are floats.
+set_source_files_properties(float32_enclosure_test.cc PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
