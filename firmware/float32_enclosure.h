@@ -93,17 +93,18 @@ inline bool& Float32UndecidedFlag() noexcept {
 /// glibc's float functions on the host and newlib's on the Cortex-M7 (doc 05). Measured
 /// here against MPFR at 10^6 random points per function (tests/firmware/
 /// float32_enclosure_test.cc, Libm.TableHoldsForGlibc, which prints the worst measured
-/// value in the model's unit |f^ - f| / (2^-23 |f| + 2^-149); glibc 2.36, x86_64):
-///   sinf 0.50, cosf 0.50, expf 0.50 (glibc 2.28+'s are correctly rounded in practice),
-///   tanf 0.50, atanf 0.50, asinf 0.50, atan2f 0.50 (all well within 1 ulp); sqrtf <= 0.5
-///   by IEEE (it uses the rounding model, not this table).
+/// value in the model's unit |f^ - f| / (2^-23 |f| + 2^-149), which is at least the error
+/// in ulps; glibc 2.36, x86_64, measured on this machine):
+///   sinf 0.53, cosf 0.53, tanf 0.60, atanf 0.68, asinf 0.81, expf 0.50, atan2f 1.00;
+///   sqrtf 0.50 (= u |f|: correctly rounded, it uses the rounding model, not this table).
 /// The Cortex-M7 runs newlib's fdlibm-derived float functions: doc 05 measured sin, cos and
 /// exp bit-identical with glibc on the controller's inputs, and tanf, atanf, atan2f 1 ulp
 /// apart on a few inputs in a thousand. fdlibm documents its float kernels to < 1 ulp, but
 /// the bit-identity was seen on recorded inputs, not proven for all. So k = 2 for sin, cos,
-/// exp, asin (one ulp beyond the documented < 1 ulp, for inputs doc 05 did not see), and
-/// k = 3 for tan, atan, atan2 (glibc's 1, plus the measured 1-ulp glibc/newlib difference,
-/// plus one of margin for newlib's prebuilt FMA kernels on inputs not sampled).
+/// exp, asin (glibc's measured <= 1, plus one ulp for newlib on inputs doc 05 did not see),
+/// and k = 3 for tan, atan, atan2 (glibc's measured <= 1, plus the measured 1-ulp
+/// glibc/newlib difference, plus one of margin for newlib's prebuilt FMA kernels on inputs
+/// not sampled). Not measured against newlib itself here (the QEMU harness can).
 struct Float32LibmUlps {
   static constexpr double kSin = 2;
   static constexpr double kCos = 2;

@@ -126,7 +126,7 @@ int CheckBox(const Expression& e, const std::array<float, 3>& lo, const std::arr
       if (++failures <= 3) ADD_FAILURE() << (real_ok ? err_ok.message() : real_ok.message()) << " " << z;
     }
     const double d = std::abs(static_cast<double>(Mpfr(f) - m));
-    if (d > 0) *worst_err_ratio = std::max(*worst_err_ratio, bn::norm(z.err()) / d);
+    if (d > 0) *worst_err_ratio = std::min(*worst_err_ratio, bn::norm(z.err()) / d);
   }
   return failures;
 }
@@ -139,7 +139,9 @@ TEST(Float32EnclosureTest, EveryOperationEnclosesPointsAndBoxes) {
   std::uint64_t k = 0;
   for (const Expression& e : Expressions()) {
     int failures = 0;
-    double tightness = 0;  // worst (bound / sampled error) over the points: how loose
+    // the smallest bound / |float - mpfr| over the points: how close the float error comes
+    // to the bound (>= 1; 1 is tight)
+    double tightness = std::numeric_limits<double>::infinity();
     for (int p = 0; p < 2000; ++p, ++k) {
       std::array<float, 3> x;
       for (int i = 0; i < 3; ++i) x[i] = DrawFloat(rng, k, i, e.lo[i], e.hi[i]);
@@ -164,11 +166,11 @@ TEST(Float32EnclosureTest, EveryOperationEnclosesPointsAndBoxes) {
         }
         samples.push_back(x);
       }
-      double unused = 0;
+      double unused = std::numeric_limits<double>::infinity();
       failures += CheckBox(e, lo, hi, samples, &unused);
     }
     EXPECT_EQ(failures, 0) << e.name;
-    std::printf("[ measured ] %-24s point bound / worst point error: %.3g\n", e.name.c_str(), tightness);
+    std::printf("[ measured ] %-24s closest point: bound / |float - mpfr| = %.3g\n", e.name.c_str(), tightness);
   }
 }
 
@@ -218,8 +220,13 @@ TEST(Float32EnclosureTest, HazardsRaiseTheStickyFlags) {
   Float32HazardFlags() = 0;
   const F inf = F(1e38) * F(10.0);
   Float32HazardFlags() = 0;
-  const F later = Min(inf, one);
+  const F later = inf + one;
   EXPECT_TRUE(std::isinf(later.err().upper()));
+  // the float min(inf, 1) is at most 1 (its err is bounded above), and a clamp of an
+  // overflowed value is finite on the chip: so is its enclosure
+  EXPECT_EQ(Min(inf, one).err().upper(), 0.0);
+  const F clamped = Clamp(inf, F(-2.0), F(2.0));
+  EXPECT_TRUE(std::isfinite(clamped.err().lower()) && std::isfinite(clamped.err().upper())) << clamped;
   Float32HazardFlags() = 0;
 }
 
@@ -428,7 +435,8 @@ TEST(Float32EnclosureTest, FlightStepEnclosesFloatAndMpfrAtPoints) {
   const FlightStep<F> step_e(p);
   const FlightStep<Mpfr> step_m(p);
   const CounterRng rng(13, 3);
-  double worst_ratio = 0;  // over outputs with a nonzero float error: bound / |float - mpfr|
+  // the smallest bound / |float - mpfr| over outputs with a nonzero float error (>= 1)
+  double worst_ratio = std::numeric_limits<double>::infinity();
   for (std::uint64_t k = 0; k < 50; ++k) {
     const StepInput<double> in = HoverInput(step_d, rng, k, 1.0);
     ScalarTraits<F>::SetUndecided(false);
@@ -449,10 +457,10 @@ TEST(Float32EnclosureTest, FlightStepEnclosesFloatAndMpfrAtPoints) {
       EXPECT_TRUE(In(oe[i].real(), om[i], names[i] + " mpfr in real")) << k;
       EXPECT_TRUE(In(oe[i].err(), Mpfr(of[i]) - om[i], names[i] + " float - mpfr in err")) << k;
       const double d = std::abs(static_cast<double>(Mpfr(of[i]) - om[i]));
-      if (d > 0) worst_ratio = std::max(worst_ratio, bn::norm(oe[i].err()) / d);
+      if (d > 0) worst_ratio = std::min(worst_ratio, bn::norm(oe[i].err()) / d);
     }
   }
-  std::printf("[ measured ] flight step at 50 points: largest bound / actual float error %.3g\n",
+  std::printf("[ measured ] flight step at 50 points: closest output, bound / |float - mpfr| = %.3g\n",
               worst_ratio);
 }
 
