@@ -144,19 +144,24 @@ class UndecidedScope {
 }  // namespace tricert
 
 #if defined(TRICERT_EXTENDED_SCALARS)
-// Host test builds only: the interval and MPFR types (Boost, MPFR), the Q format, and the
-// list with them.
+// Host builds (TRICERT_EXTENDED_SCALARS: the tests and `tricert numerics`): the interval and
+// MPFR types (Boost, MPFR), the Q format, the float32 error enclosure, and the list with them.
 #include "common/interval.h"
 #include "common/mpfr_scalar.h"
 #include "firmware/fixed_point.h"
-/// The controller scalar list of a test build: double, float, the interval type, MPFR and
-/// Q15.16 (firmware/fixed_point.h: saturating, rounding to nearest; the libfixmath format).
+// firmware/float32_enclosure.h (Float32Enclosure below) is included at the end of
+// common/interval.h: it builds on Interval, and interval.h includes this file before
+// defining Interval, so an include here would see Interval incomplete.
+/// The controller scalar list of the host build: double, float, the interval type, MPFR,
+/// Q15.16 (firmware/fixed_point.h: saturating, rounding to nearest; the libfixmath format)
+/// and the float32 error enclosure (firmware/float32_enclosure.h).
 #define TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(...) \
   template __VA_ARGS__<double>;                        \
   template __VA_ARGS__<float>;                         \
   template __VA_ARGS__<::tricert::Interval>;           \
   template __VA_ARGS__<::tricert::Mpfr>;               \
-  template __VA_ARGS__<::tricert::firmware::Fixed<16>>;
+  template __VA_ARGS__<::tricert::firmware::Fixed<16>>; \
+  template __VA_ARGS__<::tricert::firmware::Float32Enclosure>;
 #else
 /// The controller scalar list: double (reference) and float (the STM32F7 build).
 #define TRICERT_INSTANTIATE_ON_CONTROLLER_SCALARS(...) \

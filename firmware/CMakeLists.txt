@@ -10,6 +10,7 @@ add_library(tricert_firmware_freestanding_check OBJECT freestanding_check.cc)
 target_compile_options(tricert_firmware_freestanding_check PRIVATE
   -fno-exceptions -fno-rtti -Wdouble-promotion -Wfloat-equal -Wconversion -Werror)
 
+<<<<<<< HEAD
 # ---- The Cortex-M7 build (target/, doc 05), when the cross tools are found -------------------
 find_program(TRICERT_ARM_GXX arm-none-eabi-g++)
 find_program(TRICERT_ARM_SIZE arm-none-eabi-size)
@@ -71,4 +72,14 @@ if(TRICERT_LIBFIXMATH_INCLUDE_DIR AND TRICERT_LIBFIXMATH_LIBRARY)
 elseif(TRICERT_BUILD_TESTS)
   message(FATAL_ERROR "libfixmath not found: the fixed-point cross-check needs it "
                       "(apt-get install libfixmath-dev, or bash tools/setup-debian.sh)")
+=======
+# The rigorous float32 error bound of the step over an input box (float32_bound.h: the step
+# on firmware::Float32Enclosure, bisected where undecided). Host side; -frounding-math as
+# common/CMakeLists.txt explains (the enclosure's interval arithmetic rounds outward).
+if(TRICERT_EXTENDED_SCALARS)
+  add_library(tricert_float32_bound float32_bound.cc)
+  target_link_libraries(tricert_float32_bound PUBLIC tricert_controller tricert_interval
+                        tricert_extended_scalars)
+  target_compile_options(tricert_float32_bound PRIVATE -frounding-math)
+>>>>>>> fe
 endif()

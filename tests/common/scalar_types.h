@@ -29,11 +29,13 @@ using ReducedPrecisionScalars = ::testing::Types<float>;
 /// Q15.16 (firmware/fixed_point.h), the controller list's fixed-point type.
 using Q16 = ::tricert::firmware::Fixed<16>;
 /// Every controller scalar: the controller's typed tests against the double reference.
-using ControllerScalars = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr, Q16>;
+using ControllerScalars = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr, Q16,
+                                           ::tricert::firmware::Float32Enclosure>;
 /// The same without the Q format, for the tests that cannot hold in Q15.16 for a physical
 /// reason (each says which; the allocation's rotor thrust kf w^2 and speeds ~1e3 rad/s
 /// exceed its range of 32768).
-using ControllerScalarsInRange = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr>;
+using ControllerScalarsInRange = ::testing::Types<double, float, ::tricert::Interval, ::tricert::Mpfr,
+                                                  ::tricert::firmware::Float32Enclosure>;
 inline constexpr bool kExtendedScalars = true;
 #else
 using ControllerScalars = FlightScalars;
@@ -54,6 +56,9 @@ double UpperBound(const T& x) {
 #if defined(TRICERT_EXTENDED_SCALARS)
 inline double LowerBound(const ::tricert::Interval& x) { return x.lower(); }
 inline double UpperBound(const ::tricert::Interval& x) { return x.upper(); }
+/// A float32 enclosure stands for every float value it allows: the ends of real + err.
+inline double LowerBound(const ::tricert::firmware::Float32Enclosure& x) { return x.Float().lower(); }
+inline double UpperBound(const ::tricert::firmware::Float32Enclosure& x) { return x.Float().upper(); }
 #endif
 
 /// One double as the scalar T (exact for every type of the list but float, which rounds to
@@ -69,7 +74,8 @@ double ToDouble(const T& x) {
   return 0.5 * LowerBound(x) + 0.5 * UpperBound(x);
 }
 
-/// True for the interval type (its results are enclosures; tests check containment too).
+/// True for the interval types (Interval, Float32Enclosure: their results are enclosures;
+/// tests check containment too).
 template <typename T>
 inline constexpr bool kIsInterval = ScalarTraits<T>::kCanBeUndecided;
 
