@@ -9,3 +9,11 @@
 add_library(tricert_firmware_freestanding_check OBJECT freestanding_check.cc)
 target_compile_options(tricert_firmware_freestanding_check PRIVATE
   -fno-exceptions -fno-rtti -Wdouble-promotion -Wfloat-equal -Wconversion -Werror)
+
+# The host-side numerics analysis (issue 13): the one recorder of the step's inputs, and
+# the open- and closed-loop analysis of the step on the chip's scalars against MPFR and
+# double (FlightStep<Mpfr> needs the analysis scalar list: tricert_extended_scalars, with
+# its -frounding-math).
+add_library(tricert_numerics record_inputs.cc numerics.cc)
+target_link_libraries(tricert_numerics PUBLIC tricert_sim tricert_controller tricert_verify tricert_extended_scalars
+                      tricert_common)

@@ -12,3 +12,7 @@ add_dependencies(tricert_reports tricert_git_revision)
 target_include_directories(tricert_reports PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(tricert_reports PUBLIC tricert_verify tricert_montecarlo nlohmann_json::nlohmann_json
                       PRIVATE Boost::headers Eigen3::Eigen PkgConfig::TricertMpfr)
+# `tricert numerics`'s files (firmware/numerics.h), apart so that tricert_reports does not
+# pull in the analysis scalars.
+add_library(tricert_numerics_writer numerics_writer.cc)
+target_link_libraries(tricert_numerics_writer PUBLIC tricert_numerics nlohmann_json::nlohmann_json)

@@ -28,31 +28,46 @@ const Scenario& Validated(const Scenario& s) {
   return s;
 }
 
-std::unique_ptr<HostController> MakeController(const Scenario& s, const std::string& name) {
+template <typename T>
+std::unique_ptr<HostController> MakeControllerOn(const Scenario& s, const std::string& name) {
   if (s.IsPid(name)) {
     if (auto why = s.SkipReason(name)) {
       throw ConfigError(s.file.string() + ": --gains PID: expected a BLF gain set (" + *why + ")");
     }
-    using Pid = controller::PidController<double>;
-    return std::make_unique<ControllerAdapter<Pid, controller::PidState<double>>>(
+    using Pid = controller::PidController<T>;
+    return std::make_unique<ControllerAdapter<Pid, controller::PidState<T>>>(
         Pid(*s.pid, s.ControllerFor(s.Gains(""))), Scenario::kPidName);
   }
   const GainSet& gains = s.Gains(name);
   if (s.transition) {  // the BLF gain set behind the transition manager
-    using Tc = controller::TransitionController<double>;
-    return std::make_unique<ControllerAdapter<Tc, controller::TransitionControllerState<double>>>(
+    using Tc = controller::TransitionController<T>;
+    return std::make_unique<ControllerAdapter<Tc, controller::TransitionControllerState<T>>>(
         Tc(s.ControllerFor(gains), s.transition->config), gains.name);
   }
-  using Blf = controller::BlfController<double>;
-  return std::make_unique<ControllerAdapter<Blf, controller::ControllerState<double>>>(
+  using Blf = controller::BlfController<T>;
+  return std::make_unique<ControllerAdapter<Blf, controller::ControllerState<T>>>(
       Blf(s.ControllerFor(gains)), gains.name);
+}
+
+/// The one place a controller arithmetic is mapped to its scalar (a fixed-point format
+/// adds its case here).
+std::unique_ptr<HostController> MakeController(const Scenario& s, const std::string& name,
+                                               ControllerArithmetic arithmetic) {
+  switch (arithmetic) {
+    case ControllerArithmetic::kFloat32:
+      return MakeControllerOn<float>(s, name);
+    case ControllerArithmetic::kDouble:
+      break;
+  }
+  return MakeControllerOn<double>(s, name);
 }
 }  // namespace
 
-ClosedLoop::ClosedLoop(const Scenario& s, const std::string& controller, std::uint64_t seed)
+ClosedLoop::ClosedLoop(const Scenario& s, const std::string& controller, std::uint64_t seed,
+                       ControllerArithmetic arithmetic)
     : scenario_(Validated(s)),
       plant_(MakeHostPlant(s)),
-      controller_(MakeController(s, controller)),
+      controller_(MakeController(s, controller, arithmetic)),
       meas_rng_(Streams<12>(seed, kMeasurementStream)),
       input_rng_(Streams<4>(seed, kInputStream)),
       path_(s.reference.Path()) {

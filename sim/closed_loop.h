@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The closed loop of one scenario: the plant, the double-precision controller, the
+/// The closed loop of one scenario: the plant, the controller (double, or float32 with
+/// conversions at its boundary: ControllerArithmetic), the
 /// disturbances and the held noise, as right-hand sides for the integrators.
 ///
 /// Continuous mode integrates z = [plant (12 or 19) | controller state] (the BLF controller: per
@@ -31,7 +32,9 @@ class ClosedLoop {
  public:
   /// @param controller  a BLF gain set of the scenario ("" = its default) or "PID"
   ///        (Scenario::kPidName). Throws ConfigError for an unknown name.
-  ClosedLoop(const Scenario& scenario, const std::string& controller, std::uint64_t seed);
+  /// @param arithmetic  the scalar the controller computes in (the plant is always double).
+  ClosedLoop(const Scenario& scenario, const std::string& controller, std::uint64_t seed,
+             ControllerArithmetic arithmetic = ControllerArithmetic::kDouble);
 
   const Scenario& scenario() const { return scenario_; }
   const HostPlant& plant() const { return *plant_; }

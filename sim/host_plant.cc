@@ -5,6 +5,17 @@
 
 namespace tricert::sim {
 
+controller::AllocationConfig AllocationFor(const Scenario& s) {
+  controller::AllocationConfig c = controller::FromVehicle(s.DesignVehicle());
+  c.front_pair = s.front_pair;
+  c.airmode = s.airmode;
+  if (s.transition) {
+    c.blend_airspeed_m_s = s.transition->config.blend_airspeed_m_s;
+    c.transition_airspeed_m_s = s.transition->config.transition_airspeed_m_s;
+  }
+  return c;
+}
+
 namespace {
 
 class ControlOrientedPlant final : public HostPlant {
@@ -44,18 +55,6 @@ class ControlOrientedPlant final : public HostPlant {
   model::ControlPlant plant_;
 };
 
-/// The allocation of the vehicle; with a transition manager its elevon blend uses the
-/// manager's blend and transition airspeeds (one pair of speeds for both blends).
-controller::AllocationConfig AllocationFor(const Scenario& s) {
-  controller::AllocationConfig c = controller::FromVehicle(s.DesignVehicle());
-  c.front_pair = s.front_pair;
-  c.airmode = s.airmode;
-  if (s.transition) {
-    c.blend_airspeed_m_s = s.transition->config.blend_airspeed_m_s;
-    c.transition_airspeed_m_s = s.transition->config.transition_airspeed_m_s;
-  }
-  return c;
-}
 
 class FullVehicle final : public HostPlant {
  public:

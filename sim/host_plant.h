@@ -69,6 +69,11 @@ class HostPlant {
   virtual double Airspeed(const double* x, const std::array<double, 3>& wind_ned_m_s) const = 0;
 };
 
+/// The allocation of the scenario's vehicle (the full plant's, and the firmware step's:
+/// firmware/record_inputs.h); with a transition manager its elevon blend uses the manager's
+/// blend and transition airspeeds (one pair of speeds for both blends).
+controller::AllocationConfig AllocationFor(const Scenario& scenario);
+
 /// Makes the scenario's plant.
 std::unique_ptr<HostPlant> MakeHostPlant(const Scenario& scenario);
 

@@ -206,7 +206,8 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
   IntegrationConfig cfg = scenario.integration;
   cfg.mode = r.mode;
 
-  ClosedLoop loop(scenario, r.gains, r.seed);
+  r.arithmetic = options.arithmetic;
+  ClosedLoop loop(scenario, r.gains, r.seed, options.arithmetic);
   const std::array<double, 6> a = scenario.ModelDamping();
   const auto& ctrl = loop.controller();
   const double dt = cfg.sample_period_s;
@@ -255,8 +256,22 @@ SimulationResult Simulate(const Scenario& scenario, const RunOptions& options,
       for (std::int64_t k = 0; k < n_samples; ++k) {
         const double tk = time_of(k);
         const auto y = loop.Measure(k, plant.ControlView(x.data()));
-        auto out = ctrl.CalcOutput(y, loop.ReferenceAt(tk), cstate.data());
+        const auto ref = loop.ReferenceAt(tk);
+        auto out = ctrl.CalcOutput(y, ref, cstate.data());
         sys.held_input = loop.Hold(k, tk, x.data(), y, &out);
+        if (options.on_controller_sample) {
+          ControllerSampleView view;
+          view.k = k;
+          view.t = tk;
+          view.dt = dt;
+          view.y = &y;
+          view.ref = &ref;
+          view.state = cstate.data();
+          view.num_states = ctrl.num_states();
+          view.collective_tilt_rad = sys.held_input.collective_tilt_rad;
+          view.airspeed_m_s = plant.Airspeed(x.data(), sys.held_input.wind_ned_m_s);
+          options.on_controller_sample(view);
+        }
         ctrl.Advance(dt, out, cstate.data());
         loop.set_segment(k);
         mon.Add(MakeSample(loop, a, tk, x.data(), out, sys.held_input, xdot_scratch), dt);

@@ -74,6 +74,7 @@ struct SimulationResult {
   std::string gains;
   Mode mode{Mode::kSampled};
   std::uint64_t seed{0};
+  ControllerArithmetic arithmetic{ControllerArithmetic::kDouble};  ///< RunOptions::arithmetic
   std::string integrator;             ///< the integrator's name ("CVODE adams")
   /// The [integration] method flown: sampled_method, or continuous_method with "auto"
   /// resolved ("bdf", "adams", "dormand_prince"): what a rerun must name to fly the same.
@@ -127,8 +128,29 @@ void CheckMemory(const Scenario& scenario, std::size_t bytes, std::size_t limit,
 /// A laptop's worth: 4 GiB (tricert ... --max-memory).
 inline constexpr std::size_t kDefaultMaxMemoryBytes = std::size_t{4} << 30;
 
+/// What the controller was given at one sample of a sampled-mode flight, for the input
+/// recorders (firmware/record_inputs.h): the measurement and the reference it read, the
+/// control period, its state before the step, and what the allocation was told besides
+/// the controller's output (the collective tilt, the airspeed). Valid during the call.
+struct ControllerSampleView {
+  std::int64_t k{0};                              ///< sample index
+  double t{0};                                    ///< its time [s]
+  double dt{0};                                   ///< control period [s]
+  const controller::Measurement<double>* y{nullptr};
+  const controller::Reference<double>* ref{nullptr};
+  const double* state{nullptr};                   ///< the controller state before the step
+  int num_states{0};
+  double collective_tilt_rad{0};                  ///< a_c the allocation was given [rad]
+  double airspeed_m_s{0};                         ///< Va the allocation was given [m/s]
+};
+
 struct RunOptions {
   std::string gains;                 ///< a BLF gain set ("" = the default) or "PID"
+  /// The scalar the controller computes in (sim/host_controller.h); the plant is double.
+  ControllerArithmetic arithmetic{ControllerArithmetic::kDouble};
+  /// Sampled mode: called at every controller sample, before the state advances (the
+  /// input recorder's hook; nothing is called in continuous mode).
+  std::function<void(const ControllerSampleView&)> on_controller_sample;
   std::optional<Mode> mode;          ///< overrides scenario.integration.mode
   std::optional<std::uint64_t> seed; ///< overrides scenario.seed
   bool record{true};                 ///< keep every sample (false: summaries only)

@@ -1,7 +1,7 @@
 # The command line as a library (parsing apart from execution, for the fuzz target) and the
 # program that calls it.
 add_library(tricert_cli cli.cc)
-target_link_libraries(tricert_cli PUBLIC tricert_reports tricert_montecarlo tricert_verify PRIVATE CLI11::CLI11)
+target_link_libraries(tricert_cli PUBLIC tricert_reports tricert_numerics_writer tricert_montecarlo tricert_verify PRIVATE CLI11::CLI11)
 add_executable(tricert main.cc)
 target_link_libraries(tricert PRIVATE tricert_cli)
 # The binary lands at the top of the build tree: build/tricert.

@@ -46,6 +46,7 @@
 #include "reports/campaign_writer.h"
 #include "reports/compare_writer.h"
 #include "reports/console.h"
+#include "reports/numerics_writer.h"
 #include "reports/proof_writer.h"
 #include "reports/run_writer.h"
 #include "reports/version.h"
@@ -355,6 +356,32 @@ int Falsify(const std::string& file, std::uint64_t budget, std::optional<std::ui
   return kExitPass;
 }
 
+/// `tricert numerics`: the firmware numerics analysis (firmware/numerics.h), its six files
+/// committed as one set; numerics.md is also printed. Exit 0 once written (the numbers are
+/// the answer, not a verdict).
+int Numerics(const std::string& file, const std::string& out, std::uint64_t samples, std::optional<std::uint64_t> seed) {
+  const auto s = sim::LoadScenario(file);
+  OutputFolder folder(out);
+  for (const auto& p : folder.cleaned()) std::fprintf(stderr, "tricert: removed the stale '%s'\n", p.string().c_str());
+  firmware::NumericsOptions o;
+  o.samples = samples;
+  o.seed = seed.value_or(s.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  const firmware::NumericsReport r = firmware::AnalyzeNumerics(s, o);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string md = reports::NumericsMarkdown(r);
+  folder.Commit({{"numerics.json", reports::NumericsJson(r).dump(2) + "\n"},
+                 {"numerics.md", md},
+                 {"histograms.csv", reports::NumericsHistogramsCsv(r)},
+                 {"worst_inputs.csv", reports::NumericsWorstInputsCsv(r)},
+                 {"hazards.csv", reports::NumericsHazardsCsv(r)},
+                 {"closed_loop.csv", reports::NumericsClosedLoopCsv(r)}});
+  std::fputs(md.c_str(), stdout);
+  std::printf("\n  analysed in %.1f s; wrote %s/numerics.json, numerics.md, histograms.csv, worst_inputs.csv, hazards.csv "
+              "and closed_loop.csv\n", wall_s, out.c_str());
+  return kExitPass;
+}
+
 /// An unsigned integer flag: digits only (no sign, no wrap), at most `max`.
 std::uint64_t ParseUnsigned(const std::string& flag, const std::string& text, std::uint64_t max) {
   const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
@@ -497,6 +524,16 @@ Invocation Parse(const std::vector<std::string>& args) {
   fz->add_option("--seed", seed_text, "CMA-ES seed, an integer in [0, 2^63 - 1] (default: the campaign's)");
   fz->add_option("--out", v.out, "Output folder: falsify.json, worst_point.toml")->required();
 
+  auto* nu = app.add_subcommand("numerics", "Firmware numerics: the controller step on float32 against MPFR and double "
+                                "(errors in ulps, worst inputs, hazards) and the closed loop flown in float32");
+  nu->add_option("scenario", v.file, "Scenario TOML file")->required();
+  std::string samples_text;
+  nu->add_option("--samples", samples_text, "Envelope samples, an integer in [0, 10^7] (default " +
+                                                std::to_string(firmware::NumericsOptions{}.samples) + ")");
+  nu->add_option("--seed", seed_text, "Sampling seed, an integer in [0, 2^63 - 1] (default: the scenario's)");
+  nu->add_option("--out", v.out, "Output folder: numerics.json, numerics.md, histograms.csv, worst_inputs.csv, "
+                                 "hazards.csv, closed_loop.csv")->required();
+
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
       if (sub->get_name() == name) return true;
@@ -505,7 +542,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   };
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !known(args[0])) {
     throw UsageExit(2, "tricert: unknown subcommand '" + args[0] +
-                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify (see --help)\n", true);
+                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics (see --help)\n", true);
   }
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
@@ -517,7 +554,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   }
   for (CLI::App* sub : app.get_subcommands()) v.command = sub->get_name();
   if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove" ||
-      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify") {
+      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify" || v.command == "numerics") {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
   if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
@@ -536,6 +573,7 @@ Invocation Parse(const std::vector<std::string>& args) {
     v.budget = ParseUnsigned("--budget", budget_text, 10000000);
     if (v.budget < 10) throw ConfigError("--budget = " + budget_text + ": expected an integer in [10, 10^7]");
   }
+  if (!samples_text.empty()) v.samples = ParseUnsigned("--samples", samples_text, 10000000);
   if (!seed_text.empty()) v.seed = ParseUnsigned("--seed", seed_text, static_cast<std::uint64_t>(INT64_MAX));
   if (from->count() > 0) CheckFinite("--from", v.window_start_s, false);
   for (double a : v.airspeeds) CheckFinite("--airspeed", a, true);
@@ -558,7 +596,8 @@ int Execute(const Invocation& v) {
   if (v.command == "montecarlo") return MonteCarlo(v.file, v.out, v.threads, v.resume);
   if (v.command == "replay") return Replay(v.file, v.run_index, v.out, v.max_memory_bytes);
   if (v.command == "falsify") return Falsify(v.file, v.budget, v.seed, v.out);
-  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify");
+  if (v.command == "numerics") return Numerics(v.file, v.out, v.samples, v.seed);
+  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics");
 }
 
 int Main(int argc, char** argv) {
