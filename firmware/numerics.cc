@@ -439,17 +439,15 @@ std::vector<BarrierHazard> BarrierHazardsImpl(const sim::Scenario& s, const Flig
     for (int i = 0; i <= 400; ++i) e1s.push_back(cfg.kb * (1.0 - std::pow(10.0, -(1.0 + 0.02 * i))));
     const double kb_t = sim::ConvertScalar<double>(sim::ConvertScalar<T>(cfg.kb));
     const double u = NumericsTraits<T>::Ulp(kb_t);
-    for (int k = 64; k >= 1; --k) e1s.push_back(kb_t - k * u);
+    for (int k = 64; k >= -16; --k) e1s.push_back(kb_t - k * u);  // and 16 at and above kb
     std::sort(e1s.begin(), e1s.end());
     for (double e1 : e1s) {
-      if (!(e1 < cfg.kb)) continue;
       double rel = 0, ulps = 0, value = 0;
       const double ratio = eval(e1, &rel, &ulps, &value);
-      if (!(ratio < 1.0)) continue;
       if (!std::isfinite(value) && !h.inf_ratio) h.inf_ratio = ratio;
-      if (!(rel <= 1.0) && !h.lost_ratio) h.lost_ratio = ratio;
+      if (!(rel < kPrecisionLost) && !h.lost_ratio) h.lost_ratio = ratio;
       if (!(rel <= 1e-2) && !h.percent_ratio) h.percent_ratio = ratio;
-      if (ratio > h.closest_ratio) {
+      if (ratio < 1.0 && ratio > h.closest_ratio) {
         h.closest_ratio = ratio;
         h.rel_at_closest = rel;
         h.barrier_at_closest = value;
@@ -462,21 +460,25 @@ std::vector<BarrierHazard> BarrierHazardsImpl(const sim::Scenario& s, const Flig
   return out;
 }
 
-/// A sweep point: the watched outputs' ulps, non-finite count, and T's status.
+/// A sweep point: the watched outputs' ulps (at max(|MPFR|, kSearchFloorFraction x `scale`):
+/// a sweep through an output's zero is not an infinite error), non-finite count, T's status.
 struct SweepPoint {
   double ulps{0};
   bool nonfinite{false};
   std::uint32_t status{0};
 };
 template <class T>
-SweepPoint Watch(const Steps<T>& st, const StepInput<double>& in, const std::vector<std::size_t>& outs) {
+SweepPoint Watch(const Steps<T>& st, const StepInput<double>& in, const std::vector<std::size_t>& outs, double scale) {
   const Evaluation e = st(in);
   SweepPoint p;
   p.status = e.status_t;
   for (std::size_t o : outs) {
     if (!std::isfinite(e.truth[o])) continue;
     if (!std::isfinite(e.t[o])) p.nonfinite = true;
-    p.ulps = std::max(p.ulps, Ulps<T>(e.t[o], e.truth[o]));
+    if (e.t[o] != e.truth[o] && std::isfinite(e.t[o])) {
+      const double m = std::max(std::fabs(e.truth[o]), kSearchFloorFraction * scale);
+      p.ulps = std::max(p.ulps, std::fabs(e.t[o] - e.truth[o]) / NumericsTraits<T>::Ulp(m));
+    }
   }
   return p;
 }
@@ -493,7 +495,7 @@ std::vector<Hazard> SweepHazards(const sim::Scenario& s, const Steps<T>& st, con
   {  // (a) the barrier term, from the per-channel sweep
     Hazard h;
     h.id = "barrier";
-    h.region = "|e1| / kb from 0.9 to the last " + tname + " value below 1, each channel, the term unclamped";
+    h.region = "|e1| / kb from 0.9 to 16 " + tname + " values above kb, each channel, the term unclamped";
     double worst_lost = 1.0;
     std::string per;
     bool any_inf = false;
@@ -502,13 +504,13 @@ std::vector<Hazard> SweepHazards(const sim::Scenario& s, const Steps<T>& st, con
       any_inf = any_inf || b.inf_ratio.has_value();
       h.max_ulps = std::max(h.max_ulps, b.ulps_at_clamp);
       per += std::string(per.empty() ? "" : "; ") + b.name + ": " +
-             (b.lost_ratio ? "all precision lost from " + FormatMeasured(*b.lost_ratio, 9) : "precision kept to the last value") +
+             (b.lost_ratio ? "all precision lost from " + FormatMeasured(*b.lost_ratio, 9) : std::string("precision kept")) +
              ", 1% error from " + (b.percent_ratio ? FormatMeasured(*b.percent_ratio, 9) : std::string("never")) +
              ", at the clamp " + Num(b.clamp_fraction) + " kb: " + Num(b.ulps_at_clamp) + " ulps";
     }
     if (worst_lost < 1.0) h.threshold = worst_lost;
     h.threshold_unit = "|e1|/kb";
-    h.finding = std::string(any_inf ? "the term overflowed to inf; " : "no inf: cos(s)^2 stays above 1e-15 on " + tname + "'s grid, the term below kb 5e14; ") + per;
+    h.finding = std::string(any_inf ? "the term overflowed to inf; " : "no inf: cos(s)^2 stays above 1e-15 on " + tname + "'s grid, the term below 5e14 kb; ") + per;
     h.action = "keep the clamp of e1 at barrier_clamp_fraction kb (the term's error there is a few ulps); a fraction "
                "above the 1% threshold trades the barrier's push for rounding noise";
     hz.push_back(h);
@@ -525,7 +527,7 @@ std::vector<Hazard> SweepHazards(const sim::Scenario& s, const Steps<T>& st, con
       StepInput<double> in = base;
       in.y[6] = in.y[8] = a;
       if (blf) in.state[12] = in.state[14] = a;  // the filtered references follow
-      const SweepPoint p = Watch(st, in, outs);
+      const SweepPoint p = Watch(st, in, outs, c.thrust_max_N);
       h.nonfinite += p.nonfinite ? 1 : 0;
       h.max_ulps = std::max(h.max_ulps, p.ulps);
       if (p.status & controller::kTiltGuard) {
@@ -555,7 +557,7 @@ std::vector<Hazard> SweepHazards(const sim::Scenario& s, const Steps<T>& st, con
       const double f = -0.2 + 0.01 * i;
       StepInput<double> in = base;
       in.state[1] += vh0 - c.gravity_m_s2 * (f - 1.0);  // v_h = ... - dhat, dhat = p + l x2
-      const SweepPoint p = Watch(st, in, outs);
+      const SweepPoint p = Watch(st, in, outs, c.attitude_limit_rad);
       h.nonfinite += p.nonfinite ? 1 : 0;
       if (p.ulps > h.max_ulps) {
         h.max_ulps = p.ulps;
@@ -583,7 +585,7 @@ std::vector<Hazard> SweepHazards(const sim::Scenario& s, const Steps<T>& st, con
       const double k = 0.02 * i;
       StepInput<double> in = base;
       in.state[3] += d0.v[1] - k * u1_dir / c.mass_kg;
-      const SweepPoint p = Watch(st, in, outs);
+      const SweepPoint p = Watch(st, in, outs, c.attitude_limit_rad);
       h.nonfinite += p.nonfinite ? 1 : 0;
       h.max_ulps = std::max(h.max_ulps, p.ulps);
       if ((p.status & controller::kAttitudeRefSaturated) && !h.threshold) h.threshold = k;

@@ -152,16 +152,22 @@ struct SearchResult {
 };
 inline constexpr double kSearchFloorFraction = 1e-3;
 
+/// "All precision lost": a relative error of 1/2 or more leaves not one correct bit. (A
+/// relative error above 1 needs an overestimate; near kb the type underestimates the term,
+/// whose true value grows without bound, so its relative error tends to 1 from below.)
+inline constexpr double kPrecisionLost = 0.5;
+
 /// Hazard (a) of one channel: the barrier term e1 / cos(pi e1^2 / (2 kb^2))^2 evaluated
-/// without its clamp, on the analysed type against MPFR, for |e1| / kb from 0.9 to the last
-/// value of the type below kb.
+/// without its clamp, on the analysed type against MPFR, for |e1| / kb from 0.9 (1 - 10^-x,
+/// x in [1, 9]) through the last 64 values of the type below kb to 16 values at and above it.
 struct BarrierHazard {
   int channel{0};
   std::string name;
   double kb{0};
   double clamp_fraction{0};
   std::optional<double> inf_ratio;    ///< smallest |e1|/kb where T gave inf or NaN
-  std::optional<double> lost_ratio;   ///< smallest |e1|/kb where T's relative error > 1 (or not finite)
+  /// smallest |e1|/kb where T's relative error >= kPrecisionLost (or not finite)
+  std::optional<double> lost_ratio;
   std::optional<double> percent_ratio;  ///< smallest |e1|/kb where it passed 1e-2
   double closest_ratio{0};            ///< the largest |e1|/kb below 1 the type holds
   double rel_at_closest{0};           ///< relative error there
@@ -177,7 +183,9 @@ struct Hazard {
   std::string action;       ///< what the firmware should do
   std::optional<double> threshold;   ///< the measured boundary of the region, unit in threshold_unit
   std::string threshold_unit;
-  double max_ulps{0};       ///< the largest ulps error of the watched outputs in the sweep
+  /// The largest error of the watched outputs in the sweep, in ulps at max(|MPFR|, 1e-3 x
+  /// the output's scale: thrust_max for u1, the attitude limit for the angles).
+  double max_ulps{0};
   std::uint64_t nonfinite{0};  ///< sweep points where a watched output was not finite
 };
 
