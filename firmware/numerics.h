@@ -228,10 +228,12 @@ struct TypeReport {
 };
 
 struct NumericsOptions {
-  std::uint64_t samples{6000};  ///< envelope samples (over all controllers)
+  /// Envelope samples (over all controllers): 60000 take about 13 s on paper_case1 (2 cores
+  /// shared), under the 60 s the command is sized for.
+  std::uint64_t samples{60000};
   std::uint64_t seed{1};        ///< Philox key of the sampling
-  int search_starts{3};         ///< top inputs each group's search starts from
-  int search_evaluations{160};  ///< evaluations per start
+  int search_starts{4};         ///< top inputs each group's search starts from
+  int search_evaluations{400};  ///< evaluations per start
   bool closed_loop{true};       ///< fly the closed loops
 };
 
