@@ -17,8 +17,9 @@ option(TRICERT_FUZZ "Build the libFuzzer targets (clang; every library with the 
 # The host controller also instantiated on the analysis types (common/scalars.h: the interval,
 # MPFR, and firmware/'s fixed point and float32 error enclosure): the tests and the firmware
 # numerics analysis (`tricert numerics`, firmware/) need them. The flight list is double,
-# float; the freestanding check and the Cortex-M7 build never see the others.
-option(TRICERT_EXTENDED_SCALARS "Controller scalar list with the analysis types (tests, tricert numerics)" ON)
+# float; the freestanding check and the Cortex-M7 build never see the others. Always on for
+# the host build (one configuration: the binary's numerics command needs it).
+set(TRICERT_EXTENDED_SCALARS ON)
 
 # Floating-point contraction is pinned everywhere (doc 05: the firmware comparison needs it).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)

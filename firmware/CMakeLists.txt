@@ -10,7 +10,6 @@ add_library(tricert_firmware_freestanding_check OBJECT freestanding_check.cc)
 target_compile_options(tricert_firmware_freestanding_check PRIVATE
   -fno-exceptions -fno-rtti -Wdouble-promotion -Wfloat-equal -Wconversion -Werror)
 
-<<<<<<< HEAD
 # ---- The Cortex-M7 build (target/, doc 05), when the cross tools are found -------------------
 find_program(TRICERT_ARM_GXX arm-none-eabi-g++)
 find_program(TRICERT_ARM_SIZE arm-none-eabi-size)
@@ -39,25 +38,6 @@ else()
 endif()
 set(TRICERT_FIRMWARE_DIR ${TRICERT_FIRMWARE_DIR} PARENT_SCOPE)
 
-# `tricert firmware-check`: the inputs recorded from a scenario, the emulator runs and the
-# comparison with the host float32 emulation; the ELF and tool paths baked in ("" when the
-# cross build is skipped: the check then says not run).
-add_library(tricert_firmware_check firmware_check.cc record_inputs.cc)
-target_link_libraries(tricert_firmware_check PUBLIC tricert_sim tricert_verify tricert_common tricert_controller
-  PRIVATE nlohmann_json::nlohmann_json)
-set(_qemu "")
-set(_size "")
-set(_nm "")
-if(TRICERT_FIRMWARE_DIR)
-  set(_qemu ${TRICERT_QEMU_ARM})
-  set(_size ${TRICERT_ARM_SIZE})
-  set(_nm ${TRICERT_ARM_NM})
-  add_dependencies(tricert_firmware_check tricert_firmware_target)
-endif()
-target_compile_definitions(tricert_firmware_check PRIVATE
-  TRICERT_FIRMWARE_DIR="${TRICERT_FIRMWARE_DIR}" TRICERT_QEMU="${_qemu}" TRICERT_ARM_SIZE="${_size}"
-  TRICERT_ARM_NM="${_nm}")
-
 # Debian's libfixmath (Q16.16, libfixmath-dev; doc 05: the reference fixed-point library):
 # only the cross-check of tests/firmware/fixed_point_test.cc links it; fixed_point.h and the
 # analysis do not need it.
@@ -72,14 +52,39 @@ if(TRICERT_LIBFIXMATH_INCLUDE_DIR AND TRICERT_LIBFIXMATH_LIBRARY)
 elseif(TRICERT_BUILD_TESTS)
   message(FATAL_ERROR "libfixmath not found: the fixed-point cross-check needs it "
                       "(apt-get install libfixmath-dev, or bash tools/setup-debian.sh)")
-=======
+endif()
+
 # The rigorous float32 error bound of the step over an input box (float32_bound.h: the step
 # on firmware::Float32Enclosure, bisected where undecided). Host side; -frounding-math as
 # common/CMakeLists.txt explains (the enclosure's interval arithmetic rounds outward).
-if(TRICERT_EXTENDED_SCALARS)
-  add_library(tricert_float32_bound float32_bound.cc)
-  target_link_libraries(tricert_float32_bound PUBLIC tricert_controller tricert_interval
-                        tricert_extended_scalars)
-  target_compile_options(tricert_float32_bound PRIVATE -frounding-math)
->>>>>>> fe
+add_library(tricert_float32_bound float32_bound.cc)
+target_link_libraries(tricert_float32_bound PUBLIC tricert_controller tricert_interval tricert_extended_scalars)
+target_compile_options(tricert_float32_bound PRIVATE -frounding-math)
+
+# The host-side numerics analysis (issue 13): the one recorder of the step's inputs, and
+# the open- and closed-loop analysis of the step on the chip's scalars against MPFR and
+# double (FlightStep<Mpfr> needs the analysis scalar list: tricert_extended_scalars, with
+# its -frounding-math).
+add_library(tricert_numerics record_inputs.cc numerics.cc)
+target_link_libraries(tricert_numerics PUBLIC tricert_sim tricert_controller tricert_verify tricert_extended_scalars
+                      tricert_common tricert_float32_bound)
+
+# `tricert firmware-check`: the inputs recorded from a scenario (record_inputs.h) and
+# sampled near the envelope (numerics.h), the emulator runs and the comparison with the
+# host float32 emulation; the ELF and tool paths baked in ("" when the cross build is
+# skipped: the check then says not run).
+add_library(tricert_firmware_check firmware_check.cc)
+target_link_libraries(tricert_firmware_check PUBLIC tricert_numerics tricert_sim tricert_verify tricert_common
+  tricert_controller PRIVATE nlohmann_json::nlohmann_json)
+set(_qemu "")
+set(_size "")
+set(_nm "")
+if(TRICERT_FIRMWARE_DIR)
+  set(_qemu ${TRICERT_QEMU_ARM})
+  set(_size ${TRICERT_ARM_SIZE})
+  set(_nm ${TRICERT_ARM_NM})
+  add_dependencies(tricert_firmware_check tricert_firmware_target)
 endif()
+target_compile_definitions(tricert_firmware_check PRIVATE
+  TRICERT_FIRMWARE_DIR="${TRICERT_FIRMWARE_DIR}" TRICERT_QEMU="${_qemu}" TRICERT_ARM_SIZE="${_size}"
+  TRICERT_ARM_NM="${_nm}")

@@ -22,6 +22,7 @@
 #include "common/atomic_file.h"
 #include "common/errors.h"
 #include "common/output_folder.h"
+#include "firmware/numerics.h"
 #include "firmware/record_inputs.h"
 #include "firmware/target/wire.h"
 
@@ -425,13 +426,17 @@ FirmwareCheckResult RunFirmwareCheck(const sim::Scenario& s, const FirmwareCheck
     ControllerInputs c;
     c.name = name;
     c.params = ParamsFor(s, name);
-    const auto recorded = RecordInputs(s, name);
-    const auto envelope = EnvelopeInputs(s, name, recorded, o.envelope_inputs, o.envelope_seed);
+    const std::vector<StepInput<double>> recorded = RecordInputs(s, name);
+    std::vector<LabelledInput> labelled;
+    for (const auto& in : recorded) labelled.push_back({in, name, InputRegime::kRecorded, -1});
+    std::vector<StepInput<double>> envelope;
+    for (auto& e : SampleEnvelope(s, labelled, static_cast<std::uint64_t>(o.envelope_inputs), o.envelope_seed)) {
+      envelope.push_back(e.input);
+    }
     c.recorded = static_cast<std::int64_t>(recorded.size());
     c.envelope = static_cast<std::int64_t>(envelope.size());
-    for (const auto& v : {&recorded, &envelope}) {
-      for (const auto& in : *v) c.inputs.push_back(ToFloat(in));
-    }
+    for (const auto& in : recorded) c.inputs.push_back(ConvertInput<float>(in));
+    for (const auto& in : envelope) c.inputs.push_back(ConvertInput<float>(in));
     const FlightStep<float> host(c.params);
     for (const auto& in : c.inputs) {
       c.host.push_back(OutputWords(host(in)));

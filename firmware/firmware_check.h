@@ -51,7 +51,7 @@ struct FirmwareCheckOptions {
   std::vector<FirmwareBuild> builds = DefaultBuilds();
   /// Wall time one emulator run may take [s] before it is killed and reported.
   double timeout_s{120.0};
-  /// Envelope inputs per controller (record_inputs.h EnvelopeInputs), in [0, 100000].
+  /// Envelope inputs per controller (numerics.h SampleEnvelope), in [0, 100000].
   int envelope_inputs{300};
   std::uint64_t envelope_seed{1};
   /// Calls of the step per timed record, in [1, 4096]: the tick resolution (one SysTick tick

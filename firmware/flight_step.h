@@ -67,6 +67,10 @@ struct StepInput {
   std::array<T, kMaxStates> state{};    ///< the controller state before the step (flat)
 };
 
+/// The number of scalars of a StepInput (VisitInput's calls): dt, 12 measurements, 7
+/// reference values, tilt, airspeed and the state.
+inline constexpr int kInputFields = 22 + kMaxStates;
+
 /// One step's output.
 template <typename T>
 struct StepOutput {

@@ -1,42 +1,50 @@
 #pragma once
 /// @file
-/// The input vectors of the flight step (firmware/flight_step.h), recorded from a scenario's
-/// sampled-data flight and sampled near the envelope's edges, and the step's parameters for
-/// one of the scenario's controllers: what `tricert firmware-check` feeds the Cortex-M7
-/// harness and the host float32 emulation alike (doc 05).
+/// The one recorder of the firmware step's inputs (issue 13): flies a scenario in sampled
+/// mode with one of its controllers (double, as the simulator flies it) and captures, at
+/// every controller sample, what firmware::FlightStep needs to recompute that sample on
+/// its own: the measurement, the reference, the control period, the collective tilt and the
+/// airspeed the allocation was given, and the controller state before the step
+/// (flattened as flight_step.h lays it out). Both the numerics analysis
+/// (firmware/numerics.h) and the QEMU comparison feed these vectors to the step.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "firmware/flight_step.h"
+#include "sim/host_controller.h"
 #include "sim/scenario.h"
 
 namespace tricert::firmware {
 
-/// The step's parameters for `controller` (a BLF gain set, "" = the default, or "PID"), as
-/// the simulator builds its controller and allocation: the allocation runs for the full
-/// vehicle only. Throws ConfigError for an unknown controller, a PID the scenario does not
-/// fly, or a [transition] scenario (the flight step has no transition manager).
+/// The step's parameters for a controller of the scenario: a BLF gain set ("" = the
+/// default) or "PID", with its ControllerConfig (Scenario::ControllerFor), the allocation of
+/// the scenario's vehicle (sim::AllocationFor), and allocate = the full vehicle. Throws
+/// ConfigError for an unknown controller, for PID where the scenario refuses it, and for
+/// a scenario with [transition] (the step flies the BLF or the PID law, not the manager).
 FlightParams ParamsFor(const sim::Scenario& scenario, const std::string& controller);
 
-/// Flies the scenario in sampled mode with `controller` (its seed, its noise) and returns
-/// the step's input at every controller sample: the measurement, the reference, the control
-/// period, the allocation's collective tilt and airspeed, and the controller state before the
-/// step, flattened as flight_step.h lays it out. Throws ConfigError as ParamsFor, and
-/// SimulationError when the integration fails.
-std::vector<StepInput<double>> RecordInputs(const sim::Scenario& scenario, const std::string& controller);
+/// The inputs of every controller sample of one sampled-mode flight (the scenario's seed
+/// unless `seed` is given; the scenario's mode is overridden). A flight that stops early
+/// (diverged) gives the samples flown. Throws what ParamsFor throws.
+std::vector<StepInput<double>> RecordInputs(const sim::Scenario& scenario, const std::string& controller,
+                                            std::optional<std::uint64_t> seed = std::nullopt);
 
-/// `count` inputs near the envelope's edges, deterministic in `seed`: each a recorded input
-/// (taken in turn) with one channel's error pushed to |e1| in [0.9, 0.999] kb of its
-/// barrier (both signs; the attitude channels against the command filter's state for the
-/// BLF), every fourth also with roll and pitch at large angles (up to 1.2 rad) and the
-/// body rates up to 3 rad/s. @pre `recorded` is not empty.
-std::vector<StepInput<double>> EnvelopeInputs(const sim::Scenario& scenario, const std::string& controller,
-                                              const std::vector<StepInput<double>>& recorded, int count,
-                                              std::uint64_t seed);
-
-/// Each double rounded to the nearest float (the wire's float32).
-StepInput<float> ToFloat(const StepInput<double>& in);
+/// An input converted field by field to another scalar type through double: rounded to
+/// nearest for float (what the chip reads from the wire) and Q15.16, exact for the
+/// analysis types that hold every float (double, MPFR, the enclosures).
+template <class To, class From>
+StepInput<To> ConvertInput(const StepInput<From>& in) {
+  StepInput<From> copy = in;
+  std::array<double, kInputFields> flat{};
+  std::size_t k = 0;
+  VisitInput(copy, [&](const char*, From& v) { flat[k++] = sim::ConvertScalar<double>(v); });
+  StepInput<To> r;
+  k = 0;
+  VisitInput(r, [&](const char*, To& v) { v = sim::ConvertScalar<To>(flat[k++]); });
+  return r;
+}
 
 }  // namespace tricert::firmware

@@ -50,7 +50,7 @@ TEST(Wire, WordCountsAreWhatTheVisitorsVisit) {
   EXPECT_EQ(n, fw::kOutputWords);
 }
 
-TEST(RecordInputs, EverySampleOfPaperCase1WithItsStateAndTheEnvelopeNearTheBarrier) {
+TEST(RecordInputs, EverySampleOfPaperCase1WithItsStateAndTheWireRounding) {
   const auto s = tricert::sim::LoadScenario(TRICERT_SOURCE_DIR "/scenarios/paper_case1.toml");
   const auto rec = fw::RecordInputs(s, "");
   ASSERT_EQ(rec.size(), 1200u);  // 12 s at 100 Hz
@@ -67,16 +67,10 @@ TEST(RecordInputs, EverySampleOfPaperCase1WithItsStateAndTheEnvelopeNearTheBarri
   EXPECT_EQ(step.InitialState(rec[0].y, ref), rec[0].state);
   // One record's step gives the next record's state (sampled mode: no noise in Case 1).
   EXPECT_EQ(step(rec[10]).state, rec[11].state);
-  const auto env = fw::EnvelopeInputs(s, "", rec, 60, 1);
-  ASSERT_EQ(env.size(), 60u);
-  for (int i = 0; i < 60; ++i) {
-    const int ch = i % 6;
-    const double r = ch < 3 ? env[i].pos[ch] : env[i].state[12 + 2 * (ch - 3)];
-    const double ratio = std::abs(env[i].y[2 * ch] - r) / s.kb[ch];
-    EXPECT_GE(ratio, 0.9 - 1e-12) << i;
-    EXPECT_LT(ratio, 0.999 + 1e-12) << i;
-  }
-  EXPECT_EQ(fw::EnvelopeInputs(s, "", rec, 60, 1)[17].y, env[17].y);  // deterministic
+  // The wire's float32: every field rounded to nearest.
+  const fw::StepInput<float> f = fw::ConvertInput<float>(rec[600]);
+  EXPECT_EQ(f.y[6], static_cast<float>(rec[600].y[6]));
+  EXPECT_EQ(f.state[13], static_cast<float>(rec[600].state[13]));
 }
 
 TEST(FirmwareCheck, WritesNotRunWhenTheElfIsAbsent) {

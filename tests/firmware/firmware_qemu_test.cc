@@ -54,7 +54,7 @@ std::string ParamsFile(const fw::FlightParams& p, std::uint32_t layout) {
 std::string InputsFile(const std::vector<fw::StepInput<double>>& in) {
   std::string s;
   for (const auto& d : in) {
-    fw::StepInput<float> f = fw::ToFloat(d);
+    fw::StepInput<float> f = fw::ConvertInput<float>(d);
     fw::VisitInput(f, [&](const char*, float& x) { s.append(reinterpret_cast<const char*>(&x), 4); });
   }
   return s;

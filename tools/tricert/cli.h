@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "firmware/firmware_check.h"
+#include "firmware/numerics.h"
 #include "sim/simulate.h"
 #include "verify/check_flight.h"
 #include "verify/prove.h"
@@ -19,7 +20,7 @@ namespace tricert::cli {
 
 /// A parsed command line.
 struct Invocation {
-  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | firmware-check
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check
   std::string file, gains, mode, out;
   std::optional<std::uint64_t> seed;
   verify::CheckOptions check;
@@ -35,6 +36,7 @@ struct Invocation {
   std::uint64_t run_index{0}; ///< replay --run
   std::uint64_t budget{0};    ///< falsify --budget
   firmware::FirmwareCheckOptions firmware;  ///< firmware-check's flags
+  std::uint64_t samples{firmware::NumericsOptions{}.samples};  ///< numerics --samples
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).
