@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -104,7 +106,16 @@ TYPED_TEST(ScalarTraitsTest, EpsilonIsTheSpacingAtOne) {
   const T below = T(1) + Cast<T>(eps / 4);
   // THEN 1 + eps is the next value above 1 and 1 + eps/4 rounds back to 1 (an interval:
   // its upper end, rounded upward, moves by one spacing, its lower end not at all)
-  if constexpr (kIsInterval<T>) {
+  if constexpr (std::is_same_v<T, firmware::Float32Enclosure>) {
+    // (the float32 enclosure: its float-value enclosure holds float's 1 + eps and 1, each
+    // within two spacings: it is rigorous and rounded outward, not always a point)
+    EXPECT_LE(LowerBound(above), 1.0 + eps);
+    EXPECT_GE(UpperBound(above), 1.0 + eps);
+    EXPECT_LE(UpperBound(above) - LowerBound(above), 2 * eps);
+    EXPECT_LE(LowerBound(below), 1.0);
+    EXPECT_GE(UpperBound(below), 1.0);
+    EXPECT_LE(UpperBound(below) - LowerBound(below), 2 * eps);
+  } else if constexpr (kIsInterval<T>) {
     EXPECT_EQ(LowerBound(above), 1.0 + eps);
     EXPECT_EQ(LowerBound(below), 1.0);
     EXPECT_EQ(UpperBound(below), 1.0 + eps);

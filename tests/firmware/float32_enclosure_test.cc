@@ -301,7 +301,9 @@ TEST(Float32EnclosureTest, LibmTableHoldsForGlibc) {
       {"expf", Float32LibmUlps::kExp, mpfr_exp, [](float x) { return std::exp(x); }, -87, 88, -20, 6},
       {"sqrtf", 0.5, mpfr_sqrt, [](float x) { return std::sqrt(x); }, 0, 1e4, -100, 100},
   };
-  constexpr int kPoints = 1000000;
+  // 10^5 points per function in the suite (about 8 s; the table in the header was chosen from
+  // 10^6, where the worst glibc errors were measured; this keeps checking it in every run).
+  constexpr int kPoints = 100000;
   mpfr_t a, r, y;
   mpfr_inits2(128, a, r, y, static_cast<mpfr_ptr>(nullptr));
   int stream = 10;
