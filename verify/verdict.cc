@@ -17,6 +17,13 @@ const char* VerdictName(Verdict v) noexcept {
   return "?";
 }
 
+std::optional<Verdict> ParseVerdictName(std::string_view name) noexcept {
+  for (Verdict v : kAllVerdicts) {
+    if (name == VerdictName(v)) return v;
+  }
+  return std::nullopt;
+}
+
 const std::vector<std::string>& RequirementFamilies() {
   static const std::vector<std::string> kFamilies = {"BLF", "LYAP", "GAIN", "INT-BUDGET", "ALLOC", "ATTAIN", "TRANS"};
   return kFamilies;

@@ -8,6 +8,7 @@
 /// re-derives it from JSON. A requirement that could not be decided says so
 /// (kInconclusive); a required check that did not run is kNotRun, never a pass.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,6 +22,14 @@ constexpr Verdict Worst(Verdict a, Verdict b) noexcept { return a < b ? b : a; }
 
 /// "pass", "not_run", "inconclusive", "fail" (the names the JSON documents use).
 const char* VerdictName(Verdict v) noexcept;
+
+/// The inverse of VerdictName, for renderers that read a written document (the report's
+/// HTML and JUnit are rendered from result.json): nullopt for any other text. The one place
+/// a verdict's name becomes the enum again; nothing else compares verdict strings.
+std::optional<Verdict> ParseVerdictName(std::string_view name) noexcept;
+
+/// Every verdict, best first (for tallies and legends).
+inline constexpr Verdict kAllVerdicts[] = {Verdict::kPass, Verdict::kNotRun, Verdict::kInconclusive, Verdict::kFail};
 
 /// What a requirement is about: selects the evidence reports/ renders for it.
 enum class RequirementKind {

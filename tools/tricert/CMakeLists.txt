@@ -1,6 +1,6 @@
 # The command line as a library (parsing apart from execution, for the fuzz target) and the
 # program that calls it.
-add_library(tricert_cli cli.cc)
+add_library(tricert_cli cli.cc report_job.cc)
 target_link_libraries(tricert_cli PUBLIC tricert_reports tricert_montecarlo tricert_verify PRIVATE CLI11::CLI11)
 add_executable(tricert main.cc)
 target_link_libraries(tricert PRIVATE tricert_cli)

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -34,6 +35,7 @@
 #include "common/errors.h"
 #include "common/interrupt.h"
 #include "common/output_folder.h"
+#include "common/parallel.h"
 #include "common/validate.h"
 #include "controller/gains.h"
 #include "model/trim.h"
@@ -46,10 +48,16 @@
 #include "reports/campaign_writer.h"
 #include "reports/compare_writer.h"
 #include "reports/console.h"
+#include "reports/html_report.h"
+#include "reports/junit_writer.h"
+#include "reports/plots.h"
+#include "reports/report_config.h"
+#include "reports/report_document.h"
 #include "reports/proof_writer.h"
 #include "reports/run_writer.h"
 #include "reports/version.h"
 #include "sim/scenario.h"
+#include "tools/tricert/report_job.h"
 #include "verify/check_flight.h"
 #include "verify/compare.h"
 #include "verify/prove.h"
@@ -57,6 +65,9 @@
 namespace tricert::cli {
 
 namespace {
+
+/// The main job's shipped configuration (README's first command).
+constexpr const char* kDefaultReport = "scenarios/default_report.toml";
 
 constexpr int kExitPass = 0, kExitFail = 1, kExitBadInput = 2, kExitInconclusive = 3;
 
@@ -355,6 +366,69 @@ int Falsify(const std::string& file, std::uint64_t budget, std::optional<std::ui
   return kExitPass;
 }
 
+/// The report's files rendered from its document as written (never from the analysis):
+/// the plots (from the files under `data_root` the document names), index.html, junit.xml,
+/// and the console summary. Every plot is attempted; a failed one is an error naming it,
+/// after the HTML and the JUnit file are written.
+void RenderReport(const nlohmann::ordered_json& doc, const std::filesystem::path& data_root, const std::filesystem::path& out,
+                  unsigned jobs) {
+  reports::CheckReportDocument(doc);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string plot_error;
+  try {
+    reports::RenderPlots(doc, data_root, out, ThreadCount(static_cast<int>(jobs)));
+  } catch (const IoError& e) {
+    plot_error = e.what();
+  }
+  const double plots_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  WriteFileAtomically(PathUnder(out, "index.html"), reports::HtmlReport(doc));
+  WriteFileAtomically(PathUnder(out, "junit.xml"), reports::JunitXml(doc));
+  std::fputs(reports::ReportSummaryText(doc).c_str(), stdout);
+  std::printf("  %zu plots in %.1f s; wrote %s/index.html, junit.xml, result.json, plots/\n", doc["plots"].size(), plots_s,
+              out.string().c_str());
+  if (!plot_error.empty()) throw IoError(plot_error);
+}
+
+/// `tricert report`: the main job (tools/tricert/report_job.h), or with --from the files
+/// rendered again from a result.json without running anything.
+int Report(const std::string& file, const std::string& from, const std::string& out, unsigned jobs, std::size_t max_memory) {
+  const std::filesystem::path dir(out);
+  if (!from.empty()) {
+    std::ifstream in(from, std::ios::binary);
+    if (!in) throw ConfigError("--from = \"" + from + "\": expected a readable result.json of tricert report");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    nlohmann::ordered_json doc;
+    try {
+      doc = nlohmann::ordered_json::parse(ss.str());
+    } catch (const nlohmann::json::exception& e) {
+      throw ConfigError("--from = \"" + from + "\": not JSON (" + e.what() + ")");
+    }
+    try {
+      reports::CheckReportDocument(doc);
+    } catch (const IoError& e) {
+      throw ConfigError("--from = \"" + from + "\": " + e.what());
+    }
+    WriteFileAtomically(PathUnder(dir, "result.json"), ss.str());
+    RenderReport(doc, std::filesystem::path(from).parent_path(), dir, jobs);
+    return verify::ExitCode(reports::VerdictField(doc, "verdict"));
+  }
+  const reports::ReportConfig config = reports::LoadReportConfig(file);
+  ReportJobOptions o;
+  o.out = dir;
+  o.jobs = jobs;
+  o.max_memory_bytes = max_memory;
+  const auto t0 = std::chrono::steady_clock::now();
+  const nlohmann::ordered_json job = RunReportJob(config, o);
+  const std::string text = job.dump(2) + "\n";
+  WriteFileAtomically(PathUnder(dir, "result.json"), text);
+  // The renderers read the document as written, never the job's objects.
+  const nlohmann::ordered_json doc = nlohmann::ordered_json::parse(text);
+  RenderReport(doc, dir, dir, jobs);
+  std::printf("  wall time %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return verify::ExitCode(reports::VerdictField(doc, "verdict"));
+}
+
 /// An unsigned integer flag: digits only (no sign, no wrap), at most `max`.
 std::uint64_t ParseUnsigned(const std::string& flag, const std::string& text, std::uint64_t max) {
   const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
@@ -499,6 +573,15 @@ Invocation Parse(const std::vector<std::string>& args) {
   fz->add_option("--seed", seed_text, "CMA-ES seed, an integer in [0, 2^63 - 1] (default: the campaign's)");
   fz->add_option("--out", v.out, "Output folder: falsify.json, worst_point.toml")->required();
 
+  auto* rep = app.add_subcommand("report", "The main job: fly the paper's cases, the transitions, the static certificates, the "
+                                  "interval proof and a Monte-Carlo campaign; write result.json, index.html, junit.xml and the plots");
+  v.file = "";
+  rep->add_option("config", v.file, "Report TOML file (default scenarios/default_report.toml)");
+  rep->add_option("--from", v.from, "Render index.html, junit.xml and the plots again from this result.json, without running");
+  rep->add_option("--out", v.out, "Output folder")->required();
+  rep->add_option("--jobs", jobs_text, "Stages and plots at once, in [1, 64] (default: the machine's hardware threads)");
+  rep->add_option("--max-memory", memory_text, memory_help);
+
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
       if (sub->get_name() == name) return true;
@@ -507,7 +590,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   };
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !known(args[0])) {
     throw UsageExit(2, "tricert: unknown subcommand '" + args[0] +
-                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify (see --help)\n", true);
+                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, report (see --help)\n", true);
   }
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
@@ -519,7 +602,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   }
   for (CLI::App* sub : app.get_subcommands()) v.command = sub->get_name();
   if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove" ||
-      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify") {
+      v.command == "montecarlo" || v.command == "replay" || v.command == "falsify" || v.command == "report") {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
   if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
@@ -560,7 +643,13 @@ int Execute(const Invocation& v) {
   if (v.command == "montecarlo") return MonteCarlo(v.file, v.out, v.threads, v.resume);
   if (v.command == "replay") return Replay(v.file, v.run_index, v.out, v.max_memory_bytes);
   if (v.command == "falsify") return Falsify(v.file, v.budget, v.seed, v.out);
-  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify");
+  if (v.command == "report") {
+    if (!v.from.empty() && !v.file.empty()) {
+      throw ConfigError("report " + v.file + " --from " + v.from + ": expected a report file or --from, not both");
+    }
+    return Report(v.file.empty() ? std::string(kDefaultReport) : v.file, v.from, v.out, v.jobs, v.max_memory_bytes);
+  }
+  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, report");
 }
 
 int Main(int argc, char** argv) {

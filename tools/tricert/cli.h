@@ -18,7 +18,7 @@ namespace tricert::cli {
 
 /// A parsed command line.
 struct Invocation {
-  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | report
   std::string file, gains, mode, out;
   std::optional<std::uint64_t> seed;
   verify::CheckOptions check;
@@ -33,6 +33,7 @@ struct Invocation {
   bool resume{false};         ///< montecarlo --resume
   std::uint64_t run_index{0}; ///< replay --run
   std::uint64_t budget{0};    ///< falsify --budget
+  std::string from;           ///< report --from: a result.json to render again
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).
