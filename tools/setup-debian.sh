@@ -20,6 +20,9 @@ PACKAGES=(
   libpagmo-dev                                      # montecarlo/ falsification (CMA-ES)
   libopenmpi-dev openmpi-bin                        # montecarlo/ campaigns across MPI ranks (TRICERT_MPI)
   clang libclang-rt-14-dev                          # fuzz/ (libFuzzer, ASan, UBSan)
+  gnuplot-nox                                       # tricert report's plots (doc 06: headless, 5 MB, SVG)
+  chromium                                          # the report's browser test (headless) and its screenshot
+  libxml2-utils                                     # xmllint: junit.xml against tests/reports/junit.xsd
 )
 
 missing=()
