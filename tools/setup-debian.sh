@@ -25,6 +25,9 @@ PACKAGES=(
   libnewlib-arm-none-eabi                           # its C library: newlib-nano, libm, rdimon semihosting
   libstdc++-arm-none-eabi-dev                       # the C++ headers only (<array>, <cstdint>; no libstdc++ linked)
   qemu-system-arm                                   # tricert firmware-check: runs the ELFs on mps2-an500 (Cortex-M7)
+  gnuplot-nox                                       # tricert report's plots (doc 06: headless, 5 MB, SVG)
+  chromium                                          # the report's browser test (headless) and its screenshot
+  libxml2-utils                                     # xmllint: junit.xml against tests/reports/junit.xsd
 )
 
 missing=()

@@ -20,7 +20,7 @@ namespace tricert::cli {
 
 /// A parsed command line.
 struct Invocation {
-  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check | report
   std::string file, gains, mode, out;
   std::optional<std::uint64_t> seed;
   verify::CheckOptions check;
@@ -37,6 +37,7 @@ struct Invocation {
   std::uint64_t budget{0};    ///< falsify --budget
   firmware::FirmwareCheckOptions firmware;  ///< firmware-check's flags
   std::uint64_t samples{firmware::NumericsOptions{}.samples};  ///< numerics --samples
+  std::string from;           ///< report --from: a result.json to render again
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).
