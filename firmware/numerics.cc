@@ -490,9 +490,10 @@ std::vector<Hazard> SweepHazards(const sim::Scenario& s, const Steps<T>& st, con
     }
     if (worst_lost < 1.0) h.threshold = worst_lost;
     h.threshold_unit = "|e1|/kb";
-    h.finding = std::string(any_inf ? "the term overflowed to inf; " : "no inf: cos(s)^2 stays above 1e-15 on " + tname + "'s grid, the term below 5e14 kb; ") + per;
-    h.action = "keep the clamp of e1 at barrier_clamp_fraction kb (the term's error there is a few ulps); a fraction "
-               "above the 1% threshold trades the barrier's push for rounding noise";
+    h.finding = std::string(any_inf ? "the term overflowed to inf in the sweep; " : "no inf in the sweep; ") + per;
+    h.action = "keep the clamp of e1 at barrier_clamp_fraction kb (the term's error there is at most " +
+               Num(h.max_ulps) + " " + tname + " ulps); a fraction above the 1% threshold trades the barrier's push "
+               "for rounding noise";
     hz.push_back(h);
   }
   {  // (b) 1 / (cos(phi) cos(theta))

@@ -33,6 +33,7 @@
 #include <tuple>
 #include <vector>
 
+#include "firmware/fixed_point.h"
 #include "firmware/flight_step.h"
 #include "sim/host_controller.h"
 #include "sim/scenario.h"
@@ -40,16 +41,17 @@
 
 namespace tricert::firmware {
 
-/// Saturation and overflow events of a scalar type over a span of steps (a fixed-point type
-/// counts them per thread; the IEEE types have none).
+/// Saturation events of a scalar type over the analysis (a fixed-point type counts them per
+/// thread: firmware/fixed_point.h FixedEvents; the IEEE types have none: they overflow to
+/// inf, which the error statistics count as non-finite).
 struct EventCounts {
-  std::uint64_t overflow{0};    ///< results outside the type's range
-  std::uint64_t saturation{0};  ///< results clamped to the range
+  std::uint64_t overflow{0};          ///< results outside the range, saturated to it
+  std::uint64_t division_by_zero{0};  ///< divisions by zero (saturated, or 0 for 0/0)
+  std::uint64_t domain{0};            ///< sqrt of a negative, asin of |x| > 1, a NaN converted
 };
 
-/// THE hook of an analysed scalar type. float is here; a Q format (firmware::Fixed<16>)
-/// specialises it with kName "q15_16", its LSB as Ulp, TakeEvents reading and clearing its
-/// per-thread counters, and kArithmetic its closed-loop enumerator.
+/// THE hook of an analysed scalar type: its name, its spacing for ulps, its events and its
+/// closed-loop enumerator. float32 and Q15.16 (firmware::Fixed<16>).
 template <class T>
 struct NumericsTraits;
 template <>
@@ -68,8 +70,22 @@ struct NumericsTraits<float> {
   }
   static EventCounts TakeEvents() noexcept { return {}; }
 };
-/// The scalar types the analysis runs on (Fixed<16> joins here at merge).
-using AnalysedScalars = std::tuple<float>;
+template <>
+struct NumericsTraits<Fixed<16>> {
+  static constexpr const char* kName = "q15_16";
+  static constexpr sim::ControllerArithmetic kArithmetic = sim::ControllerArithmetic::kQ15_16;
+  /// One LSB, 2^-16, at every magnitude (the format is absolute: an "ulp" of Q15.16 is its
+  /// LSB, so its ulps errors are absolute errors in LSB).
+  static double Ulp(double) noexcept { return std::ldexp(1.0, -16); }
+  static EventCounts TakeEvents() noexcept {
+    FixedEvents& e = FixedEventCounters();
+    const EventCounts c{e.overflow, e.division_by_zero, e.domain};
+    e.Reset();
+    return c;
+  }
+};
+/// The scalar types the analysis runs on.
+using AnalysedScalars = std::tuple<float, Fixed<16>>;
 
 /// The output groups the search and the summary report (VisitOutput names in each).
 enum class OutputGroup { kU1, kMoments, kVh, kVx, kVy, kVphi, kVtheta, kVpsi };

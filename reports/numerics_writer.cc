@@ -155,7 +155,8 @@ json NumericsJson(const NumericsReport& r) {
       hist[s->source.empty() ? "none" : s->source] = per;
     }
     types.push_back({{"type", t.type},
-                     {"events", {{"overflow", t.events.overflow}, {"saturation", t.events.saturation}}},
+                     {"events", {{"overflow", t.events.overflow}, {"division_by_zero", t.events.division_by_zero},
+                                 {"domain", t.events.domain}}},
                      {"recorded", SetJson(t.recorded)},
                      {"sampled", SetJson(t.sampled)},
                      {"histogram_upper_edges_ulps", edges},
@@ -210,6 +211,10 @@ std::string NumericsMarkdown(const NumericsReport& r) {
       }
       s += "\nStatus words differing from MPFR's: " + std::to_string(t.recorded.status_mismatch) + " recorded, " +
            std::to_string(t.sampled.status_mismatch) + " sampled (a clamp decided the other way on a rounding).\n";
+      s += "\nSaturation events over the whole analysis (" + t.type + "): " + std::to_string(t.events.overflow) +
+           " overflows saturated, " + std::to_string(t.events.division_by_zero) + " divisions by zero, " +
+           std::to_string(t.events.domain) + " domain errors (a NaN input converted to 0 counts here)" +
+           (t.events.overflow + t.events.division_by_zero + t.events.domain == 0 ? std::string(" (an IEEE type has none: it overflows to inf)") : std::string()) + ".\n";
       s += "\n### Barrier term near kb (unclamped)\n\n| channel | kb | all precision lost from |e1|/kb | 1% error from | "
            "error at the clamp (fraction, ulps, rel) |\n|---|---|---|---|---|\n";
       for (const auto& b : t.barrier) {

@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "controller/transition_controller.h"
+#include "firmware/fixed_point.h"
 
 namespace tricert::sim {
 
@@ -56,6 +57,8 @@ std::unique_ptr<HostController> MakeController(const Scenario& s, const std::str
   switch (arithmetic) {
     case ControllerArithmetic::kFloat32:
       return MakeControllerOn<float>(s, name);
+    case ControllerArithmetic::kQ15_16:
+      return MakeControllerOn<firmware::Fixed<16>>(s, name);
     case ControllerArithmetic::kDouble:
       break;
   }

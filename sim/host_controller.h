@@ -47,10 +47,16 @@ class HostController {
 enum class ControllerArithmetic {
   kDouble,   ///< the reference: the double controller, no conversion at all
   kFloat32,  ///< the STM32F7's float32 (host float with the same IEEE operations)
+  kQ15_16,   ///< Q15.16 fixed point (firmware/fixed_point.h: saturating, round to nearest)
 };
-/// "double", "float32" (the names of reports and CSV files).
+/// "double", "float32", "q15_16" (the names of reports and CSV files).
 inline const char* ArithmeticName(ControllerArithmetic a) noexcept {
-  return a == ControllerArithmetic::kDouble ? "double" : "float32";
+  switch (a) {
+    case ControllerArithmetic::kFloat32: return "float32";
+    case ControllerArithmetic::kQ15_16: return "q15_16";
+    case ControllerArithmetic::kDouble: break;
+  }
+  return "double";
 }
 
 /// Conversions of the controller's boundary types between scalars (To from From): a plain
