@@ -65,7 +65,7 @@ target_compile_options(tricert_float32_bound PRIVATE -frounding-math)
 # the open- and closed-loop analysis of the step on the chip's scalars against MPFR and
 # double (FlightStep<Mpfr> needs the analysis scalar list: tricert_extended_scalars, with
 # its -frounding-math).
-add_library(tricert_numerics record_inputs.cc numerics.cc)
+add_library(tricert_numerics record_inputs.cc numerics.cc arithmetic_certificate.cc)
 target_link_libraries(tricert_numerics PUBLIC tricert_sim tricert_controller tricert_verify tricert_extended_scalars
                       tricert_common tricert_float32_bound)
 

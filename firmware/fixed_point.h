@@ -153,8 +153,8 @@ constexpr I64 MulQ62(I64 a, I64 b) noexcept {
   const bool negative = (a < 0) != (b < 0);
   const U64 ua = a < 0 ? U64(0) - static_cast<U64>(a) : static_cast<U64>(a);
   const U64 ub = b < 0 ? U64(0) - static_cast<U64>(b) : static_cast<U64>(b);
-  const unsigned __int128 p =
-      static_cast<unsigned __int128>(ua) * ub + (static_cast<unsigned __int128>(1) << 61);
+  __extension__ typedef unsigned __int128 U128;  // (a GCC/Clang extension: no -Wpedantic note)
+  const U128 p = static_cast<U128>(ua) * ub + (static_cast<U128>(1) << 61);
   const U64 r = static_cast<U64>(p >> 62);
   return negative ? -static_cast<I64>(r) : static_cast<I64>(r);
 #else

@@ -324,4 +324,53 @@ std::string NumericsClosedLoopCsv(const NumericsReport& r) {
   return s;
 }
 
+nlohmann::ordered_json ArithmeticCertificateJson(const firmware::ArithmeticCertificate& c) {
+  const auto& e = c.errors;
+  const auto bound = [](const std::optional<double>& b) { return b ? nlohmann::ordered_json(*b) : nlohmann::ordered_json(nullptr); };
+  nlohmann::ordered_json lo = nlohmann::ordered_json::object(), hi = nlohmann::ordered_json::object();
+  firmware::StepInput<double> blo = e.box_lo, bhi = e.box_hi;
+  firmware::VisitInput(blo, [&](const char* n, double& v) { lo[n] = v; });
+  firmware::VisitInput(bhi, [&](const char* n, double& v) { hi[n] = v; });
+  return {{"schema", "tricert.arithmetic_certificate/1"},
+          {"scenario", c.scenario},
+          {"channel", c.channel},
+          {"gains", c.gains},
+          {"arithmetic", sim::ArithmeticName(e.arithmetic)},
+          {"errors", {{"rigorous", e.rigorous},
+                      {"method", e.rigorous ? "float32 error enclosure over the box (firmware/float32_bound.h)"
+                                            : "sampled: 20000 uniform points of the box against MPFR (an estimate, not a bound)"},
+                      {"input_error", e.input_error},
+                      {"xi_extra", e.xi_extra},
+                      {"r_d_extra", e.r_d_extra},
+                      {"undecided_fraction", e.undecided_fraction},
+                      {"hazards", e.hazards},
+                      {"evaluations", e.evaluations}}},
+          {"box", {{"lo", lo}, {"hi", hi}}},
+          {"exact", {{"xi", c.exact.problem.xi}, {"r_d", c.exact.problem.r_d}, {"input_error", c.exact.problem.input_error},
+                     {"verdict", verify::VerdictName(c.exact.verdict)}, {"e1_bound", bound(c.exact_bound)}}},
+          {"firmware", {{"xi", c.firmware.problem.xi}, {"r_d", c.firmware.problem.r_d},
+                        {"input_error", c.firmware.problem.input_error}, {"verdict", verify::VerdictName(c.firmware.verdict)},
+                        {"invariant_set_in_box", c.firmware_in_box}, {"e1_bound", bound(c.firmware_bound)}}},
+          {"bound_moved", c.exact_bound && c.firmware_bound ? nlohmann::ordered_json(*c.firmware_bound - *c.exact_bound)
+                                                            : nlohmann::ordered_json(nullptr)}};
+}
+
+std::string ArithmeticCertificateText(const firmware::ArithmeticCertificate& c) {
+  const auto& e = c.errors;
+  const double kb = c.exact.problem.kb;
+  const auto b = [kb](const std::optional<double>& v) {
+    return v ? FormatMeasured(*v, 4) + " rad (" + FormatMeasured(*v / kb, 4) + " kb)" : std::string("not certified");
+  };
+  std::string o = "\n" + c.scenario + "  " + c.channel + "  gains " + c.gains + " in " + sim::ArithmeticName(e.arithmetic) +
+                  " (" + (e.rigorous ? "rigorous enclosure" : "sampled estimate, not a bound") + ", " +
+                  std::to_string(e.evaluations) + " evaluations over the channel's operating box):\n";
+  o += "  input error nu = " + FormatMeasured(e.input_error, 3) + " rad/s^2, xi + " + FormatMeasured(e.xi_extra, 3) +
+       ", r_d + " + FormatMeasured(e.r_d_extra, 3) + " rad/s^3";
+  if (e.rigorous) o += ", undecided share of the box " + FormatMeasured(e.undecided_fraction, 3) + ", hazards " + std::to_string(e.hazards);
+  o += "\n  certified |e1| bound: real arithmetic " + b(c.exact_bound) + "; firmware arithmetic " + b(c.firmware_bound);
+  if (c.exact_bound && c.firmware_bound) o += "; moved by " + FormatMeasured(*c.firmware_bound - *c.exact_bound, 3) + " rad";
+  if (!c.firmware_in_box) o += " (the firmware's invariant set leaves the box its errors were bounded over)";
+  return o + "\n";
+}
+
 }  // namespace tricert::reports

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/arithmetic_certificate.h"
 #include "firmware/numerics.h"
 
 namespace tricert::reports {
@@ -24,5 +25,11 @@ std::string NumericsWorstInputsCsv(const firmware::NumericsReport& report);
 std::string NumericsHazardsCsv(const firmware::NumericsReport& report);
 /// type,scenario,controller,max_position_diff_m,max_attitude_diff_rad, per channel margins, verdicts
 std::string NumericsClosedLoopCsv(const firmware::NumericsReport& report);
+
+/// `tricert prove --arithmetic`: the exact and the firmware proof side by side
+/// (arithmetic_certificate.json, schema "tricert.arithmetic_certificate/1"; the two full
+/// proofs are written beside it by ProofJson) and its console text.
+nlohmann::ordered_json ArithmeticCertificateJson(const firmware::ArithmeticCertificate& c);
+std::string ArithmeticCertificateText(const firmware::ArithmeticCertificate& c);
 
 }  // namespace tricert::reports

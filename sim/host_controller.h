@@ -221,8 +221,9 @@ class ControllerAdapter final : public HostController {
     if constexpr (kSame) {
       std::memcpy(z, &s, sizeof(S));
     } else {
+      static_assert(std::is_trivially_copyable_v<T>, "a controller scalar carried by value");
       std::array<T, kN> v;
-      std::memcpy(v.data(), &s, sizeof(S));
+      std::memcpy(static_cast<void*>(v.data()), &s, sizeof(S));
       for (std::size_t i = 0; i < kN; ++i) z[i] = ConvertScalar<double>(v[i]);
     }
   }

@@ -12,7 +12,10 @@ namespace tricert::sim {
 
 IntegratorFactory SundialsFactory() {
   return [](OdeRhs& rhs, int n, double t0, const double* y0, const IntegrationConfig& cfg) {
-    IntegratorOptions opt{cfg.rtol, cfg.atol, static_cast<long>(cfg.max_steps)};
+    IntegratorOptions opt;
+    opt.rtol = cfg.rtol;
+    opt.atol = cfg.atol;
+    opt.max_steps = static_cast<long>(cfg.max_steps);
     opt.deadline = std::chrono::steady_clock::now() +
                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                        std::chrono::duration<double>(cfg.max_wall_s));

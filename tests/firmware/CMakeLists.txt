@@ -25,3 +25,5 @@ set_source_files_properties(float32_enclosure_test.cc PROPERTIES COMPILE_OPTIONS
 
 # The firmware numerics analysis (firmware/numerics.h) and its recorder.
 tricert_add_test(firmware_numerics_test SOURCES numerics_test.cc LIBS tricert_numerics)
+# The barrier certificate for the firmware's arithmetic.
+tricert_add_test(firmware_arithmetic_certificate_test SOURCES arithmetic_certificate_test.cc LIBS tricert_numerics)

@@ -158,8 +158,33 @@ int Trim(const std::string& file, const std::vector<double>& airspeeds) {
   return all ? kExitPass : kExitFail;
 }
 
-int Prove(const std::string& file, const verify::ProveRequest& request, const std::string& out) {
+/// `tricert prove --arithmetic float32|q15_16`: the proof with real arithmetic and with the
+/// firmware's (firmware/arithmetic_certificate.h), both proofs and the comparison written.
+int ProveArithmetic(const sim::Scenario& s, const verify::ProveRequest& request, sim::ControllerArithmetic a,
+                    const std::string& out) {
+  const firmware::ArithmeticCertificate c = firmware::CertifyArithmetic(s, request, a);
+  const std::filesystem::path dir(out);
+  WriteFileAtomically(dir / "proof.json", reports::ProofJson(c.exact).dump(2) + "\n");
+  WriteFileAtomically(dir / (std::string("proof_") + sim::ArithmeticName(a) + ".json"),
+                      reports::ProofJson(c.firmware).dump(2) + "\n");
+  WriteFileAtomically(dir / "arithmetic_certificate.json", reports::ArithmeticCertificateJson(c).dump(2) + "\n");
+  std::fputs(reports::ProofText(c.exact).c_str(), stdout);
+  std::fputs(reports::ProofText(c.firmware).c_str(), stdout);
+  std::fputs(reports::ArithmeticCertificateText(c).c_str(), stdout);
+  std::printf("  wrote %s/proof.json, proof_%s.json, arithmetic_certificate.json\n", out.c_str(), sim::ArithmeticName(a));
+  // Pass when the firmware's certificate holds; fail when its proof is refuted.
+  if (c.firmware_bound) return verify::ExitCode(verify::Verdict::kPass);
+  return verify::ExitCode(c.firmware.verdict == verify::Verdict::kFail ? verify::Verdict::kFail : verify::Verdict::kInconclusive);
+}
+
+int Prove(const std::string& file, const verify::ProveRequest& request, const std::string& out,
+          const std::string& arithmetic) {
   const auto s = sim::LoadScenario(file);
+  if (!arithmetic.empty()) {
+    if (arithmetic == "float32") return ProveArithmetic(s, request, sim::ControllerArithmetic::kFloat32, out);
+    if (arithmetic == "q15_16") return ProveArithmetic(s, request, sim::ControllerArithmetic::kQ15_16, out);
+    throw ConfigError("--arithmetic " + arithmetic + ": expected float32 or q15_16");
+  }
   const verify::ChannelProof proof = verify::ProveChannel(s, request);
   WriteFileAtomically(std::filesystem::path(out) / "proof.json", reports::ProofJson(proof).dump(2) + "\n");
   std::fputs(reports::ProofText(proof).c_str(), stdout);
@@ -570,6 +595,9 @@ Invocation Parse(const std::vector<std::string>& args) {
   prv->add_option("--r-d", v.prove.r_d, "Bound on |alpha''|, >= 0 (default 0.5)");
   prv->add_option("--input-error", v.prove.input_error,
                   "Bound on |v_applied - v|, the input term's error (the firmware's rounding: tricert numerics), >= 0 (default 0)");
+  prv->add_option("--arithmetic", v.arithmetic,
+                  "float32 | q15_16: also prove with the firmware's rounding of the step as bounded disturbances "
+                  "(attitude channels; float32 rigorous, q15_16 sampled) and compare the certified bounds");
   auto* rho_opt = prv->add_option("--rho", rho_value, "Decay rate to prove, >= 0 (default: the paper's rho of the gains)");
   auto* m_opt = prv->add_option("--m", m_value, "M, >= 0 (default: the paper's xi^2/2 + r_d^2/4)");
   std::string depth_text, boxes_text, iterations_text;
@@ -721,7 +749,7 @@ int Execute(const Invocation& v) {
   if (v.command == "simulate") return Simulate(v.file, v.gains, v.mode, v.seed, v.check, v.out, v.max_memory_bytes);
   if (v.command == "check-gains") return CheckGains(v.file, v.gains);
   if (v.command == "trim") return Trim(v.file, v.airspeeds);
-  if (v.command == "prove") return Prove(v.file, v.prove, v.out);
+  if (v.command == "prove") return Prove(v.file, v.prove, v.out, v.arithmetic);
   if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s, v.max_memory_bytes);
   if (v.command == "run") return Run(v.files, v.check, v.out, v.strict, v.max_memory_bytes, v.jobs);
   if (v.command == "montecarlo") return MonteCarlo(v.file, v.out, v.threads, v.resume);

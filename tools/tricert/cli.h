@@ -27,6 +27,7 @@ struct Invocation {
   double window_start_s{-1e308};  ///< compare --from (default: the whole flight)
   std::vector<double> airspeeds{15.0, 18.0, 22.0, 25.0};
   verify::ProveRequest prove;
+  std::string arithmetic;  ///< prove --arithmetic: "" | float32 | q15_16
   std::vector<std::string> files;
   bool strict{false};
   unsigned jobs{0};  ///< run --jobs: flights at once (0: the machine's hardware threads)
