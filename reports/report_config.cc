@@ -28,10 +28,10 @@ const std::vector<KindInfo>& Kinds() {
       {StageKind::kCompare, "compare", {"scenario", "mode", "candidate", "require", "paper_figures"}},
       {StageKind::kFlight, "flight", {"scenario", "gains", "mode", "seed", "require", "paper_figures"}},
       {StageKind::kGains, "gains", {"scenario", "gains", "required"}},
-      {StageKind::kProve, "prove", {"scenario", "channel", "gains", "required"}},
+      {StageKind::kProve, "prove", {"scenario", "channel", "gains", "arithmetic", "required"}},
       {StageKind::kMonteCarlo, "montecarlo", {"campaign", "threads", "required"}},
-      {StageKind::kNumerics, "numerics", {}},
-      {StageKind::kFirmwareCheck, "firmware_check", {}},
+      {StageKind::kNumerics, "numerics", {"scenario", "samples", "required"}},
+      {StageKind::kFirmwareCheck, "firmware_check", {"scenario", "required"}},
   };
   return kKinds;
 }
@@ -137,6 +137,8 @@ ReportConfig Read(ConfigReader& r, const std::filesystem::path& file, std::strin
     if (has("require")) s.require = e.String("require", "all");
     if (has("channel")) s.channel = e.Choice("channel", "roll", {"altitude", "x", "y", "roll", "pitch", "yaw"});
     if (has("threads")) s.threads = static_cast<int>(e.Integer("threads", 0, 0, 64));
+    if (has("arithmetic") && e.Has("arithmetic")) s.arithmetic = e.Choice("arithmetic", "float32", {"float32", "q15_16"});
+    if (has("samples")) s.samples = static_cast<std::uint64_t>(e.Integer("samples", 20000, 0, 10000000));
     if (has("required")) s.required = e.Bool("required", true);
     if (has("paper_figures")) {
       const std::string f = e.Choice("paper_figures", "none", {"none", "case1", "case2"});

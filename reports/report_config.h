@@ -57,7 +57,11 @@ struct StageConfig {
   std::string require{"all"};  ///< compare, flight: --require of the deciding flights
   std::string channel{"roll"}; ///< prove
   int threads{0};           ///< montecarlo: runs at once (0: the machine's hardware threads)
-  /// gains, prove, montecarlo: whether the stage's requirement decides the report (a
+  /// prove: also certify with the firmware's arithmetic, "float32" | "q15_16" ("" = no;
+  /// firmware/arithmetic_certificate.h).
+  std::string arithmetic;
+  std::uint64_t samples{20000};  ///< numerics: envelope samples, in [0, 10^7]
+  /// gains, prove, montecarlo, numerics, firmware_check: whether the stage's requirement decides the report (a
   /// baseline shown for a claim, such as the paper's "before" gains, does not).
   bool required{true};
   PaperFigures paper_figures{PaperFigures::kNone};

@@ -143,7 +143,8 @@ TEST(Numerics, SearchFindsAtLeastTheWorstSampledAndNanIsReported) {
   o.search_evaluations = 60;
   o.closed_loop = false;
   const NumericsReport r = AnalyzeNumerics(Case1(), o);
-  ASSERT_EQ(r.types.size(), 1u);
+  ASSERT_EQ(r.types.size(), 2u);  // float32, Q15.16
+  EXPECT_EQ(r.types[1].type, "q15_16");
   const TypeReport& t = r.types[0];
   EXPECT_EQ(t.type, "float32");
   EXPECT_EQ(t.sampled.inputs, 200u);

@@ -52,10 +52,13 @@ TEST(ReportConfigTest, AFieldOfAnotherKindIsAnErrorNotIgnored) {
 
 TEST(ReportConfigTest, StageIdsAreNamesNotPaths) {
   for (const char* id : {"../x", "/tmp/x", ".", ""}) {
-    const std::string e = ErrorOf(std::string("name = \"r\"\n[[stage]]\nid = \"") + id + "\"\nkind = \"numerics\"\n");
+    const std::string e = ErrorOf(std::string("name = \"r\"\n[[stage]]\nid = \"") + id +
+                                  "\"\nkind = \"gains\"\nscenario = \"paper_case1.toml\"\n");
     EXPECT_NE(e.find("r.toml:3:"), std::string::npos) << id << ": " << e;
   }
-  const std::string dup = ErrorOf("name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"numerics\"\n[[stage]]\nid = \"a\"\nkind = \"numerics\"\n");
+  const std::string dup = ErrorOf(
+      "name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"gains\"\nscenario = \"paper_case1.toml\"\n[[stage]]\nid = \"a\"\n"
+      "kind = \"gains\"\nscenario = \"paper_case1.toml\"\n");
   EXPECT_NE(dup.find("distinct stage ids"), std::string::npos) << dup;
 }
 

@@ -77,7 +77,8 @@ class ReportE2eTest : public ::testing::Test {
           "# planted: the paper's BS gains (rho = 0) made deciding, so one requirement must fail\n"
           "[[stage]]\nid = \"gains_bs\"\nkind = \"gains\"\nscenario = \"" + kSource + "/scenarios/paper_case1.toml\"\n"
           "gains = \"BS\"\n"
-          "[[stage]]\nid = \"numerics\"\nkind = \"numerics\"\n");
+          "[[stage]]\nid = \"firmware_check\"\nkind = \"firmware_check\"\nscenario = \"" + kSource +
+          "/scenarios/paper_case1.toml\"\n");
     rc_ = Sh(Quote(kBinary) + " report " + Quote((root_ / "small.toml").string()) + " --out " + Quote(out_.string()) + " > " +
              Quote((root_ / "stdout.txt").string()) + " 2>&1");
   }
@@ -101,20 +102,21 @@ TEST_F(ReportE2eTest, ThePlantedFailureFailsTheReportInJsonHtmlAndJunit) {
       EXPECT_TRUE(q["required"].get<bool>());
     }
     if (q["id"] == "gains_iaobs.GAINS") EXPECT_EQ(q["verdict"], "pass");
-    if (q["id"] == "numerics.NUMERICS") EXPECT_EQ(q["verdict"], "not_run");
+    // the Cortex-M7 build in QEMU: the set-up installs the cross tools, so it runs
+    if (q["id"] == "firmware_check.FIRMWARE") EXPECT_EQ(q["verdict"], "pass") << q["summary"];
   }
   EXPECT_TRUE(found);
   const std::string junit = Read(out_ / "junit.xml");
   EXPECT_TRUE(std::regex_search(junit, std::regex("name=\"gains_bs\\.GAINS\" time=\"0\">\\s*<failure type=\"fail\"")));
   EXPECT_TRUE(std::regex_search(junit, std::regex("name=\"gains_iaobs\\.GAINS\" time=\"0\"/>")));
-  EXPECT_TRUE(std::regex_search(junit, std::regex("name=\"numerics\\.NUMERICS\" time=\"0\">\\s*<skipped message=\"not run: ")));
+  EXPECT_TRUE(std::regex_search(junit, std::regex("name=\"firmware_check\\.FIRMWARE\" time=\"0\"/>")));
   const std::string html = Read(out_ / "index.html");
   const auto not_passed = html.find("Deciding requirements that did not pass");
   const auto stages = html.find("<h2 id=\"stages\">");
   ASSERT_NE(not_passed, std::string::npos);
   const std::string first = html.substr(not_passed, stages - not_passed);
   EXPECT_NE(first.find("<span class=\"v v-fail\">FAIL</span></td><td><a href=\"#req-gains_bs.GAINS\">"), std::string::npos);
-  EXPECT_NE(first.find("#req-numerics.NUMERICS"), std::string::npos);
+  EXPECT_EQ(first.find("#req-firmware_check.FIRMWARE"), std::string::npos);
   EXPECT_EQ(first.find("#req-gains_iaobs.GAINS"), std::string::npos);
   EXPECT_NE(html.find("<title>tricert report e2e: fail</title>"), std::string::npos);
 }
@@ -144,6 +146,10 @@ TEST_F(ReportE2eTest, FromRendersTheSameHtmlAndJunitByteForByte) {
   json doc = Doc();
   for (auto& q : doc["requirements"]) {
     if (q["id"] == "gains_iaobs.GAINS") q["verdict"] = "inconclusive";
+    if (q["id"] == "firmware_check.FIRMWARE") {  // a stage that could not run: skipped, never a pass
+      q["verdict"] = "not_run";
+      q["summary"] = "not run: qemu-system-arm not found";
+    }
   }
   Write(out_ / "flipped.json", doc.dump(2));  // beside the files it names
   EXPECT_EQ(Sh(Quote(kBinary) + " report --from " + Quote((out_ / "flipped.json").string()) + " --out " +
@@ -153,6 +159,9 @@ TEST_F(ReportE2eTest, FromRendersTheSameHtmlAndJunitByteForByte) {
             std::string::npos);
   EXPECT_NE(Read(root_ / "flipped" / "index.html").find("INCONCLUSIVE</span></td><td><a href=\"#req-gains_iaobs.GAINS\""),
             std::string::npos);
+  EXPECT_TRUE(std::regex_search(Read(root_ / "flipped" / "junit.xml"),
+                                std::regex("name=\"firmware_check\\.FIRMWARE\" time=\"0\">\\s*<skipped message=\"not run: ")));
+  EXPECT_NE(Read(root_ / "flipped" / "index.html").find("#req-firmware_check.FIRMWARE"), std::string::npos);
   // away from the files it names, a plot cannot be drawn: an error naming the plot, exit 2
   fs::copy_file(out_ / "flipped.json", root_ / "alone.json", fs::copy_options::overwrite_existing);
   EXPECT_EQ(Sh(Quote(kBinary) + " report --from " + Quote((root_ / "alone.json").string()) + " --out " +

@@ -52,8 +52,9 @@ TEST(NumericsCli, WritesItsFilesAndTheSameJsonForTheSameSeed) {
   EXPECT_EQ(j["schema"], "tricert.numerics/1");
   EXPECT_EQ(j["samples"], 100);
   EXPECT_EQ(j["seed"], 7);
-  ASSERT_EQ(j["types"].size(), 1u);
+  ASSERT_EQ(j["types"].size(), 2u);
   EXPECT_EQ(j["types"][0]["type"], "float32");
+  EXPECT_EQ(j["types"][1]["type"], "q15_16");
   EXPECT_EQ(j["types"][0]["closed_loop"].size(), 3u);  // IAOBS, BS, PID
   EXPECT_NE(ReadText(dir / "a.log").find("| moments |"), std::string::npos);  // the summary is printed
 }

@@ -43,11 +43,11 @@ fs::path Fresh(const std::string& name) {
 
 TEST(ReportCliTest, AnInapplicableFieldIsExit2WithItsPositionAndNothingRuns) {
   const fs::path d = Fresh("field");
-  std::ofstream(d / "r.toml") << "name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"numerics\"\nscenario = \"x.toml\"\n";
+  std::ofstream(d / "r.toml") << "name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"firmware_check\"\nsamples = 100\n";
   const CliResult r = Tricert("report " + (d / "r.toml").string() + " --out " + (d / "out").string(), d);
   EXPECT_EQ(r.rc, 2) << r.err;
   EXPECT_NE(r.err.find("r.toml:5:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("no such field on a 'numerics' stage"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such field on a 'firmware_check' stage"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "out"));
 }
 

@@ -21,12 +21,16 @@
 #include "common/parallel.h"
 #include "common/validate.h"
 #include "controller/gains.h"
+#include "firmware/arithmetic_certificate.h"
+#include "firmware/firmware_check.h"
+#include "firmware/numerics.h"
 #include "model/control_plant.h"
 #include "montecarlo/campaign.h"
 #include "montecarlo/recheck.h"
 #include "montecarlo/runner.h"
 #include "montecarlo/statistics.h"
 #include "reports/campaign_writer.h"
+#include "reports/numerics_writer.h"
 #include "reports/compare_writer.h"
 #include "reports/proof_writer.h"
 #include "reports/run_writer.h"
@@ -44,9 +48,6 @@ namespace fs = std::filesystem;
 using reports::StageConfig;
 using reports::StageKind;
 using verify::Verdict;
-
-/// The reason every firmware stage gives in this version (issue 13 wires them).
-constexpr const char* kFirmwareNotWired = "firmware stages are wired by issue 13's merge";
 
 /// Moment limits at or above this are the control-oriented model's "unlimited" (1e6 N m).
 constexpr double kUnlimitedMomentNm = 1e5;
@@ -163,6 +164,18 @@ PreparedStage Prepare(const StageConfig& cfg) {
       }
     }
     if (cfg.kind == StageKind::kMonteCarlo) p.campaign = montecarlo::LoadCampaign(cfg.campaign);
+    if (cfg.kind == StageKind::kNumerics || cfg.kind == StageKind::kFirmwareCheck) {
+      p.scenario = sim::LoadScenario(cfg.scenario);
+      if (p.scenario->transition) {
+        throw ConfigError("scenario = \"" + cfg.scenario.string() +
+                          "\": expected a scenario without [transition] (the firmware step flies the BLF or the PID law)");
+      }
+    }
+    if (cfg.kind == StageKind::kProve && !cfg.arithmetic.empty() && cfg.channel != "roll" && cfg.channel != "pitch" &&
+        cfg.channel != "yaw") {
+      throw ConfigError("arithmetic = \"" + cfg.arithmetic + "\": expected an attitude channel (roll, pitch, yaw), not " +
+                        cfg.channel);
+    }
     p.filter = verify::RequirementFilter::Parse(cfg.require, "stage." + cfg.id + ".require");
   } catch (const ConfigError& e) {
     throw ConfigError(where + e.what());
@@ -334,7 +347,130 @@ StageOutcome RunProve(const PreparedStage& p, const ReportJobOptions& o) {
                {"kb", proof.problem.kb}, {"largest_rho", proof.rho_search.value}, {"smallest_m", proof.m_search.value},
                {"certified", cert.certified}, {"certified_e1_bound", cert.certified ? json(cert.e1_bound) : json(nullptr)},
                {"proof", Rel(file)}};
+  if (!cfg.arithmetic.empty()) {
+    const sim::ControllerArithmetic a =
+        cfg.arithmetic == "q15_16" ? sim::ControllerArithmetic::kQ15_16 : sim::ControllerArithmetic::kFloat32;
+    const firmware::ArithmeticCertificate c = firmware::CertifyArithmetic(*p.scenario, r, a);
+    const fs::path afile = fs::path("stages") / cfg.id / "arithmetic_certificate.json";
+    const fs::path pfile = fs::path("stages") / cfg.id / (std::string("proof_") + sim::ArithmeticName(a) + ".json");
+    WriteFileAtomically(PathUnder(o.out, afile), reports::ArithmeticCertificateJson(c).dump(2) + "\n");
+    WriteFileAtomically(PathUnder(o.out, pfile), reports::ProofJson(c.firmware).dump(2) + "\n");
+    st.files.push_back(Rel(afile));
+    st.files.push_back(Rel(pfile));
+    ReportRequirement y;
+    y.id = cfg.id + ".PROOF-" + proof.channel + "-" + sim::ArithmeticName(a);
+    y.stage = cfg.id;
+    y.check = std::string("prove --arithmetic ") + sim::ArithmeticName(a) +
+              ": the proof with the firmware's rounding as bounded disturbances (firmware/arithmetic_certificate.h)";
+    y.requires_ = "the certified |e1| bound holds for the firmware's arithmetic";
+    y.source = "issue 13, doc 02 s2, doc 05";
+    // Q15.16's errors are sampled, not bounded: an estimate decides nothing.
+    y.verdict = !c.errors.rigorous ? Verdict::kInconclusive
+                : c.firmware_bound ? Verdict::kPass
+                : c.firmware.verdict == Verdict::kFail ? Verdict::kFail : Verdict::kInconclusive;
+    y.required = cfg.required && c.errors.rigorous;
+    const double kb = proof.problem.kb;
+    const auto b = [kb](const std::optional<double>& v) {
+      return v ? FormatMeasured(*v, 4) + " rad (" + FormatMeasured(*v / kb, 4) + " kb)" : std::string("not certified");
+    };
+    y.summary = std::string(c.errors.rigorous ? "rigorous" : "sampled estimate") + ": input error " +
+                FormatMeasured(c.errors.input_error, 3) + " rad/s^2, xi + " + FormatMeasured(c.errors.xi_extra, 3) +
+                ", r_d + " + FormatMeasured(c.errors.r_d_extra, 3) + "; certified bound " + b(c.exact_bound) +
+                " in real arithmetic, " + b(c.firmware_bound) + " in " + sim::ArithmeticName(a);
+    y.evidence_file = Rel(afile);
+    y.evidence_field = "errors, exact, firmware, bound_moved";
+    st.requirements.push_back(y);
+    st.result["arithmetic"] = {{"arithmetic", sim::ArithmeticName(a)}, {"rigorous", c.errors.rigorous},
+                               {"input_error", c.errors.input_error},
+                               {"exact_bound", c.exact_bound ? json(*c.exact_bound) : json(nullptr)},
+                               {"firmware_bound", c.firmware_bound ? json(*c.firmware_bound) : json(nullptr)},
+                               {"certificate", Rel(afile)}};
+  }
   st.proof = std::move(proof);
+  return st;
+}
+
+/// The firmware numerics analysis (firmware/numerics.h): its files under the stage's folder;
+/// the closed loop in float32 keeping every barrier verdict decides, Q15.16's and the NaN
+/// hazard are reported beside it.
+StageOutcome RunNumerics(const PreparedStage& p, const ReportJobOptions& o) {
+  const StageConfig& cfg = *p.cfg;
+  StageOutcome st;
+  firmware::NumericsOptions no;
+  no.samples = cfg.samples;
+  no.seed = p.scenario->seed;
+  const firmware::NumericsReport r = firmware::AnalyzeNumerics(*p.scenario, no);
+  const fs::path dir = fs::path("stages") / cfg.id;
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"numerics.json", reports::NumericsJson(r).dump(2) + "\n"},
+      {"numerics.md", reports::NumericsMarkdown(r)},
+      {"histograms.csv", reports::NumericsHistogramsCsv(r)},
+      {"worst_inputs.csv", reports::NumericsWorstInputsCsv(r)},
+      {"hazards.csv", reports::NumericsHazardsCsv(r)},
+      {"closed_loop.csv", reports::NumericsClosedLoopCsv(r)}};
+  for (const auto& [name, text] : files) {
+    WriteFileAtomically(PathUnder(o.out, dir / name), text);
+    st.files.push_back(Rel(dir / name));
+  }
+  json types = json::array();
+  for (const firmware::TypeReport& t : r.types) {
+    ReportRequirement x;
+    x.id = cfg.id + ".NUMERICS-" + t.type;
+    x.stage = cfg.id;
+    x.check = "tricert numerics: the controller flown closed loop in " + t.type + " against double (firmware/numerics.h)";
+    x.requires_ = "every barrier verdict of the " + t.type + " flights equal to double's, none crossed";
+    x.source = "issue 13, doc 05";
+    bool kept = !t.closed_loop.empty();
+    double lost = 0.0;
+    for (const auto& f : t.closed_loop) {
+      kept = kept && f.barrier_t == f.barrier_double && f.barrier_t == Verdict::kPass;
+      lost = std::max(lost, f.max_margin_lost);
+    }
+    const bool is_float = t.type == std::string("float32");
+    x.verdict = t.closed_loop.empty() ? Verdict::kNotRun : kept ? Verdict::kPass : Verdict::kFail;
+    x.required = cfg.required && is_float;  // the chip computes float32; Q15.16 is for boards without an FPU
+    x.summary = std::to_string(t.closed_loop.size()) + " flights; barrier margin lost at most " + FormatMeasured(lost, 3) +
+                "; open loop: max ulps of the moments " + FormatMeasured(t.recorded.group_max_ulps[1], 3) +
+                " (recorded), " + std::to_string(t.events.overflow) + " saturations";
+    x.evidence_file = Rel(dir / "numerics.json");
+    x.evidence_field = "types[" + t.type + "].closed_loop";
+    st.requirements.push_back(x);
+    types.push_back({{"type", t.type}, {"max_margin_lost", lost}, {"barrier_kept", kept},
+                     {"moments_max_ulps_recorded", t.recorded.group_max_ulps[1]}});
+  }
+  st.result = {{"scenario", r.scenario}, {"samples", cfg.samples}, {"types", types}, {"numerics", Rel(dir / "numerics.json")}};
+  return st;
+}
+
+/// The Cortex-M7 build run in QEMU against the host float32 emulation
+/// (firmware/firmware_check.h): "not run" with the reason when the cross tools are absent.
+StageOutcome RunFirmwareCheck(const PreparedStage& p, const ReportJobOptions& o) {
+  const StageConfig& cfg = *p.cfg;
+  StageOutcome st;
+  const fs::path dir = fs::path("stages") / cfg.id;
+  const firmware::FirmwareCheckResult r = firmware::RunFirmwareCheck(*p.scenario, firmware::FirmwareCheckOptions{},
+                                                                      PathUnder(o.out, dir));
+  st.files = {Rel(dir / "firmware_check.json"), Rel(dir / "firmware_check.md")};
+  ReportRequirement x;
+  x.id = cfg.id + ".FIRMWARE";
+  x.stage = cfg.id;
+  x.check = "tricert firmware-check: the Cortex-M7 ELFs in qemu-system-arm against the host float32 emulation";
+  x.requires_ = "the -ffp-contract=off builds compute what the host emulation computes (the listed libm ulps aside)";
+  x.source = "issue 13, doc 05";
+  x.verdict = r.verdict;
+  x.required = cfg.required;
+  std::string per;
+  for (const auto& b : r.builds) {
+    per += (per.empty() ? "" : "; ") + b.build.name + ": " + verify::VerdictName(b.verdict);
+    if (!b.reason.empty()) per += " (" + b.reason + ")";
+  }
+  x.summary = per.empty() ? std::string("no build") : per;
+  x.evidence_file = Rel(dir / "firmware_check.json");
+  x.evidence_field = "verdict, builds";
+  st.requirements.push_back(x);
+  st.result = {{"scenario", r.scenario}, {"verdict", verify::VerdictName(r.verdict)}, {"wall_s", r.wall_s},
+               {"firmware_check", Rel(dir / "firmware_check.json")}};
+  if (r.verdict == Verdict::kNotRun) st.reason = per;
   return st;
 }
 
@@ -383,24 +519,6 @@ StageOutcome RunMonteCarlo(const PreparedStage& p, const ReportJobOptions& o, in
   return st;
 }
 
-StageOutcome NotRun(const StageConfig& cfg, const std::string& reason) {
-  StageOutcome st;
-  st.reason = reason;
-  ReportRequirement x;
-  x.id = cfg.id + (cfg.kind == StageKind::kNumerics ? ".NUMERICS" : ".FIRMWARE");
-  x.stage = cfg.id;
-  x.check = cfg.kind == StageKind::kNumerics ? "tricert numerics: float32 error of the firmware step (issue 13)"
-                                             : "tricert firmware-check: the firmware build (issue 13)";
-  x.requires_ = cfg.kind == StageKind::kNumerics ? "the firmware's float32 step within the certificate's input error"
-                                                 : "the firmware build passes its checks";
-  x.source = "doc 05";
-  x.verdict = Verdict::kNotRun;
-  x.required = true;
-  x.summary = "not run: " + reason;
-  st.requirements.push_back(x);
-  return st;
-}
-
 /// One stage (the stage interface): runs and gives typed results, or does not run and says why.
 StageOutcome RunStage(const PreparedStage& p, const ReportJobOptions& o, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -411,8 +529,8 @@ StageOutcome RunStage(const PreparedStage& p, const ReportJobOptions& o, int thr
     case StageKind::kGains: st = RunGains(p); break;
     case StageKind::kProve: st = RunProve(p, o); break;
     case StageKind::kMonteCarlo: st = RunMonteCarlo(p, o, threads); break;
-    case StageKind::kNumerics:
-    case StageKind::kFirmwareCheck: return NotRun(*p.cfg, kFirmwareNotWired);
+    case StageKind::kNumerics: st = RunNumerics(p, o); break;
+    case StageKind::kFirmwareCheck: st = RunFirmwareCheck(p, o); break;
   }
   st.run = true;
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
