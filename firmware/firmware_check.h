@@ -27,6 +27,13 @@
 namespace tricert::firmware {
 
 /// One firmware build variant (an ELF of firmware/target/).
+/// The flags every firmware build shares (firmware/target/arm-none-eabi.cmake sets them; this
+/// is what reports name as the firmware's compiler flags, with each build's -O and
+/// -ffp-contract).
+inline constexpr const char* kFirmwareTargetFlags =
+    "arm-none-eabi-g++ -std=c++20 -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb -fno-exceptions -fno-rtti "
+    "-fno-threadsafe-statics -ffunction-sections -fdata-sections --specs=nano.specs --specs=rdimon.specs";
+
 struct FirmwareBuild {
   std::string name;         ///< e.g. "O2_contract_off"
   std::string optimisation; ///< "-O2" | "-Os"

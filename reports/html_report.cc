@@ -126,6 +126,8 @@ std::string HtmlReport(const json& doc) {
   h += "</table>\n" + Figures(doc, "flights");
   const std::string mc = Figures(doc, "montecarlo");
   if (!mc.empty()) h += "<h2 id=\"montecarlo\">Monte-Carlo campaigns</h2>\n" + mc;
+  const std::string nu = Figures(doc, "numerics");
+  if (!nu.empty()) h += "<h2 id=\"numerics\">Firmware numerics</h2>\n" + nu;
   // Traceability.
   h += "<h2 id=\"traceability\">Traceability: requirement, check, evidence, verdict</h2>\n<p class=\"muted\">Evidence files are "
        "relative to the folder of result.json. A requirement that does not decide (a baseline's) is shown with its verdict.</p>\n"

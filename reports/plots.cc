@@ -189,6 +189,27 @@ std::string Script(const json& doc, const json& plot, const fs::path& root) {
     }
     return s + "unset multiplot\n";
   }
+  if (kind == "ulps_histogram") {
+    // Bin 0: exactly 0; bin 1: (0, 1]; bin k: (2^(k-2), 2^(k-1)] ulps (firmware/numerics.h).
+    const json& hist = plot.at("histograms");
+    if (hist.empty()) Fail(plot, "no histogram");
+    s += Layout(hist.size()) + title +
+         "\nset style fill solid 0.6\nset xlabel 'error: at most 2^x ulps (x = -1: exact)'\nset ylabel 'inputs'\n"
+         "set logscale y\nset yrange [0.8:*]\nunset key\n";
+    for (std::size_t h = 0; h < hist.size(); ++h) {
+      const json& x = hist[h];
+      const auto& bins = x.at("bins");
+      std::string block = "$U" + std::to_string(h) + " << EOD\n";
+      for (std::size_t b = 0; b < bins.size(); ++b) {
+        const auto n = bins[b].get<std::uint64_t>();
+        if (n > 0) block += std::to_string(static_cast<int>(b) - 1) + "," + std::to_string(n) + "\n";
+      }
+      s += block + "EOD\n";
+      s += "set title " + GnuplotQuote(x.at("type").get<std::string>() + " " + x.at("output").get<std::string>()) +
+           "\nset boxwidth 0.8\nplot $U" + std::to_string(h) + " using 1:2 with boxes notitle\n";
+    }
+    return s + "unset multiplot\n";
+  }
   Fail(plot, "unknown kind '" + kind + "'");
 }
 

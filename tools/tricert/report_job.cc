@@ -117,6 +117,7 @@ struct StageOutcome {
   std::vector<controller::GainAnalysis> gains;
   std::optional<verify::ChannelProof> proof;
   std::optional<montecarlo::CampaignSummary> campaign;
+  std::optional<firmware::NumericsReport> numerics;
 };
 
 std::optional<sim::Mode> ModeOf(const std::string& s) {
@@ -439,6 +440,7 @@ StageOutcome RunNumerics(const PreparedStage& p, const ReportJobOptions& o) {
                      {"moments_max_ulps_recorded", t.recorded.group_max_ulps[1]}});
   }
   st.result = {{"scenario", r.scenario}, {"samples", cfg.samples}, {"types", types}, {"numerics", Rel(dir / "numerics.json")}};
+  st.numerics = r;
   return st;
 }
 
@@ -770,6 +772,28 @@ json PlotPlan(const std::vector<const StageConfig*>& cfgs, const std::vector<Sta
           json::array(), {{"histograms", hist}, {"runs", s.flown}});
     }
   }
+  // The error histograms of the firmware numerics: per analysed type, the moments' and the
+  // thrust's errors against MPFR (recorded and sampled inputs together), in log2 bins of ulps.
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    if (!st[k].numerics) continue;
+    const StageConfig& c = *cfgs[k];
+    json hist = json::array();
+    for (const firmware::TypeReport& t : st[k].numerics->types) {
+      for (const char* out : {"u1", "Mx", "My", "Mz"}) {
+        std::vector<std::uint64_t> bins(firmware::kHistogramBins, 0);
+        for (const firmware::SetErrors* set : {&t.recorded, &t.sampled}) {
+          for (const auto& o : set->outputs) {
+            if (o.output != out) continue;
+            for (int b = 0; b < firmware::kHistogramBins; ++b) bins[static_cast<std::size_t>(b)] += o.histogram[static_cast<std::size_t>(b)];
+          }
+        }
+        hist.push_back({{"type", t.type}, {"output", out}, {"bins", bins}});
+      }
+    }
+    add(c.id + "-error-histogram", "numerics", "ulps_histogram",
+        (c.title.empty() ? c.id : c.title) + ": error against MPFR in ulps (Q15.16: LSB), recorded and sampled inputs",
+        json::array(), {{"histograms", hist}});
+  }
   return plots;
 }
 
@@ -869,6 +893,12 @@ json RunReportJob(const reports::ReportConfig& config, const ReportJobOptions& o
   prov["inputs"] = inputs;
   prov["seeds"] = seeds;
   prov["threads"] = cores;
+  json fw = json::array();
+  for (const firmware::FirmwareBuild& b : firmware::DefaultBuilds()) {
+    fw.push_back({{"build", b.name},
+                  {"flags", std::string(firmware::kFirmwareTargetFlags) + " " + b.optimisation + " -ffp-contract=" + b.contraction}});
+  }
+  prov["firmware_builds"] = fw;
   prov["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["provenance"] = prov;
   return j;
