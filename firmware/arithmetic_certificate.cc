@@ -34,19 +34,6 @@ ChannelFields FieldsOf(int k) {
   return {1 + 6 + 2 * i, 1 + 7 + 2 * i, 22 + 12 + 2 * i, 22 + 13 + 2 * i, 22 + 2 * k, 22 + 2 * k + 1};
 }
 
-std::array<double, kInputFields> Flat(StepInput<double> in) {
-  std::array<double, kInputFields> f{};
-  int n = 0;
-  VisitInput(in, [&](const char*, double& v) { f[static_cast<std::size_t>(n++)] = v; });
-  return f;
-}
-StepInput<double> Unflat(const std::array<double, kInputFields>& f) {
-  StepInput<double> in;
-  int n = 0;
-  VisitInput(in, [&](const char*, double& v) { v = f[static_cast<std::size_t>(n++)]; });
-  return in;
-}
-
 /// [lo, hi] widened by 10 % of its width plus `margin` on each side.
 void Widen(double margin, double* lo, double* hi) {
   const double w = 0.1 * (*hi - *lo) + margin;
@@ -95,7 +82,7 @@ void BoxWith(const sim::Scenario& s, const verify::ProveRequest& q, double e1_ma
   double q_lo = HUGE_VAL, q_hi = -HUGE_VAL, qd_lo = HUGE_VAL, qd_hi = -HUGE_VAL;
   double xc_lo = HUGE_VAL, xc_hi = -HUGE_VAL, dh_lo = HUGE_VAL, dh_hi = -HUGE_VAL;
   for (const auto& in : rec) {
-    const auto a = Flat(in);
+    const auto a = ToArray(in);
     const auto at = [&a](int i) { return a[static_cast<std::size_t>(i)]; };
     q_lo = std::min(q_lo, at(f.q));
     q_hi = std::max(q_hi, at(f.q));
@@ -115,7 +102,7 @@ void BoxWith(const sim::Scenario& s, const verify::ProveRequest& q, double e1_ma
   xc_hi = std::max(xc_hi, al_hi) + cg.tau_s * ef_max + 0.01;
   dh_lo -= dtilde_max;
   dh_hi += dtilde_max;
-  auto lo = Flat(rec.front()), hi = lo;
+  auto lo = ToArray(rec.front()), hi = lo;
   const auto set = [&](int i, double a, double b) {
     lo[static_cast<std::size_t>(i)] = a;
     hi[static_cast<std::size_t>(i)] = b;
@@ -128,8 +115,8 @@ void BoxWith(const sim::Scenario& s, const verify::ProveRequest& q, double e1_ma
   set(f.x2, x2_lo, x2_hi);
   set(f.xc, xc_lo, xc_hi);
   set(f.p, dh_lo - cg.l * x2_hi, dh_hi - cg.l * x2_lo);  // p = dhat - l x2
-  *lo_out = Unflat(lo);
-  *hi_out = Unflat(hi);
+  *lo_out = FromArray(lo);
+  *hi_out = FromArray(hi);
 }
 
 /// The bounds from the step's error enclosures or samples of M, p+ and xc+.
@@ -179,7 +166,7 @@ ArithmeticErrors ErrorsOver(const sim::Scenario& s, const verify::ProveRequest& 
   // difference is the arithmetic's alone.
   const FlightStep<Fixed<16>> fx(params);
   const FlightStep<Mpfr> ref(params);
-  const auto flo = Flat(lo), fhi = Flat(hi);
+  const auto flo = ToArray(lo), fhi = ToArray(hi);
   const CounterRng rng(s.seed, 0x41524954);  // "ARIT"
   constexpr int kSamples = 20000;
   double em = 0, ep = 0, ex = 0;
@@ -190,20 +177,13 @@ ArithmeticErrors ErrorsOver(const sim::Scenario& s, const verify::ProveRequest& 
       const double u = rng.Uniform(static_cast<std::uint64_t>(n) * 16 + ui / 4, ui % 4);
       x[static_cast<std::size_t>(i)] += u * (fhi[static_cast<std::size_t>(i)] - flo[static_cast<std::size_t>(i)]);
     }
-    const StepInput<Fixed<16>> in = ConvertInput<Fixed<16>>(Unflat(x));
-    StepOutput<Fixed<16>> of = fx(in);
-    StepOutput<Mpfr> om = ref(ConvertInput<Mpfr>(in));
-    std::array<double, 3> d{};
-    std::vector<double> vf, vm;
-    std::vector<std::string> names;
-    VisitOutput(of, [&](const char* name, Fixed<16>& v) { vf.push_back(static_cast<double>(v)); names.emplace_back(name); },
-                [](const char*, std::uint32_t&) {});
-    VisitOutput(om, [&](const char*, Mpfr& v) { vm.push_back(static_cast<double>(v)); }, [](const char*, std::uint32_t&) {});
-    for (std::size_t o = 0; o < names.size(); ++o) {
-      if (names[o] == moment) d[0] = std::fabs(vf[o] - vm[o]);
-      else if (names[o] == p) d[1] = std::fabs(vf[o] - vm[o]);
-      else if (names[o] == xc) d[2] = std::fabs(vf[o] - vm[o]);
-    }
+    const StepInput<Fixed<16>> in = ConvertInput<Fixed<16>>(FromArray(x));
+    const StepOutput<Fixed<16>> of = fx(in);
+    const StepOutput<Mpfr> om = ref(ConvertInput<Mpfr>(in));
+    const auto diff = [](const Fixed<16>& a, const Mpfr& b) { return std::fabs(static_cast<double>(a) - static_cast<double>(b)); };
+    const std::array<double, 3> d = {diff(of.moment_Nm[k - 3], om.moment_Nm[k - 3]),
+                                     diff(of.state[2 * k + 1], om.state[2 * k + 1]),  // p+
+                                     diff(of.state[2 * k], om.state[2 * k])};         // xc+
     em = std::max(em, d[0]);
     ep = std::max(ep, d[1]);
     ex = std::max(ex, d[2]);

@@ -107,6 +107,22 @@ void VisitInput(StepInput<T>& in, F&& f) {
   for (int i = 0; i < kMaxStates; ++i) f(kState[i], in.state[i]);
 }
 
+/// An input as one array in VisitInput order, and back (the analyses' boxes and searches).
+template <typename T>
+std::array<T, kInputFields> ToArray(StepInput<T> in) {
+  std::array<T, kInputFields> a{};
+  std::size_t k = 0;
+  VisitInput(in, [&](const char*, T& v) { a[k++] = v; });
+  return a;
+}
+template <typename T>
+StepInput<T> FromArray(const std::array<T, kInputFields>& a) {
+  StepInput<T> in{};
+  std::size_t k = 0;
+  VisitInput(in, [&](const char*, T& v) { v = a[k++]; });
+  return in;
+}
+
 /// Calls f(name, T&) for every scalar of an output and g(name, std::uint32_t&) for each
 /// status word, in the wire order.
 template <typename T, class F, class G>

@@ -75,10 +75,9 @@ namespace {
 
 using Flat = std::vector<double>;
 
-Flat FlatInput(StepInput<double> in) {
-  Flat f;
-  VisitInput(in, [&](const char*, double& v) { f.push_back(v); });
-  return f;
+Flat FlatInput(const StepInput<double>& in) {
+  const auto a = ToArray(in);
+  return Flat(a.begin(), a.end());
 }
 std::vector<std::string> InputNames() {
   StepInput<double> in;

@@ -37,14 +37,10 @@ std::vector<StepInput<double>> RecordInputs(const sim::Scenario& scenario, const
 /// analysis types that hold every float (double, MPFR, the enclosures).
 template <class To, class From>
 StepInput<To> ConvertInput(const StepInput<From>& in) {
-  StepInput<From> copy = in;
-  std::array<double, kInputFields> flat{};
-  std::size_t k = 0;
-  VisitInput(copy, [&](const char*, From& v) { flat[k++] = sim::ConvertScalar<double>(v); });
-  StepInput<To> r;
-  k = 0;
-  VisitInput(r, [&](const char*, To& v) { v = sim::ConvertScalar<To>(flat[k++]); });
-  return r;
+  const std::array<From, kInputFields> a = ToArray(in);
+  std::array<To, kInputFields> r{};
+  for (std::size_t k = 0; k < a.size(); ++k) r[k] = sim::ConvertScalar<To>(sim::ConvertScalar<double>(a[k]));
+  return FromArray(r);
 }
 
 }  // namespace tricert::firmware

@@ -49,22 +49,15 @@ TEST(ArithmeticCertificate, Float32InputErrorContainsSampledErrors) {
   const double j = p.controller.inertia_kg_m2[0];
   const FlightStep<float> f(p);
   const FlightStep<Mpfr> m(p);
-  std::array<double, kInputFields> lo{}, hi{};
-  StepInput<double> blo = e.box_lo, bhi = e.box_hi;
-  int n = 0;
-  VisitInput(blo, [&](const char*, double& v) { lo[static_cast<std::size_t>(n++)] = v; });
-  n = 0;
-  VisitInput(bhi, [&](const char*, double& v) { hi[static_cast<std::size_t>(n++)] = v; });
+  const auto lo = ToArray(e.box_lo), hi = ToArray(e.box_hi);
   const CounterRng rng(3, 9);
   double worst = 0.0;
   for (int k = 0; k < 2000; ++k) {
-    StepInput<double> x;
-    n = 0;
-    VisitInput(x, [&](const char*, double& v) {
-      const auto i = static_cast<std::size_t>(n++);
-      v = lo[i] + rng.Uniform(static_cast<std::uint64_t>(k) * 16 + i / 4, i % 4) * (hi[i] - lo[i]);
-    });
-    const StepInput<float> xf = ConvertInput<float>(x);
+    std::array<double, kInputFields> x{};
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = lo[i] + rng.Uniform(static_cast<std::uint64_t>(k) * 16 + i / 4, i % 4) * (hi[i] - lo[i]);
+    }
+    const StepInput<float> xf = ConvertInput<float>(FromArray(x));
     const double mf = static_cast<double>(f(xf).moment_Nm[0]);
     const double mm = static_cast<double>(m(ConvertInput<Mpfr>(xf)).moment_Nm[0]);
     worst = std::max(worst, std::abs(mf - mm) / j);
