@@ -69,6 +69,11 @@ namespace tricert::cli {
 
 namespace {
 
+/// The subcommands, as the usage errors list them.
+constexpr const char* kCommands =
+    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report";
+
+
 /// The main job's shipped configuration (README's first command).
 constexpr const char* kDefaultReport = "scenarios/default_report.toml";
 
@@ -682,7 +687,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   };
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !known(args[0])) {
     throw UsageExit(2, "tricert: unknown subcommand '" + args[0] +
-                           "': expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report (see --help)\n", true);
+                           "': expected one of " + std::string(kCommands) + " (see --help)\n", true);
   }
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them reversed
   try {
@@ -763,7 +768,7 @@ int Execute(const Invocation& v) {
     }
     return Report(v.file.empty() ? std::string(kDefaultReport) : v.file, v.from, v.out, v.jobs, v.max_memory_bytes);
   }
-  throw ConfigError("no subcommand: expected one of simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report");
+  throw ConfigError(std::string("no subcommand: expected one of ") + kCommands);
 }
 
 int Main(int argc, char** argv) {
