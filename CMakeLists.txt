@@ -63,6 +63,7 @@ add_subdirectory(sim)
 add_subdirectory(verify)
 add_subdirectory(firmware)
 add_subdirectory(montecarlo)
+add_subdirectory(optimize)
 add_subdirectory(reports)
 add_subdirectory(tools/tricert)
 
