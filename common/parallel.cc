@@ -61,7 +61,9 @@ void ThreadPool::Drain(std::unique_lock<std::mutex>& lock) {
 
 void ThreadPool::Work() {
   std::unique_lock<std::mutex> lock(mutex_);
-  std::uint64_t seen = generation_;
+  // Generation 0 is the pool's start, before any ForEach: a worker that gets the lock late
+  // still sees the batches begun since.
+  std::uint64_t seen = 0;
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
     if (stop_) return;

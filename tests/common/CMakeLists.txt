@@ -12,3 +12,5 @@ set_source_files_properties(interval_test.cc PROPERTIES COMPILE_OPTIONS -froundi
 tricert_add_test(common_upward_interval_test SOURCES upward_interval_test.cc
                  LIBS tricert_interval PkgConfig::TricertMpfr PkgConfig::TricertGmp)
 set_source_files_properties(upward_interval_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
+# RunAll and the persistent thread pool (the optimisers' batches, issue 15).
+tricert_add_test(common_parallel_test SOURCES parallel_test.cc LIBS tricert_common)
