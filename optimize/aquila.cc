@@ -116,8 +116,9 @@ OptimizeResult Aquila(const Objective& f, const Box& box, const StopRule& stop, 
       for (int d = 0; d < dim; ++d) {
         x[d] = box.lower[d] + (box.upper[d] - box.lower[d]) * (m[d] + 1.0) / 2.0;
         m[d] = ChebyshevT3(m[d]);
-        // A rounding that lands the orbit on a trap would repeat one value from then on.
-        if (NearChebyshevTrap(m[d])) m[d] = ChaoticStart(rnd);
+        // A rounding that lands the orbit on a trap would repeat one value from then on (the
+        // points next to +-1 are not traps: T3 moves them away, 9 times as far per step).
+        if (NearChebyshevTrap(m[d], 1e-12)) m[d] = ChaoticStart(rnd);
       }
       all.push_back(std::move(x));
     }
