@@ -12,7 +12,7 @@ target_link_libraries(tricert_attainability PUBLIC tricert_controller tricert_mo
 # verify/: the verdict, the barrier monitor, the requirements, Lyapunov envelopes, interval
 # proofs and certificates, the error budget, metrics, comparison, and CheckFlight.
 add_library(tricert_verify verdict.cc barrier.cc lyapunov.cc envelope.cc budget.cc certificate.cc metrics.cc
-            compare.cc interval_proof.cc peak_gain.cc flight_attainability.cc check_flight.cc prove.cc)
+            compare.cc interval_proof.cc peak_gain.cc attack.cc flight_attainability.cc check_flight.cc prove.cc)
 target_link_libraries(tricert_verify PUBLIC tricert_sim tricert_attainability tricert_interval tricert_controller tricert_model
                       tricert_common
                       PRIVATE PkgConfig::TricertMpfr Eigen3::Eigen)

@@ -13,6 +13,7 @@ tricert_add_test(verify_transition_test SOURCES transition_test.cc LIBS tricert_
 tricert_add_test(verify_back_transition_test SOURCES back_transition_test.cc LIBS tricert_verify tricert_reports)
 tricert_add_test(verify_verdict_test SOURCES verdict_test.cc LIBS tricert_verify)
 tricert_add_test(verify_check_flight_test SOURCES check_flight_test.cc LIBS tricert_verify tricert_reports)
-# The peak-gain bound (issue 16 part 1); interval code: -frounding-math.
+# The peak-gain bound and its attack (issue 16 part 1); interval code: -frounding-math.
 tricert_add_test(verify_peak_gain_test SOURCES peak_gain_test.cc LIBS tricert_verify PkgConfig::TricertMpfr PkgConfig::TricertGmp)
 set_source_files_properties(peak_gain_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
+tricert_add_test(verify_attack_test SOURCES attack_test.cc LIBS tricert_verify tricert_reports)
