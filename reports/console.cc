@@ -1,5 +1,6 @@
 #include "reports/console.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -202,6 +203,38 @@ std::string ProofText(const verify::ChannelProof& c) {
            "sup|v_applied - v| %g (assumed %g): %s\n",
            c.flight.v0, a.xi_observed, p.xi, a.r_d_observed, p.r_d, a.input_mismatch_observed, p.input_error,
            a.held ? "assumptions held" : "assumptions NOT held along this flight: the certificate does not cover it");
+  // The tight peak-gain bound (verify/peak_gain.h) beside the invariant sets, and the attack.
+  const verify::PeakGainBound& t = c.tight;
+  if (t.certified) {
+    o += Fmt("  tight bound (peak gain):        |e1(t)| < E = %.6g (%.4g kb), E* = %.6g, |e2(t)| <= %.4g; sup|z0| %.3g, "
+             "g_d %.6g, g_r %.6g, g_e2 %.6g (double estimates %.6g, %.6g, %.6g), delta(E) %.3g; mu %.4g /s, T %.3g s, "
+             "dt %.3g s, %.3f s\n",
+             t.e1_bound, t.e1_bound / t.kb, t.e1_fixed_point, t.e2_bound, t.e1.initial.sup_upper, t.e1.inputs[0].l1_upper,
+             t.e1.inputs[1].l1_upper, t.e1.inputs[2].l1_upper, t.e1.inputs[0].l1_estimate, t.e1.inputs[1].l1_estimate,
+             t.e1.inputs[2].l1_estimate, t.delta, t.contraction.mu, t.t_final, t.dt, t.seconds);
+    double inv = HUGE_VAL;
+    for (const verify::InvariantCertificate* k : {&c.at_rho_m, &c.at_smallest_m, &c.at_largest_rho}) {
+      if (k->certified) inv = std::min(inv, k->e1_bound);
+    }
+    if (std::isfinite(inv)) o += Fmt("    (the best invariant-set bound %.4g is %.3g x the tight bound)\n", inv, inv / t.e1_bound);
+    else o += "    (no invariant-set certificate holds here: the tight bound needs only A Hurwitz, not rho > 0)\n";
+  } else {
+    o += "  tight bound (peak gain):        not certified: " + t.why + "\n";
+  }
+  if (c.attack) {
+    const verify::ChannelAttack& a = *c.attack;
+    o += Fmt("  attack (exact nonlinear error dynamics, RK4 step %.3g s, horizon %.4g s, %.3f s):\n", a.step_s, a.horizon_s,
+             a.seconds);
+    for (const auto& f : a.families) {
+      o += Fmt("    %-17s max |e1| %.9g at t = %.4g s (%d runs%s): %s\n", f.family.c_str(), f.max_abs_e1, f.t_at_max, f.runs,
+               f.crossed_barrier ? ", CROSSED THE BARRIER" : "", f.input.c_str());
+    }
+    if (t.certified && a.max_abs_e1 > 0.0) {
+      o += Fmt("    certified %.9g vs attacked %.9g (%s): ratio %.6f%s\n", t.e1_bound, a.max_abs_e1,
+               a.families[a.worst].family.c_str(), t.e1_bound / a.max_abs_e1,
+               t.e1_bound >= a.max_abs_e1 ? "" : "  CERTIFIED BELOW ATTACKED: the certificate is wrong");
+    }
+  }
   const char* v = c.verdict == verify::Verdict::kPass ? "proved" : c.verdict == verify::Verdict::kFail ? "refuted" : "inconclusive";
   o += Fmt("  verdict: %s\n", v);
   return o;

@@ -1,5 +1,6 @@
 #include "reports/proof_writer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "reports/run_writer.h"
@@ -44,6 +45,88 @@ json SearchJson(const verify::ProofSearch& s) {
           {"open", s.any_proved ? json::array({s.open_lo, s.open_hi}) : json(nullptr)},
           {"refuted_at", s.refuted ? json(*s.refuted) : json(nullptr)},
           {"steps", steps}};
+}
+
+/// One response bound of verify/peak_gain.h.
+json ResponseJson(const verify::ResponseBound& r) {
+  return {{"certified", r.certified}, {"l1_upper", Finite(r.l1_upper)}, {"l1_estimate", Finite(r.l1_estimate)},
+          {"sup_upper", Finite(r.sup_upper)}, {"sup_estimate", Finite(r.sup_estimate)}, {"tail", Finite(r.tail)},
+          {"final_error", Finite(r.final_error)}, {"t_final_s", r.t_final}, {"dt_s", r.dt}, {"steps", r.steps},
+          {"sign_change_steps", r.sign_change_steps}, {"why", r.why}};
+}
+
+json OutputJson(const verify::OutputPeakBound& o, const verify::PeakGainBound& b) {
+  json inputs = json::array();
+  const double bounds[3] = {b.xi, b.r_d, b.input_error};
+  for (std::size_t i = 0; i < o.inputs.size(); ++i) {
+    json r = ResponseJson(o.inputs[i]);
+    r["input"] = verify::kChannelInputNames[i];
+    r["input_bound"] = i == 2 ? json("input_error + delta(E)") : json(bounds[i]);
+    inputs.push_back(r);
+  }
+  return {{"output", o.output}, {"bound", b.certified ? Finite(o.bound) : json(nullptr)},
+          {"sup_z0", Finite(o.initial.sup_upper)}, {"initial", ResponseJson(o.initial)}, {"inputs", inputs}};
+}
+
+/// The smallest certified invariant-set bound of the three certificates (null if none).
+json BestInvariantBound(const verify::ChannelProof& c) {
+  double best = HUGE_VAL;
+  for (const verify::InvariantCertificate* k : {&c.at_rho_m, &c.at_smallest_m, &c.at_largest_rho}) {
+    if (k->certified) best = std::min(best, k->e1_bound);
+  }
+  return Finite(best);
+}
+
+json TightJson(const verify::ChannelProof& c) {
+  const verify::PeakGainBound& b = c.tight;
+  const json invariant = BestInvariantBound(c);
+  return {{"method", "peak gain (issue 16): |e1| <= sup|z0| + g_d xi + g_r r_d + g_e2 (input_error + delta(E)), g_i the "
+                     "rigorous L1 norms of the linear part's impulse responses (P-norm contraction verified by interval "
+                     "Cholesky), delta(E) = E tan(pi E^2 / (2 kb^2))^2 the sector bound of the barrier term; needs A "
+                     "Hurwitz, not rho > 0"},
+          {"certified", b.certified},
+          {"why", b.why},
+          {"e1_bound", b.certified ? Finite(b.e1_bound) : json(nullptr)},
+          {"e1_bound_over_kb", b.certified ? Finite(b.e1_bound / b.kb) : json(nullptr)},
+          {"e1_fixed_point", b.certified ? Finite(b.e1_fixed_point) : json(nullptr)},
+          {"linear_bound", Finite(b.linear_bound)},
+          {"delta", b.certified ? Finite(b.delta) : json(nullptr)},
+          {"iterations", b.iterations},
+          {"e2_bound", b.certified ? Finite(b.e2_bound) : json(nullptr)},
+          {"x0", {{"e1", b.x0[0]}, {"e2", b.x0[1]}, {"dtilde", b.x0[2]}, {"ef", b.x0[3]}}},
+          {"e1", OutputJson(b.e1, b)},
+          {"e2", OutputJson(b.e2, b)},
+          {"contraction", {{"verified", b.contraction.verified}, {"mu", b.contraction.mu},
+                           {"lambda_min_lower", b.contraction.lambda_min_lower},
+                           {"lambda_max_upper", b.contraction.lambda_max_upper}, {"why", b.contraction.why}}},
+          {"t_final_s", b.t_final},
+          {"dt_s", b.dt},
+          {"seconds", b.seconds},
+          {"invariant_set_e1_bound", invariant},
+          {"invariant_over_tight", b.certified && invariant.is_number() ? Finite(invariant.get<double>() / b.e1_bound)
+                                                                         : json(nullptr)}};
+}
+
+json AttackJson(const verify::ChannelProof& c) {
+  if (!c.attack) return nullptr;
+  const verify::ChannelAttack& a = *c.attack;
+  json families = json::array();
+  for (const auto& f : a.families) {
+    families.push_back({{"family", f.family}, {"input", f.input}, {"max_abs_e1", f.max_abs_e1}, {"t_at_max_s", f.t_at_max},
+                        {"max_abs_e2", f.max_abs_e2}, {"runs", f.runs}, {"crossed_barrier", f.crossed_barrier},
+                        {"switch_times_s", f.switch_times}});
+  }
+  return {{"dynamics", "the exact nonlinear error dynamics of doc 01 s5, fixed-step RK4 stepping onto every switching time"},
+          {"families", families},
+          {"worst_family", a.families.empty() ? json(nullptr) : json(a.families[a.worst].family)},
+          {"max_abs_e1", a.max_abs_e1},
+          {"linear_peak_estimate", a.linear_peak_estimate},
+          {"horizon_s", a.horizon_s},
+          {"step_s", a.step_s},
+          {"peak_omega_rad_s", a.peak_omega_rad_s},
+          {"seconds", a.seconds},
+          {"certified_over_attacked", c.tight.certified && a.max_abs_e1 > 0 ? Finite(c.tight.e1_bound / a.max_abs_e1)
+                                                                             : json(nullptr)}};
 }
 
 }  // namespace
@@ -95,6 +178,8 @@ json ProofJson(const verify::ChannelProof& c) {
                     {"input_mismatch_assumed", c.assumptions.input_mismatch_assumed},
                     {"input_mismatch_observed", c.assumptions.input_mismatch_observed},
                     {"assumptions_held", c.assumptions.held}}}}},
+      {"tight_bound", TightJson(c)},
+      {"attack", AttackJson(c)},
       {"boxes", boxes},
       {"provenance", Provenance()}};
 }

@@ -44,6 +44,9 @@ void Validate(const ProveRequest& q, const sim::Scenario& s) {
   CheckInteger("", "--search-iterations", q.search_iterations, 0, 60);
   Check("", "search_budget.tolerance", q.search_budget.tolerance, Range::NonNegative());
   Check("", "search_budget.floor", q.search_budget.floor, Range::LeftOpen(0, 1));
+  Validate(q.peak_gain, "peak_gain");
+  CheckInteger("", "--attack-seed", static_cast<std::int64_t>(q.attack_options.seed), 0, INT64_MAX);
+  Validate(q.attack_options, "attack");
 }
 
 ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {
@@ -94,6 +97,11 @@ ChannelProof ProveChannel(const sim::Scenario& s, const ProveRequest& q) {
   pr.rho = out.rho_search.value;
   if (out.rho_search.any_proved) out.at_largest_rho = CertifyInvariantSet(pr, out.rho_search.at_value, out.flight.v0);
   out.assumptions = CheckAssumptions(p, out.flight);
+  // The tight bound from the same initial state as V(0): e1 of the flight's first sample,
+  // e2, dtilde and ef as the envelope monitor takes them.
+  out.x0 = {flight.samples.front().e1_true[ch], out.flight.e2.front(), out.flight.dtilde.front(), out.flight.ef.front()};
+  out.tight = TightChannelBound(p, out.x0, q.peak_gain);
+  if (q.attack) out.attack = AttackChannel(p, out.x0, q.attack_options);
   out.verdict = out.proof.Proved() ? Verdict::kPass : out.proof.counterexample ? Verdict::kFail : Verdict::kInconclusive;
   return out;
 }

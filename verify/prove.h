@@ -4,16 +4,21 @@
 /// branch and bound (verify/interval_proof.h), the largest-rho and smallest-M searches, one
 /// continuous-mode flight of the scenario for V(0) and the observed exogenous bounds, and
 /// the invariant-set certificates (verify/certificate.h) at the paper's rho and M, at the
-/// smallest M and at the largest rho. The one pipeline the CLI calls; reports/ writes it.
+/// smallest M and at the largest rho; beside them the tight peak-gain bound
+/// (verify/peak_gain.h, issue 16) from the flight's initial state and, on request, the attack
+/// (verify/attack.h) that bounds it from below. The one pipeline the CLI calls; reports/
+/// writes it.
 
 #include <optional>
 #include <string>
 
 #include "controller/gains.h"
 #include "sim/scenario.h"
+#include "verify/attack.h"
 #include "verify/certificate.h"
 #include "verify/envelope.h"
 #include "verify/interval_proof.h"
+#include "verify/peak_gain.h"
 #include "verify/verdict.h"
 
 namespace tricert::verify {
@@ -35,6 +40,9 @@ struct ProveRequest {
   std::size_t max_boxes{200000};
   int search_iterations{12};    ///< in [0, 60]
   SearchBudget search_budget;   ///< the searches' early-stop rule (verify/interval_proof.h)
+  PeakGainOptions peak_gain;    ///< resolution of the tight bound (verify/peak_gain.h)
+  bool attack{false};           ///< --attack: also fly the attack families (verify/attack.h)
+  AttackOptions attack_options; ///< --attack-seed sets attack_options.seed
 };
 
 /// Throws ConfigError naming the flag, its value and the accepted range (NaN and inf
@@ -54,6 +62,9 @@ struct ChannelProof {
   InvariantCertificate at_rho_m, at_smallest_m, at_largest_rho;
   EnvelopeReport flight;              ///< the continuous-mode flight's envelope of the channel
   AssumptionCheck assumptions;
+  DecayPoint x0{};                      ///< the flight's initial (e1, e2, dtilde, ef), whose V is flight.v0
+  PeakGainBound tight;                  ///< the peak-gain bound from x0 (always computed)
+  std::optional<ChannelAttack> attack;  ///< when ProveRequest::attack
   Verdict verdict{Verdict::kInconclusive};  ///< pass = proved, fail = refuted
 };
 

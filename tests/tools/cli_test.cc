@@ -750,6 +750,7 @@ TEST(CliTest, EveryNumberAUserGivesIsCheckedBeforeAnyWork) {
       {{"prove", hover, "--m", "inf", "--out", out}, "--m = inf"},
       {{"prove", hover, "--xi", "nan", "--out", out}, "--xi = nan"},
       {{"prove", hover, "--max-depth", "-3", "--out", out}, "--max-depth = -3"},
+      {{"prove", hover, "--attack", "--attack-seed", "-1", "--out", out}, "--attack-seed = -1: expected an integer in [0, 9223372036854775807]"},
       {{"prove", "scenarios/paper_case2.toml", "--channel", "roll", "--out", out},
        "expected one of this scenario's channels (altitude, x, y)"},
       {{"trim", "scenarios/paper_case1_full.toml", "--airspeed", "-5"}, "--airspeed = -5: expected a value > 0"},

@@ -610,6 +610,11 @@ Invocation Parse(const std::vector<std::string>& args) {
   prv->add_option("--max-boxes", boxes_text, "Enclosure limit, in [1, 10^9] (default 200000)");
   prv->add_option("--search-iterations", iterations_text,
                   "Bisection steps of the largest-rho and smallest-M searches, in [0, 60] (default 12)");
+  // The attack of the tight peak-gain bound (verify/attack.h, issue 16).
+  std::string attack_seed_text;
+  prv->add_flag("--attack", v.prove.attack, "Also fly adversarial inputs (bang-bang, random telegraph, square waves) on the "
+                                            "exact error dynamics; report the largest |e1| against the tight bound");
+  prv->add_option("--attack-seed", attack_seed_text, "Seed of --attack's random telegraph inputs, an integer in [0, 2^63 - 1] (default 1)");
   prv->add_option("--out", v.out, "Output folder for proof.json")->required();
 
   auto* run = app.add_subcommand("run", "Fly every gain set of each scenario in both modes; print the verdicts");
@@ -727,6 +732,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   if (m_opt->count() > 0) v.prove.m = m_value;
   if (!depth_text.empty()) v.prove.max_depth = static_cast<int>(ParseUnsigned("--max-depth", depth_text, 200));
   if (!boxes_text.empty()) v.prove.max_boxes = ParseUnsigned("--max-boxes", boxes_text, 1000000000ULL);
+  if (!attack_seed_text.empty()) v.prove.attack_options.seed = ParseUnsigned("--attack-seed", attack_seed_text, static_cast<std::uint64_t>(INT64_MAX));
   if (!iterations_text.empty()) v.prove.search_iterations = static_cast<int>(ParseUnsigned("--search-iterations", iterations_text, 60));
   if (fw_timeout->count() > 0) {
     CheckFinite("--timeout", fw_timeout_s, true);
