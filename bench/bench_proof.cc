@@ -25,6 +25,10 @@
 ///   cos_sin/mpfr            the same on the MPFR-rounded Interval
 ///   point (baseline)        one plain-double evaluation of the same maximum at a point: what a
 ///                           sampling check would pay per sample, measured in the same run
+///   tight/<set>/<channel>   the tight peak-gain bound of issue 16 (verify::TightChannelBound) of
+///                           one channel of scenarios/hover_certify.toml from rest, xi = r_d = 0.5:
+///                           the contraction, eight rigorous L1 norms / sups (e1 and e2 rows) and
+///                           the fixed point; counters E and E/kb
 ///
 /// items_processed = enclosures (boxes evaluated), so the "items_per_second" column is boxes
 /// per second. At the end, from the medians (or the single runs): MPFR / double for the
@@ -40,6 +44,8 @@
 
 #include "sim/scenario.h"
 #include "verify/interval_proof.h"
+#include "model/control_plant.h"
+#include "verify/peak_gain.h"
 #include "verify/prove.h"
 
 namespace {
@@ -152,6 +158,31 @@ void BM_PointBaseline(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
+
+void BM_TightBound(benchmark::State& state, const char* gains, const char* channel) {
+  static const tricert::sim::Scenario s = tricert::sim::LoadScenario(TRICERT_SOURCE_DIR "/scenarios/hover_certify.toml");
+  int ch = 0;
+  while (std::string(tricert::model::ChannelName(ch)) != channel) ++ch;
+  v::DecayProblem p;
+  p.gains = s.Gains(gains).channel[static_cast<std::size_t>(ch)];
+  p.kb = s.kb[static_cast<std::size_t>(ch)];
+  double e = 0.0;
+  for (auto _ : state) {
+    const v::PeakGainBound b = v::TightChannelBound(p, v::DecayPoint{});
+    benchmark::DoNotOptimize(b.e1_bound);
+    e = b.e1_bound;
+  }
+  state.counters["E"] = e;
+  state.counters["E_over_kb"] = e / p.kb;
+}
+BENCHMARK_CAPTURE(BM_TightBound, IAOBS_altitude, "IAOBS", "altitude")->Name("tight/IAOBS/altitude")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, IAOBS_x, "IAOBS", "x")->Name("tight/IAOBS/x")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, IAOBS_y, "IAOBS", "y")->Name("tight/IAOBS/y")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, IAOBS_roll, "IAOBS", "roll")->Name("tight/IAOBS/roll")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, IAOBS_pitch, "IAOBS", "pitch")->Name("tight/IAOBS/pitch")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, IAOBS_yaw, "IAOBS", "yaw")->Name("tight/IAOBS/yaw")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, BS_altitude, "BS", "altitude")->Name("tight/BS/altitude")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TightBound, BS_roll, "BS", "roll")->Name("tight/BS/roll")->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_ProveChannelRoll)->Name("prove/paper_case1_roll")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ProvePaperRho)->Name("prove/paper_rho")->Unit(benchmark::kMillisecond);
