@@ -257,10 +257,6 @@ ChannelAttack AttackChannel(const DecayProblem& p, const DecayPoint& x0, const A
   const double th = resp.horizon;
   out.horizon_s = th;
   const Input bound{p.xi, p.r_d, p.input_error};
-  double z0_sup = 0.0;
-  for (double v : resp.initial.h) z0_sup = std::max(z0_sup, std::abs(v));
-  out.linear_peak_estimate = z0_sup;
-  for (std::size_t i = 0; i < 3; ++i) out.linear_peak_estimate += bound[i] * resp.inputs[i].l1;
   const bool at_rest = std::all_of(x0.begin(), x0.end(), [](double v) { return v == 0.0; });
 
   // Bang-bang: w_i(t) = s bound_i sign(h_i(T_h - t)). On the linear part e1(T_h) = z0(T_h) +
@@ -272,24 +268,24 @@ ChannelAttack AttackChannel(const DecayProblem& p, const DecayPoint& x0, const A
     double t;
     int sign;
   };
-  std::vector<Horizon> horizons{{th, 1}};
-  if (!at_rest) {
-    horizons = {{0.25 * th, 1}, {0.25 * th, -1}, {0.5 * th, 1}, {0.5 * th, -1}, {th, 1}, {th, -1}};
-    double best = -1.0, cum = 0.0;
-    Horizon h_best{th, 1};
-    for (std::size_t k = 0; k < resp.initial.h.size(); ++k) {
-      if (k > 0) {
-        for (std::size_t i = 0; i < 3; ++i) {
-          cum += bound[i] * 0.5 * resp.dt * (std::abs(resp.inputs[i].h[k - 1]) + std::abs(resp.inputs[i].h[k]));
-        }
-      }
-      const double z = resp.initial.h[k];
-      if (std::abs(z) + cum > best) {
-        best = std::abs(z) + cum;
-        h_best = {static_cast<double>(k) * resp.dt, z < 0.0 ? -1 : 1};
+  double best = -1.0, cum = 0.0;
+  Horizon h_best{th, 1};
+  for (std::size_t k = 0; k < resp.initial.h.size(); ++k) {
+    if (k > 0) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        cum += bound[i] * 0.5 * resp.dt * (std::abs(resp.inputs[i].h[k - 1]) + std::abs(resp.inputs[i].h[k]));
       }
     }
-    horizons.push_back(h_best);
+    const double z = resp.initial.h[k];
+    if (std::abs(z) + cum > best) {
+      best = std::abs(z) + cum;
+      h_best = {static_cast<double>(k) * resp.dt, z < 0.0 ? -1 : 1};
+    }
+  }
+  out.linear_peak_estimate = best;
+  std::vector<Horizon> horizons{{th, 1}};
+  if (!at_rest) {
+    horizons = {{0.25 * th, 1}, {0.25 * th, -1}, {0.5 * th, 1}, {0.5 * th, -1}, {th, 1}, {th, -1}, h_best};
   }
   for (const Horizon& hz : horizons) {
     const double t_h = hz.t;

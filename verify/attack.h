@@ -68,8 +68,8 @@ struct ChannelAttack {
   std::vector<AttackFamily> families;  ///< bang-bang, random telegraph, square wave
   std::size_t worst{0};                ///< index of the family with the largest |e1|
   double max_abs_e1{0};                ///< = families[worst].max_abs_e1
-  /// sup|z0| + sum_i bound_i int|h_i| with double estimates (the linear part, dv at its bound,
-  /// psi left out): what bang-bang approaches on the linear part.
+  /// max_T (|z0(T)| + sum_i bound_i int_0^T |h_i|) on the double grid (the linear part, dv at
+  /// its bound, psi left out): what bang-bang at that T reaches on the linear part.
   double linear_peak_estimate{0};
   double horizon_s{0};                 ///< T_h
   double step_s{0};                    ///< the RK4 step used

@@ -348,7 +348,7 @@ void Validate(const PeakGainOptions& o, std::string_view where) {
 }
 
 ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::span<const double> c,
-                            std::span<const double> x0, const PeakGainOptions& o) {
+                            std::span<const double> x0, const PeakGainOptions& o, bool record_steps) {
   CheckOrder(a.n);
   Validate(o, "peak_gain");
   const int n = a.n;
@@ -433,6 +433,7 @@ ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::sp
         const double tail = MulUp(tail_sup, inv_mu);
         if ((tail <= o.tail_fraction * sum || tail <= 1e-12 * apriori) && (tail_sup <= sup || tail <= 1e-12 * apriori)) {
           r.tail = tail;
+          r.tail_sup = tail_sup;
           sup = std::max(sup, tail_sup);
           sum = AddUp(sum, tail);
           done = true;
@@ -459,6 +460,10 @@ ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::sp
       } else {
         sum = AddUp(sum, MulUp(dt, ymag));
         ++r.sign_change_steps;
+      }
+      if (record_steps) {
+        r.step_sup.push_back(ymag);
+        r.partial_l1.push_back(sum);
       }
       // Step 2: the point step and the error recursion.
       double v2 = 0.0;
@@ -527,23 +532,50 @@ double SectorBoundUpper(double e, double kb) {
 
 namespace {
 
-/// The responses of one output row c: the three inputs and the initial state.
+/// The responses of one output row c: the three inputs and the initial state, with their
+/// step records when x0 is not 0 (for PeakSum).
 OutputPeakBound BoundOutput(const char* name, const SquareMatrix& a, const Contraction& k, const std::array<double, 4>& c,
                             const DecayPoint& x0, const PeakGainOptions& o) {
   OutputPeakBound out;
   out.output = name;
+  const bool record = std::any_of(x0.begin(), x0.end(), [](double v) { return v != 0.0; });
   const auto cols = ChannelInputColumns();
-  for (std::size_t i = 0; i < cols.size(); ++i) out.inputs[i] = BoundResponse(a, k, c, cols[i], o);
-  out.initial = BoundResponse(a, k, c, x0, o);
+  for (std::size_t i = 0; i < cols.size(); ++i) out.inputs[i] = BoundResponse(a, k, c, cols[i], o, record);
+  out.initial = BoundResponse(a, k, c, x0, o, record);
   return out;
 }
 
-/// sup|z0| + g_d xi + g_r r_d + g_e2 (input_error + delta), rounded up (any mode).
-double OutputSum(const OutputPeakBound& b, double xi, double r_d, double input_error, double delta) {
+/// sup_t (|z0(t)| + sum_i b_i int_0^t |h_i|), b = (xi, r_d, input_error + delta), rounded up
+/// (any mode): the header's sharper form of sup|z0| + sum_i b_i g_i, equal to it when z0 has no
+/// steps (x0 = 0). Per step k of z0: its step sup plus each input's partial sum through step k
+/// (its whole g_i once it stopped); after z0's T: its tail's sup plus every g_i.
+double PeakSum(const OutputPeakBound& o, double xi, double r_d, double input_error, double delta) {
   const UpwardRoundingScope upward;
-  const UI s = UI(b.initial.sup_upper) + UI(b.inputs[0].l1_upper) * UI(xi) + UI(b.inputs[1].l1_upper) * UI(r_d) +
-               UI(b.inputs[2].l1_upper) * (UI(input_error) + UI(delta));
-  return s.upper();
+  const std::array<double, 3> b{xi, r_d, (UI(input_error) + UI(delta)).upper()};
+  double total = 0.0;
+  for (std::size_t i = 0; i < 3; ++i) total = AddUp(total, MulUp(b[i], o.inputs[i].l1_upper));
+  const std::vector<double>& zs = o.initial.step_sup;
+  bool same_grid = true;
+  for (const ResponseBound& r : o.inputs) same_grid = same_grid && r.dt == o.initial.dt && !r.partial_l1.empty();
+  if (zs.empty() || !same_grid) return AddUp(o.initial.sup_upper, total);
+  double best = AddUp(o.initial.tail_sup, total);
+  for (std::size_t k = 0; k < zs.size(); ++k) {
+    double s = zs[k];
+    for (std::size_t i = 0; i < 3; ++i) {
+      const std::vector<double>& part = o.inputs[i].partial_l1;
+      s = AddUp(s, MulUp(b[i], k < part.size() ? part[k] : o.inputs[i].l1_upper));
+    }
+    best = std::max(best, s);
+  }
+  return best;
+}
+
+/// Drops the step records (they served PeakSum).
+void DropRecords(OutputPeakBound* o) {
+  for (ResponseBound* r : {&o->inputs[0], &o->inputs[1], &o->inputs[2], &o->initial}) {
+    r->step_sup = {};
+    r->partial_l1 = {};
+  }
 }
 
 std::string FirstUncertified(const OutputPeakBound& b) {
@@ -575,6 +607,8 @@ PeakGainBound TightChannelBound(const DecayProblem& p, const DecayPoint& x0, con
   b.input_error = p.input_error;
   b.x0 = x0;
   const auto finish = [&] {
+    DropRecords(&b.e1);
+    DropRecords(&b.e2);
     b.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return b;
   };
@@ -612,9 +646,9 @@ PeakGainBound TightChannelBound(const DecayProblem& p, const DecayPoint& x0, con
     const UI ef_bound = UI(std::abs(x0[3])) + UI(p.gains.tau_s) * UI(p.r_d);
     r_d = (UI(p.r_d) + UI(delta_a) * ef_bound).upper();
   }
-  b.linear_bound = OutputSum(b.e1, p.xi, r_d, p.input_error, 0.0);
+  b.linear_bound = PeakSum(b.e1, p.xi, r_d, p.input_error, 0.0);
   if (!(b.linear_bound < p.kb)) {
-    b.why = "the linear part alone reaches kb: sup|z0| + g_d xi + g_r r_d + g_e2 input_error = " +
+    b.why = "the linear part alone reaches kb: sup_t (|z0(t)| + sum_i bound_i int_0^t |h_i|) = " +
             FormatMeasured(b.linear_bound, 4) + " >= kb = " + FormatNumber(p.kb);
     b.e1_bound = b.linear_bound;
     return finish();
@@ -634,7 +668,7 @@ PeakGainBound TightChannelBound(const DecayProblem& p, const DecayPoint& x0, con
       return finish();
     }
     const double d = SectorBoundUpper(e, p.kb);
-    const double rhs = OutputSum(b.e1, p.xi, r_d, p.input_error, d);
+    const double rhs = PeakSum(b.e1, p.xi, r_d, p.input_error, d);
     if (rhs < e) {
       b.certified = true;
       b.e1_bound = e;
@@ -651,12 +685,13 @@ PeakGainBound TightChannelBound(const DecayProblem& p, const DecayPoint& x0, con
     return finish();
   }
   b.e1.bound = b.e1_bound;
-  b.e2_bound = OutputSum(b.e2, p.xi, r_d, p.input_error, b.delta);
+  b.e2_bound = PeakSum(b.e2, p.xi, r_d, p.input_error, b.delta);
   b.e2.bound = b.e2_bound;
   b.why = "|e1(t)| < E = " + FormatMeasured(b.e1_bound, 6) + " (" + FormatMeasured(b.e1_bound / p.kb, 4) +
           " kb) for all t, for every |d'| <= " + FormatNumber(p.xi) + ", |alpha''| <= " + FormatNumber(p.r_d) +
           (p.input_error > 0.0 ? ", |v_applied - v| <= " + FormatNumber(p.input_error) : std::string()) +
-          ": E* = sup|z0| + g_d xi + g_r r_d + g_e2 (input_error + delta(E)) = " + FormatMeasured(b.e1_fixed_point, 6) +
+          ": E* = sup_t (|z0(t)| + g_d(t) xi + g_r(t) r_d + g_e2(t) (input_error + delta(E))) = " +
+          FormatMeasured(b.e1_fixed_point, 6) +
           " < E; |e2(t)| <= " + FormatMeasured(b.e2_bound, 4) + ". Needs only A Hurwitz (verified contraction, mu = " +
           FormatMeasured(b.contraction.mu, 4) + " /s), not the paper's rho > 0";
   return finish();

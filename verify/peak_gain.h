@@ -16,7 +16,13 @@
 /// driven by d' (column e3), alpha'' (column -e4) and w_e2 = dv - psi (column e2). With
 /// g_i = int_0^inf |c e^(At) b_i| dt (c the e1 row) and z0(t) = c e^(At) x0,
 ///     |e1(t)| <= sup|z0| + g_d xi + g_r r_d + g_e2 (input_error + delta(E))
-/// as long as |e1| <= E on [0, t]. If that right-hand side E* is < E < kb, then |e1| < E for
+/// as long as |e1| <= E on [0, t]. (A change from the design, named here: from a
+/// nonzero start the right-hand side used is the sharper sup_t (|z0(t)| + sum_i bound_i
+/// int_0^t |h_i|), which bounds |e1(t)| pointwise, is at most the sum above (sups reached at
+/// different times are not added) and equals it from rest; per step of the grid, z0's sup
+/// over the step plus the inputs' partial sums through it, and after z0's T its tail's sup plus
+/// the whole g_i. Bang-bang at the best T attains it on the linear part.)
+/// If that right-hand side E* is < E < kb, then |e1| < E for
 /// all t: |e1(0)| <= sup|z0| < E, and e1 cannot reach E first (at the first such instant the
 /// bound, valid up to it, gives |e1| <= E* < E). Only A Hurwitz is needed (the paper's rho > 0
 /// is not: the BS gains, l = 1, rho = 0, get a bound too).
@@ -165,12 +171,17 @@ struct ResponseBound {
   double dt{0};            ///< [s]
   std::size_t steps{0};
   std::size_t sign_change_steps{0};  ///< steps integrated as dt x sup (c F x_k contains 0)
+  double tail_sup{0};      ///< the bound of sup |h| over [T, inf), included in sup_upper
+  /// Per step k, when BoundResponse records them: the bound of sup |h| over [t_k, t_k + dt]
+  /// and the partial sum bounding int_0^(t_k + dt) |h| (without the tail).
+  std::vector<double> step_sup, partial_l1;
 };
 
 /// Step 1 to 4 of the file comment. @pre contraction.verified for this a (else not certified,
-/// with the reason); c and x0 of length a.n.
+/// with the reason); c and x0 of length a.n. record_steps fills step_sup and partial_l1.
 ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& contraction, std::span<const double> c,
-                            std::span<const double> x0, const PeakGainOptions& options = {});
+                            std::span<const double> x0, const PeakGainOptions& options = {},
+                            bool record_steps = false);
 
 /// The channel's A of the file comment (doc 01 s5).
 SquareMatrix ChannelErrorMatrix(const controller::ChannelGains& gains);
@@ -186,8 +197,9 @@ inline constexpr std::array<const char*, 3> kChannelInputNames{"d'", "alpha''", 
 /// MPFR; pi enclosed). +inf when E >= kb (s reaches pi/2). @pre E >= 0, kb > 0.
 double SectorBoundUpper(double e, double kb);
 
-/// One output's bound: |y(t)| <= sup|z0| + sum_i bound_i g_i (the e2-input's bound being
-/// input_error + delta(E)).
+/// One output's bound: |y(t)| <= sup_t (|z0(t)| + sum_i bound_i int_0^t |h_i|) <= sup|z0| +
+/// sum_i bound_i g_i (the e2-input's bound being input_error + delta(E)). The step records
+/// of the responses are dropped once the bound is computed.
 struct OutputPeakBound {
   std::string output;                   ///< "e1" or "e2"
   std::array<ResponseBound, 3> inputs;  ///< g_i = inputs[i].l1_upper (kChannelInputNames order)
@@ -204,7 +216,7 @@ struct PeakGainBound {
   DecayPoint x0{};
   double e1_bound{0};         ///< E: |e1(t)| < E for all t (certified)
   double e1_fixed_point{0};   ///< E* = RHS(E) < E
-  double linear_bound{0};     ///< RHS at delta = 0: sup|z0| + g_d xi + g_r r_d + g_e2 input_error
+  double linear_bound{0};     ///< RHS at delta = 0 (<= sup|z0| + g_d xi + g_r r_d + g_e2 input_error)
   double delta{0};            ///< delta(E), the sector bound's upper end
   int iterations{0};          ///< of E_(n+1) = RHS(E_n) (1 + 1e-9)
   OutputPeakBound e1;

@@ -86,18 +86,18 @@ TEST(AttackTest, CertifiedBoundIsAboveEveryAttackOverRandomGains) {
       EXPECT_LE(f.max_abs_e2, b.e2_bound) << f.family;
     }
     EXPECT_LE(a.linear_peak_estimate, b.linear_bound * (1 + 1e-9));
-    // AND from rest, where the linear part dominates (the sector term below 1% of E), the
-    // attack comes within 3% of the certificate (from a nonzero start the certificate adds
-    // sup|z0| and the inputs' peak, reached at different times: not attained)
+    // AND where the linear part dominates (the sector term below 1% of E) the attack comes
+    // within 3% of the certificate, from rest and from the random starts (bang-bang at the
+    // horizon of the joint peak)
     const double sector = b.e1.inputs[2].l1_upper * b.delta;
-    if (k % 2 == 0 && sector <= 0.01 * b.e1_bound) {
+    if (sector <= 0.01 * b.e1_bound) {
       ++tight;
       EXPECT_GE(a.max_abs_e1, 0.97 * b.e1_bound) << a.families[a.worst].family;
     }
   }
   // (the draw gives both kinds of case)
   EXPECT_GE(certified, kCases / 2);
-  EXPECT_GE(tight, 2);
+  EXPECT_GE(tight, kCases / 2);
 }
 
 TEST(AttackTest, BangBangAttainsTheL1BoundOnANearlyLinearChannel) {

@@ -430,15 +430,24 @@ TEST(PeakGainTest, BoundIsRefusedWhenEReachesKb) {
   }
 }
 
-TEST(PeakGainTest, InitialStateEntersThroughSupZ0) {
-  // GIVEN a start off the origin WHEN bounded THEN sup|z0| >= |e1(0)| enters the bound, and
-  // E > sup|z0| > |e1(0)|
+TEST(PeakGainTest, InitialStateEntersThroughTheJointPeak) {
+  // GIVEN a start off the origin WHEN bounded THEN E is at least |e1(0)|, sup|z0| and the
+  // inputs' part, and below their sum: z0 peaks early, the inputs' part late, and the bound
+  // takes sup_t (|z0(t)| + sum_i bound_i int_0^t |h_i|), not the sum of the two sups
   const DecayPoint x0{0.05, 0.2, -0.1, 0.3};
   const PeakGainBound b = TightChannelBound(Problem(kIaobsAttitude, 0.35, 0.5, 0.5), x0);
   ASSERT_TRUE(b.certified) << b.why;
+  const double inputs = 0.5 * b.e1.inputs[0].l1_upper + 0.5 * b.e1.inputs[1].l1_upper;
   EXPECT_GE(b.e1.initial.sup_upper, 0.05);
-  EXPECT_GT(b.e1_bound, b.e1.initial.sup_upper + 0.5 * b.e1.inputs[0].l1_upper);
+  EXPECT_GE(b.linear_bound, b.e1.initial.sup_upper);
+  EXPECT_GE(b.linear_bound, inputs);
+  EXPECT_LT(b.linear_bound, b.e1.initial.sup_upper + inputs);
+  EXPECT_GT(b.e1_bound, b.linear_bound);
   EXPECT_GE(b.e2.initial.sup_upper, 0.2);
+  EXPECT_GE(b.e2_bound, b.e2.initial.sup_upper);
+  // AND the step records that served it are dropped
+  EXPECT_TRUE(b.e1.initial.step_sup.empty());
+  EXPECT_TRUE(b.e1.inputs[0].partial_l1.empty());
 }
 
 }  // namespace
