@@ -1,0 +1,2 @@
+# The optimiser benchmark (optimize/, issue 15): the shifted rotated functions and CEC 2014.
+tricert_add_test(optimize_benchmark_functions_test SOURCES benchmark_functions_test.cc LIBS tricert_optimize Pagmo::pagmo)
