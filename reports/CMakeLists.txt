@@ -18,3 +18,7 @@ target_link_libraries(tricert_reports PUBLIC tricert_verify tricert_montecarlo n
 # pull in the analysis scalars.
 add_library(tricert_numerics_writer numerics_writer.cc)
 target_link_libraries(tricert_numerics_writer PUBLIC tricert_numerics nlohmann_json::nlohmann_json)
+# `tricert optbench`'s files (optimize/optbench.h), apart so that tricert_reports does not
+# pull in the optimiser benchmark and pagmo2's peers.
+add_library(tricert_optbench_writer optbench_writer.cc)
+target_link_libraries(tricert_optbench_writer PUBLIC tricert_optimize nlohmann_json::nlohmann_json PRIVATE tricert_reports)
