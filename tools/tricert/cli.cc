@@ -71,7 +71,7 @@ namespace {
 
 /// The subcommands, as the usage errors list them.
 constexpr const char* kCommands =
-    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report";
+    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report, optbench";
 
 
 /// The main job's shipped configuration (README's first command).
@@ -679,6 +679,22 @@ Invocation Parse(const std::vector<std::string>& args) {
   rep->add_option("--jobs", jobs_text, "Stages and plots at once, in [1, 64] (default: the machine's hardware threads)");
   rep->add_option("--max-memory", memory_text, memory_help);
 
+  // optbench (issue 15, tools/tricert/optbench_job.h): every value checked by OptbenchOptionsFrom.
+  auto* ob = app.add_subcommand("optbench", "Benchmark IAO against AO, random search and pagmo2's DE, SADE, PSO, CMA-ES, ABC, GWO "
+                                "at equal evaluations on shifted rotated functions and CEC 2014; write optbench.json, "
+                                "summary.csv, ranks.md, convergence.csv and the convergence plots");
+  ob->add_option("--out", v.optbench.out, "Output folder")->required();
+  ob->add_flag("--quick", v.optbench.quick, "A few seconds: sphere, rastrigin, cec14_f1 at D = 10, 5 seeds, budget 100 D");
+  ob->add_option("--seeds", v.optbench.seeds, "Runs per function, dimension and algorithm, in [1, 1000] (default 30)");
+  ob->add_option("--budget-per-dim", v.optbench.budget_per_dim,
+                 "Evaluations per run / D, in [1, 10^6] (default " + std::to_string(optimize::kDefaultBudgetPerDim) + ")");
+  ob->add_option("--dims", v.optbench.dims, "Dimensions, comma-separated, each of 2, 10, 20, 30, 50, 100 (default 10,30)");
+  ob->add_option("--functions", v.optbench.functions,
+                 "Functions, comma-separated: sphere, elliptic, rosenbrock, rastrigin, ackley, griewank, levy, cec14_f1 ... "
+                 "cec14_f30, or the groups classic, cec2014, default, all (default: default)");
+  ob->add_option("--algorithms", v.optbench.algorithms, "Algorithms, comma-separated: IAO, AO, random, DE, SADE, PSO, CMA-ES, ABC, GWO (default all)");
+  ob->add_option("--threads", v.optbench.threads, "Runs at once, in [1, 64] (default: the machine's hardware threads); the results do not depend on it");
+
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
       if (sub->get_name() == name) return true;
@@ -746,6 +762,7 @@ Invocation Parse(const std::vector<std::string>& args) {
     for (auto& b : v.firmware.builds) b.elf = std::filesystem::path(fw_dir_text) / ("harness_" + b.name + ".elf");
   }
   if (!fw_qemu_text.empty()) v.firmware.qemu = fw_qemu_text;
+  if (v.command == "optbench") OptbenchOptionsFrom(v.optbench);  // a bad flag is refused before any run
   v.check.require = verify::RequirementFilter::Parse(require);
   return v;
 }
@@ -762,6 +779,7 @@ int Execute(const Invocation& v) {
   if (v.command == "falsify") return Falsify(v.file, v.budget, v.seed, v.out);
   if (v.command == "numerics") return Numerics(v.file, v.out, v.samples, v.seed);
   if (v.command == "firmware-check") return FirmwareCheck(v.file, v.firmware, v.out);
+  if (v.command == "optbench") return RunOptbench(v.optbench);
   if (v.command == "report") {
     if (!v.from.empty() && !v.file.empty()) {
       throw ConfigError("report " + v.file + " --from " + v.from + ": expected a report file or --from, not both");
