@@ -150,14 +150,14 @@ constexpr const char* kCecDescriptions[30] = {
     "CEC 2014 F20: hybrid function 4 (N = 4)",
     "CEC 2014 F21: hybrid function 5 (N = 5)",
     "CEC 2014 F22: hybrid function 6 (N = 5)",
-    "CEC 2014 F23: composition function 1 (N = 5)",
-    "CEC 2014 F24: composition function 2 (N = 3)",
-    "CEC 2014 F25: composition function 3 (N = 3)",
-    "CEC 2014 F26: composition function 4 (N = 5)",
-    "CEC 2014 F27: composition function 5 (N = 5)",
-    "CEC 2014 F28: composition function 6 (N = 5)",
-    "CEC 2014 F29: composition function 7 (N = 3)",
-    "CEC 2014 F30: composition function 8 (N = 3)",
+    "CEC 2014 F23: composition function 1 (N = 5); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F24: composition function 2 (N = 3); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F25: composition function 3 (N = 3); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F26: composition function 4 (N = 5); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F27: composition function 5 (N = 5); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F28: composition function 6 (N = 5); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F29: composition function 7 (N = 3); f(0) - f* = 200, a local optimum at the box centre",
+    "CEC 2014 F30: composition function 8 (N = 3); f(0) - f* = 200, a local optimum at the box centre",
 };
 
 constexpr std::string_view kCecPrefix = "cec14_f";

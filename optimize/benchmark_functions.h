@@ -18,7 +18,10 @@
 ///    rotation matrices and shuffles are compiled into libpagmo (src/problems/
 ///    cec2014_data.hpp), nothing is read from disk. Box [-100, 100]^D, f* = 100 N for
 ///    function N, dimensions 2, 10, 20, 30, 50, 100 (hybrids and compositions 17-22, 29, 30
-///    not at 2).
+///    not at 2). A trap measured in that data: every composition function F23-F30 has
+///    f(0) - f* = 200 exactly, a local optimum at the box centre, so an optimiser pulled
+///    towards the origin (AO, IAO, GWO: doc 03) reaches error 200 without searching; the
+///    benchmark's default suite leaves them out (optimize/optbench.h).
 ///
 /// Every objective is safe to call from several threads at once: the classic ones read only
 /// constant data, and pagmo::cec2014 (whose fitness writes mutable work vectors) is kept one

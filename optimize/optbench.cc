@@ -79,8 +79,7 @@ const std::vector<std::string>& DefaultOptbenchFunctions() {
     std::vector<std::string> v = ClassicBenchmarkNames();
     for (const char* f : {"cec14_f1", "cec14_f2", "cec14_f3", "cec14_f4", "cec14_f5", "cec14_f7", "cec14_f8", "cec14_f9",
                           "cec14_f10", "cec14_f11", "cec14_f13", "cec14_f14", "cec14_f15", "cec14_f16", "cec14_f17",
-                          "cec14_f18", "cec14_f20", "cec14_f21", "cec14_f22", "cec14_f23", "cec14_f24", "cec14_f25",
-                          "cec14_f28", "cec14_f30"}) {
+                          "cec14_f18", "cec14_f20", "cec14_f21", "cec14_f22"}) {
       v.emplace_back(f);
     }
     return v;

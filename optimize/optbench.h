@@ -23,9 +23,23 @@
 /// population) beside it, both two-sided with the normal approximation, tie and continuity
 /// corrections (adequate at 30 seeds: the exact and normal p differ in the third digit).
 ///
-/// Budget: budget_per_dim x D. The CEC 2014 rule is 10000 D, which here would take hours
-/// (doc 03's full suite on 2 cores); the default kDefaultBudgetPerDim is what lets the
-/// default suite run in about 20 minutes on 2 cores, measured in the README.
+/// Budget: budget_per_dim x D, default kDefaultBudgetPerDim = 1000 (10000 evaluations at
+/// D = 10, 30000 at D = 30). CEC 2014's own rule, 10000 D, would make the default suite
+/// about ten times longer (hours on 2 cores). At 1000 D the default suite (26 functions x
+/// 2 dims x 9 algorithms x 30 seeds = 14040 runs) took 1054 s wall with 2 threads on the
+/// project's 2-core machine while another build shared it (693 s of CPU: CMA-ES 40 % of the
+/// run time, pagmo's O(D^2)-per-sample update; GWO 16 %).
+///
+/// The default suite (DefaultOptbenchFunctions): the seven classic shifted rotated functions
+/// and CEC 2014 F1-F5, F7-F11, F13-F18, F20-F22. Left out, still in the registry
+/// (--functions cec2014 or all runs them):
+///  - F23-F30, the composition functions: f(0) - f* = 200 exactly in pagmo's data, a local
+///    optimum at the box centre (benchmark_functions.h), which AO and IAO reach by their
+///    pull towards the origin, not by search (measured: both end at 200.0 on F23, F24, F25,
+///    F28, F30 where DE, SADE, PSO and CMA-ES end at 300-1300);
+///  - F6 (Weierstrass), F12 (Katsuura), F19 (hybrid with Weierstrass): one evaluation by
+///    pagmo costs 0.28-1.3 ms at D = 30 (measured), 10-50 times the median of the others
+///    (25 us); the three would take longer than the rest of the suite together.
 
 #include <atomic>
 #include <cstdint>
@@ -61,8 +75,8 @@ OptbenchOptions DefaultOptbenchOptions();
 /// A few seconds: sphere, rastrigin, cec14_f1 at D = 10, the nine algorithms, 5 seeds,
 /// budget 100 D.
 OptbenchOptions QuickOptbenchOptions();
-/// The functions of the full suite (benchmark_functions.h's classic seven and the CEC 2014
-/// functions the time allows; the README names those left out and why).
+/// The functions of the full suite (the file comment says which CEC 2014 functions are left
+/// out and why).
 const std::vector<std::string>& DefaultOptbenchFunctions();
 /// Throws ConfigError naming "where.field" (functions, dims, algorithms, seeds, ...).
 void ValidateOrThrow(const OptbenchOptions& o, std::string_view where);

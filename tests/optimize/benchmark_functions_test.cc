@@ -178,6 +178,35 @@ TEST(BenchmarkFunctions, Cec2014IsPagmosWithItsOptimumAtItsShift) {
   }
 }
 
+/// True when some step of +-`step` along one coordinate from x lowers f.
+bool SomeStepDescends(const BenchmarkProblem& p, const std::vector<double>& x, double step) {
+  const double f0 = Value(p, x);
+  for (std::size_t d = 0; d < x.size(); ++d) {
+    for (double s : {-step, step}) {
+      std::vector<double> y = x;
+      y[d] += s;
+      if (Value(p, y) < f0) return true;
+    }
+  }
+  return false;
+}
+
+TEST(BenchmarkFunctions, Cec2014CompositionsHaveALocalOptimumAtTheBoxCentre) {
+  // The trap that keeps F23-F30 out of the default suite (optimize/optbench.h): at the box
+  // centre every composition function is exactly 200 above its optimum and no small step
+  // descends, so an optimiser pulled towards the origin ends there without searching.
+  for (int dim : {10, 30}) {
+    for (int id = 23; id <= 30; ++id) {
+      const BenchmarkProblem p = MakeBenchmark("cec14_f" + std::to_string(id), dim);
+      const std::vector<double> centre(static_cast<std::size_t>(dim), 0.0);
+      EXPECT_TRUE(CompareNear(Value(p, centre) - p.f_star, 200.0, 1e-9, 0.0)) << id << " D=" << dim;
+      EXPECT_FALSE(SomeStepDescends(p, centre, 0.05)) << id << " D=" << dim;
+    }
+  }
+  // and a function of the suite has no such point there
+  EXPECT_TRUE(SomeStepDescends(MakeBenchmark("cec14_f22", 10), std::vector<double>(10, 0.0), 0.05));
+}
+
 TEST(BenchmarkFunctions, ObjectivesGiveTheSameValuesFromSeveralThreads) {
   // GIVEN a CEC function (pagmo writes work vectors inside fitness) and a classic one
   for (const char* name : {"cec14_f23", "rastrigin"}) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "optimize/benchmark_functions.h"
 #include "tests/common/compare.h"
 
 namespace tricert::optimize {
@@ -91,6 +92,30 @@ TEST(OptbenchStatistics, CheckpointsAreLogSpacedFromOneToTheBudget) {
   // Log-spaced: the middle one near sqrt(10000)
   EXPECT_NEAR(std::log10(static_cast<double>(c[c.size() / 2])), 2.0, 0.3);
   EXPECT_EQ(LogCheckpoints(1, 50), (std::vector<std::int64_t>{1}));
+}
+
+TEST(Optbench, NoFunctionOfTheDefaultSuiteHasALocalOptimumAtTheBoxCentre) {
+  // doc 03: an optimiser pulled towards the origin must not win by it. At the centre of
+  // every default function's box some coordinate step of 1e-3 of the box descends.
+  for (const auto& name : DefaultOptbenchFunctions()) {
+    for (int dim : {10, 30}) {
+      const BenchmarkProblem p = MakeBenchmark(name, dim);
+      std::vector<double> centre(static_cast<std::size_t>(dim));
+      for (int d = 0; d < dim; ++d) centre[d] = (p.box.lower[d] + p.box.upper[d]) / 2.0;
+      const double f0 = p.objective(centre);
+      bool descends = false;
+      for (int d = 0; d < dim && !descends; ++d) {
+        for (double s : {-1.0, 1.0}) {
+          std::vector<double> y = centre;
+          y[d] += s * 1e-3 * (p.box.upper[d] - p.box.lower[d]);
+          descends = descends || p.objective(y) < f0;
+        }
+      }
+      EXPECT_TRUE(descends) << name << " D=" << dim;
+      EXPECT_GT(f0 - p.f_star, 1.0) << name << " D=" << dim;
+    }
+  }
+  EXPECT_EQ(DefaultOptbenchFunctions().size(), 26u);
 }
 
 TEST(Optbench, OptionsAreCheckedNamingTheField) {
