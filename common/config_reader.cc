@@ -325,6 +325,41 @@ std::string ConfigReader::Choice(std::string_view key, std::string fallback,
   Fail(key, "\"" + v + "\"", "one of " + list);
 }
 
+std::optional<std::vector<double>> ConfigReader::Numbers(std::string_view key) {
+  const toml::node* n = Get(key);
+  if (n == nullptr) return std::nullopt;
+  const toml::array* a = n->as_array();
+  if (a == nullptr) Fail(key, NodeText(*n), "an array of numbers, got " + TypeName(*n));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    if (!e.is_number()) {
+      throw ConfigError(Loc(*file_, e.source()) + Path(key) + "[" + std::to_string(i) + "] = " + NodeText(e) +
+                        ": expected a number, got " + TypeName(e));
+    }
+    out.push_back(*e.value<double>());
+  }
+  return out;
+}
+
+std::vector<std::string> ConfigReader::Strings(std::string_view key) {
+  std::vector<std::string> out;
+  const toml::node* n = Get(key);
+  if (n == nullptr) return out;
+  const toml::array* a = n->as_array();
+  if (a == nullptr) Fail(key, NodeText(*n), "an array of strings, got " + TypeName(*n));
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    const std::string p = Path(key) + "[" + std::to_string(i) + "]";
+    src_->origins[p] = {Pos(*file_, e.source()), p, false};
+    if (!e.is_string()) {
+      throw ConfigError(Loc(*file_, e.source()) + p + " = " + NodeText(e) + ": expected a string, got " + TypeName(e));
+    }
+    out.push_back(*e.value<std::string>());
+  }
+  return out;
+}
+
 std::optional<double> ConfigReader::OptAngle(std::string_view base, const Range& range_rad) {
   const std::string deg = std::string(base) + "_deg";
   const std::string rad = std::string(base) + "_rad";

@@ -71,6 +71,12 @@ class ConfigReader {
   /// A string that must be one of `choices`.
   std::string Choice(std::string_view key, std::string fallback,
                      const std::vector<std::string>& choices);
+  /// An array of numbers (integers or floats) of any length, range checked later by a
+  /// Validate(); nullopt when absent. A non-array, or an element that is not a number, is
+  /// an error naming "<key>[i]" with the element's position.
+  std::optional<std::vector<double>> Numbers(std::string_view key);
+  /// An array of strings; empty when absent (same errors as Numbers).
+  std::vector<std::string> Strings(std::string_view key);
   /// An angle given as `<base>_deg` or `<base>_rad` (not both), returned in radians;
   /// `range_rad` is checked after conversion and printed in the unit the file used.
   double Angle(std::string_view base, double fallback_rad, const Range& range_rad);

@@ -238,6 +238,22 @@ TEST(ConfigReaderTest, TableArrayKeepsFileOrderWithIndexedPaths) {
               HasSubstr("run = 3: expected an array of tables, got integer"));
 }
 
+TEST(ConfigReaderTest, NumberAndStringArraysNameTheElementThatIsNotOne) {
+  // GIVEN arrays of numbers (integers and floats) and of strings, and bad ones
+  auto r = ConfigReader::ParseString("box = [1, 2.5]\nfiles = [\"a.toml\", \"b.toml\"]\nbad = [1, \"x\"]\n"
+                                     "badfiles = [\"a\", 3]\nscalar = 3\n",
+                                     "case.toml");
+  // WHEN read THEN the values come in order, absent ones are nullopt or empty
+  EXPECT_EQ(r.Numbers("box"), (std::vector<double>{1.0, 2.5}));
+  EXPECT_EQ(r.Strings("files"), (std::vector<std::string>{"a.toml", "b.toml"}));
+  EXPECT_FALSE(r.Numbers("absent").has_value());
+  EXPECT_TRUE(r.Strings("absent2").empty());
+  // AND an element of the wrong type is named with its index and position
+  EXPECT_THAT(ErrorOf([&] { (void)r.Numbers("bad"); }), HasSubstr("case.toml:3:11: bad[1] = \"x\": expected a number, got string"));
+  EXPECT_THAT(ErrorOf([&] { (void)r.Strings("badfiles"); }), HasSubstr("case.toml:4:18: badfiles[1] = 3: expected a string, got integer"));
+  EXPECT_THAT(ErrorOf([&] { (void)r.Numbers("scalar"); }), HasSubstr("scalar = 3: expected an array of numbers, got integer"));
+}
+
 TEST(ConfigReaderTest, KeysKeepFileOrder) {
   // GIVEN a table of named entries not in alphabetical order
   auto r = ConfigReader::ParseString("[gains.IAOBS]\n[gains.BS]\n[gains.PID]\n", "case.toml");
