@@ -155,6 +155,7 @@ Sample MakeSample(const ClosedLoop& loop, const std::array<double, 6>& a, double
     s.e1_meas[i] = out.channel[i].e1;
     s.ref_dot[i] = out.input[i].r_dot;
     s.xc_dot[i] = out.channel[i].xc_dot;
+    s.v[i] = out.channel[i].v;
     s.input_mismatch[i] = out.v_applied[i] - out.channel[i].v;
     s.d_hat[i] = out.channel[i].dhat;
     s.d_effective[i] = x2_dot[i] - a[i] * x2[i] - out.v_applied[i];

@@ -35,6 +35,9 @@ struct Sample {
   std::array<double, 6> e1_meas{};      ///< measured x1 - r (what the controller used)
   std::array<double, 6> ref_dot{};      ///< the references' derivatives r'
   std::array<double, 6> xc_dot{};       ///< each channel's filter output xc' (BLF; 0 for PID)
+  /// Each channel's law output v, the input term it asks for before limits and allocation
+  /// (BLF; 0 for PID): m/s^2 net of gravity for altitude, x, y; rad/s^2 for the attitude.
+  std::array<double, 6> v{};
   /// v_applied - v: the channel's input term as applied (after limits, allocation, and in
   /// the position channels the measured thrust direction) minus the law's own v (BLF).
   std::array<double, 6> input_mismatch{};
