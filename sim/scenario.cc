@@ -4,7 +4,9 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <map>
 #include <numbers>
+#include <optional>
 #include <utility>
 
 #include "common/config_reader.h"
@@ -365,7 +367,57 @@ TransitionSettings ReadTransition(ConfigReader& t, const Scenario& s) {
   return ts;
 }
 
-Scenario Read(ConfigReader& root, const model::VehicleParams* design) {
+/// The readers of the scenario's gain files (kept for Locate) and which sets each gave.
+struct GainFileReaders {
+  std::vector<ConfigReader> files;
+  std::map<std::string, std::size_t> set_file;  ///< gain set name -> index into files
+};
+
+/// [scenario] gain_files: each file's [gains.NAME] tables appended to s->gain_sets. A file
+/// holds [gains.*] tables only; a name already defined (inline or by an earlier file) is an
+/// error naming both places.
+void ReadGainFiles(ConfigReader& scenario_table, Scenario* s, GainFileReaders* readers) {
+  const std::filesystem::path folder = std::filesystem::path(scenario_table.file()).parent_path();
+  for (std::size_t k = 0; k < s->gain_files.size(); ++k) {
+    const std::string field = "gain_files[" + std::to_string(k) + "]";
+    const std::string& rel = s->gain_files[k];
+    const std::filesystem::path path = std::filesystem::path(rel).is_absolute() ? std::filesystem::path(rel) : folder / rel;
+    std::error_code ec;
+    if (rel.empty() || !std::filesystem::is_regular_file(path, ec)) {
+      ConfigErrorInfo i;
+      i.field = scenario_table.Path(field);
+      i.value = "\"" + rel + "\"";
+      i.expected = "a readable TOML file of [gains.NAME] tables (" + path.string() +
+                   " is not a file; paths are relative to the scenario's folder)";
+      i.position = scenario_table.Position("gain_files");
+      throw ConfigError(std::move(i));
+    }
+    ConfigReader file = ConfigReader::ParseFile(path);
+    for (const auto& key : file.Keys()) {
+      if (key != "gains") {
+        throw ConfigError(file.Where(key) + key + " does not apply: a gain file (" + scenario_table.Path(field) +
+                          " of " + scenario_table.file() + ") holds [gains.NAME] tables only");
+      }
+    }
+    auto gains = file.Table("gains");
+    for (const auto& name : gains.Keys()) {
+      for (const auto& g : s->gain_sets) {
+        if (g.name == name) {
+          throw ConfigError(gains.Where(name) + gains.Path(name) + " is already defined at " +
+                            g.where.substr(0, g.where.size() - 2) + ": expected a name no other gain set has");
+        }
+      }
+      auto g = gains.Table(name);
+      s->gain_sets.push_back(ReadGainSet(g, name, s->plant == model::PlantKind::kCascade));
+      readers->set_file[name] = readers->files.size();
+    }
+    gains.Finish();
+    file.Finish();
+    readers->files.push_back(std::move(file));
+  }
+}
+
+Scenario Read(ConfigReader& root, const model::VehicleParams* design, GainFileReaders* gain_files) {
   Scenario s;
   s.file = root.file();
   {
@@ -387,6 +439,7 @@ Scenario Read(ConfigReader& root, const model::VehicleParams* design) {
     }
     s.seed = static_cast<std::uint64_t>(seed);
     s.default_gains = t.String("default_gains", "");
+    s.gain_files = t.Strings("gain_files");
     s.steady_state_after_s = t.Number("steady_state_after_s", s.steady_state_after_s);
     s.observer_after_s = t.Number("observer_after_s", s.observer_after_s);
     s.divergence_stop_ratio = t.Number("divergence_stop_ratio", s.divergence_stop_ratio);
@@ -544,15 +597,25 @@ Scenario Read(ConfigReader& root, const model::VehicleParams* design) {
     t.Finish();
   }
   {
-    auto gains = root.Table("gains");
-    for (const auto& name : gains.Keys()) {
-      auto g = gains.Table(name);
-      s.gain_sets.push_back(ReadGainSet(g, name, s.plant == model::PlantKind::kCascade));
+    // [gains] may be left to the gain files; without any, it is required.
+    std::optional<ConfigReader> gains = s.gain_files.empty() ? std::optional<ConfigReader>(root.Table("gains"))
+                                                             : root.OptTable("gains");
+    if (gains) {
+      for (const auto& name : gains->Keys()) {
+        auto g = gains->Table(name);
+        s.gain_sets.push_back(ReadGainSet(g, name, s.plant == model::PlantKind::kCascade));
+      }
+      gains->Finish();
     }
-    gains.Finish();
-    // scenarios/README.md: the default is the first set of the file.
+    if (!s.gain_files.empty()) {
+      auto t = root.Table("scenario");
+      ReadGainFiles(t, &s, gain_files);
+    }
+    // scenarios/README.md: the default is the first set of the file (inline sets first,
+    // then the gain files' in order).
     if (s.default_gains.empty() && !s.gain_sets.empty()) s.default_gains = s.gain_sets.front().name;
   }
+  if (auto t = root.OptTable("tune")) s.tune = ReadTune(*t, s.NumChannels(), s.full_vehicle);
   if (auto t = root.OptTable("plant_options")) {  // full vehicle: isolate a mechanism
     s.full_options.aerodynamics = t->Bool("aerodynamics", true);
     s.full_options.ideal_actuators = t->Bool("ideal_actuators", false);
@@ -580,11 +643,19 @@ Scenario Read(ConfigReader& root, const model::VehicleParams* design) {
 }
 
 Scenario Load(ConfigReader& root, const model::VehicleParams* design = nullptr) {
-  Scenario s = Read(root, design);
+  GainFileReaders gain_files;
+  Scenario s = Read(root, design, &gain_files);
   try {
     ValidateOrThrow(s);
+    if (s.tune) ValidateTune(s);
   } catch (const ConfigError& e) {
-    throw root.Locate(e);  // the file adds only file:line:column
+    // The file adds only file:line:column: a gain file's set is located in that file.
+    const std::string& field = e.info().field;
+    for (const auto& [name, k] : gain_files.set_file) {
+      const std::string prefix = "gains." + name;
+      if (field == prefix || field.rfind(prefix + ".", 0) == 0) throw gain_files.files[k].Locate(e);
+    }
+    throw root.Locate(e);
   }
   return s;
 }
@@ -596,6 +667,46 @@ bool IsMultiple(double t, double dt) {
 }
 
 }  // namespace
+
+void ValidateTune(const Scenario& s) {
+  const TuneConfig& tc = *s.tune;
+  ValidateOrThrow(tc, "tune", s.NumChannels());
+  const GainSet* before = nullptr;
+  std::string names;
+  for (const auto& g : s.gain_sets) {
+    if (g.name == tc.before) before = &g;
+    names += (names.empty() ? "" : ", ") + g.name;
+  }
+  if (before == nullptr) FailField("tune", "before", "\"" + tc.before + "\"", "one of the gain sets: " + names);
+  const double dt = s.integration.sample_period_s;
+  constexpr double controller::ChannelGains::*fields[4] = {
+      &controller::ChannelGains::c_a, &controller::ChannelGains::c_b, &controller::ChannelGains::l,
+      &controller::ChannelGains::tau_s};
+  constexpr const char* units[4] = {"1/s", "1/s", "1/s", "s"};
+  for (int i = 0; i < s.NumChannels(); ++i) {
+    const std::string ch = std::string("tune.") + model::ChannelName(i);
+    const GainBox& b = tc.box[i];
+    for (int k = 0; k < 4; ++k) {
+      const double lo = b.lo.*fields[k], hi = b.hi.*fields[k], v = before->channel[i].*fields[k];
+      const std::string box = "[" + FormatNumber(lo) + ", " + FormatNumber(hi) + "] " + units[k];
+      if (!(lo <= v && v <= hi)) {
+        FailField(ch, kGainKeys[k], box,
+                  "a box containing gains." + tc.before + "." + model::ChannelName(i) + "." + kGainKeys[k] + " = " +
+                      FormatNumber(v) + " " + units[k] + " (tune.before: the search starts from it and is compared with it)");
+      }
+    }
+    if (!(b.lo.tau_s > dt)) {
+      FailField(ch, "tau_s", "[" + FormatNumber(b.lo.tau_s) + ", " + FormatNumber(b.hi.tau_s) + "] s",
+                "lo > integration.sample_period_s = " + FormatNumber(dt) + " s (forward-Euler stability of the sampled filter)");
+    }
+    if (!(b.hi.l * dt < 1.0)) {
+      FailField(ch, "l", "[" + FormatNumber(b.lo.l) + ", " + FormatNumber(b.hi.l) + "] 1/s",
+                "hi * integration.sample_period_s < 1 (forward-Euler stability of the sampled observer at sample_period_s = " +
+                    FormatNumber(dt) + " s)");
+    }
+  }
+}
+
 
 // ---- Validation: one function per config struct; field paths are the file's (doc 00). ----
 

@@ -21,6 +21,7 @@
 #include "controller/transition_manager.h"
 #include "model/control_plant.h"
 #include "model/full_plant.h"
+#include "sim/tune_config.h"
 #include "sim/turbulence.h"
 
 namespace tricert::sim {
@@ -250,6 +251,13 @@ struct Scenario {
   std::array<double, 6> kb{0.5, 1.0, 1.0, 0.35, 0.35, 0.5};
   std::vector<GainSet> gain_sets;
   std::string default_gains;
+  /// [scenario] gain_files: files of [gains.NAME] tables loaded after the inline sets, as
+  /// the file gave them (relative to the scenario's folder); their sets are in gain_sets,
+  /// each with its file's position in GainSet::where.
+  std::vector<std::string> gain_files;
+  /// [tune]: the gain tuner's search boxes and objective (sim/tune_config.h,
+  /// optimize/tuning.h); absent when the scenario has no [tune] table.
+  std::optional<TuneConfig> tune;
   /// [transition]: fly the transition manager (controller/transition_controller.h).
   std::optional<TransitionSettings> transition;
   /// The cascaded PID baseline's gains ([pid]); flown as the controller named "PID".
@@ -318,6 +326,14 @@ void ValidateOrThrow(const GainSet& gains, std::string_view where);
 /// A scenario built in C++ (a Monte-Carlo dispersion) is checked the same way: ClosedLoop
 /// (and so Simulate) calls this before it flies.
 void ValidateOrThrow(const Scenario& scenario);
+
+/// The [tune] table (sim/tune_config.h) against the scenario: its own fields, the before
+/// set named and inside every box, and each box inside the sampled controller's
+/// forward-Euler conditions (tau_s > sample_period_s, l sample_period_s < 1), so that every
+/// candidate the tuner flies is a valid scenario. @pre scenario.tune is set. Called by the
+/// loader and by the tuner (optimize/tuning.h), not by ValidateOrThrow(Scenario): a
+/// scenario whose gains were changed in C++ (a test, a campaign) still flies.
+void ValidateTune(const Scenario& scenario);
 
 /// Loads and validates a scenario file. Throws tricert::ConfigError.
 Scenario LoadScenario(const std::filesystem::path& path);
