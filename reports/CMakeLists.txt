@@ -18,3 +18,7 @@ target_link_libraries(tricert_reports PUBLIC tricert_verify tricert_montecarlo n
 # pull in the analysis scalars.
 add_library(tricert_numerics_writer numerics_writer.cc)
 target_link_libraries(tricert_numerics_writer PUBLIC tricert_numerics nlohmann_json::nlohmann_json)
+# `tricert tune`'s files (optimize/tuning.h), apart so that tricert_reports does not pull in
+# the tuner.
+add_library(tricert_tune_writer tune_writer.cc)
+target_link_libraries(tricert_tune_writer PUBLIC tricert_tuning tricert_reports nlohmann_json::nlohmann_json)

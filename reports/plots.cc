@@ -1,5 +1,6 @@
 #include "reports/plots.h"
 
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -209,6 +210,35 @@ std::string Script(const json& doc, const json& plot, const fs::path& root) {
            "\nset boxwidth 0.8\nplot $U" + std::to_string(h) + " using 1:2 with boxes notitle\n";
     }
     return s + "unset multiplot\n";
+  }
+  if (kind == "convergence") {
+    // An optimiser's convergence (tricert tune): series[].values[k] is the best objective
+    // after evaluation k + 1, drawn as steps on a log scale; only the changes (and the last
+    // evaluation) are written, so 10^4 evaluations stay a small SVG.
+    const json& series = plot.at("series");
+    if (series.empty()) Fail(plot, "no series");
+    s += "set title " + title + "\nset xlabel 'evaluation'\nset ylabel 'best objective'\nset logscale y\n";
+    std::string cmd = "plot ";
+    for (std::size_t h = 0; h < series.size(); ++h) {
+      const json& values = series[h].at("values");
+      std::string block = "$C" + std::to_string(h) + " << EOD\n";
+      std::size_t points = 0;
+      double last = 0.0;
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        const double v = values[k].is_number() ? values[k].get<double>() : 0.0;
+        if (!(v > 0.0) || !std::isfinite(v)) continue;  // none yet (inf) or not drawable on a log scale
+        if (points == 0 || v != last || k + 1 == values.size()) {
+          block += std::to_string(k + 1) + "," + Num(v) + "\n";
+          ++points;
+          last = v;
+        }
+      }
+      if (points == 0) Fail(plot, "series " + std::to_string(h) + " has no finite positive value");
+      s += block + "EOD\n";
+      cmd += std::string(h ? ", " : "") + "$C" + std::to_string(h) + " using 1:2 with steps lw 1.5 title " +
+             GnuplotQuote(series[h].at("title").get<std::string>());
+    }
+    return s + cmd + "\n";
   }
   Fail(plot, "unknown kind '" + kind + "'");
 }
