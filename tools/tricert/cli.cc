@@ -61,6 +61,7 @@
 #include "reports/version.h"
 #include "sim/scenario.h"
 #include "tools/tricert/report_job.h"
+#include "tools/tricert/tune_job.h"
 #include "verify/check_flight.h"
 #include "verify/compare.h"
 #include "verify/prove.h"
@@ -71,7 +72,7 @@ namespace {
 
 /// The subcommands, as the usage errors list them.
 constexpr const char* kCommands =
-    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report";
+    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report, tune";
 
 
 /// The main job's shipped configuration (README's first command).
@@ -679,6 +680,8 @@ Invocation Parse(const std::vector<std::string>& args) {
   rep->add_option("--jobs", jobs_text, "Stages and plots at once, in [1, 64] (default: the machine's hardware threads)");
   rep->add_option("--max-memory", memory_text, memory_help);
 
+  AddTuneCommand(app, &v.tune);  // tools/tricert/tune_job.h
+
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
       if (sub->get_name() == name) return true;
@@ -747,6 +750,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   }
   if (!fw_qemu_text.empty()) v.firmware.qemu = fw_qemu_text;
   v.check.require = verify::RequirementFilter::Parse(require);
+  if (v.command == "tune") CheckTuneArgs(&v.tune);
   return v;
 }
 
@@ -768,6 +772,7 @@ int Execute(const Invocation& v) {
     }
     return Report(v.file.empty() ? std::string(kDefaultReport) : v.file, v.from, v.out, v.jobs, v.max_memory_bytes);
   }
+  if (v.command == "tune") return RunTune(v.tune);
   throw ConfigError(std::string("no subcommand: expected one of ") + kCommands);
 }
 

@@ -13,6 +13,7 @@
 #include "firmware/firmware_check.h"
 #include "firmware/numerics.h"
 #include "sim/simulate.h"
+#include "tools/tricert/tune_job.h"
 #include "verify/check_flight.h"
 #include "verify/prove.h"
 
@@ -20,7 +21,7 @@ namespace tricert::cli {
 
 /// A parsed command line.
 struct Invocation {
-  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check | report
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check | report | tune
   std::string file, gains, mode, out;
   std::optional<std::uint64_t> seed;
   verify::CheckOptions check;
@@ -39,6 +40,7 @@ struct Invocation {
   firmware::FirmwareCheckOptions firmware;  ///< firmware-check's flags
   std::uint64_t samples{firmware::NumericsOptions{}.samples};  ///< numerics --samples
   std::string from;           ///< report --from: a result.json to render again
+  TuneArgs tune;              ///< tune's flags (tools/tricert/tune_job.h)
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).
