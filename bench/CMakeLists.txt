@@ -47,3 +47,11 @@ add_executable(tricert_bench_firmware bench_firmware_check.cc)
 target_link_libraries(tricert_bench_firmware PRIVATE tricert_firmware_check benchmark::benchmark)
 target_compile_definitions(tricert_bench_firmware PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(tricert_bench_firmware PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The gain tuner (issue 15): evaluations per second of the roll tuning objective of
+# paper_case1 (a batch of 30 through the optimiser's Evaluator) on 1 and 2 threads, and the
+# wall time of a 3,000-evaluation roll tuning; the ratios at the end.
+add_executable(tricert_bench_tuning bench_tuning.cc)
+target_link_libraries(tricert_bench_tuning PRIVATE tricert_tuning benchmark::benchmark)
+target_compile_definitions(tricert_bench_tuning PRIVATE TRICERT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(tricert_bench_tuning PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
