@@ -22,3 +22,7 @@ target_link_libraries(tricert_numerics_writer PUBLIC tricert_numerics nlohmann_j
 # pull in the optimiser benchmark and pagmo2's peers.
 add_library(tricert_optbench_writer optbench_writer.cc)
 target_link_libraries(tricert_optbench_writer PUBLIC tricert_optimize nlohmann_json::nlohmann_json PRIVATE tricert_reports)
+# `tricert tune`'s files (optimize/tuning.h), apart so that tricert_reports does not pull in
+# the tuner.
+add_library(tricert_tune_writer tune_writer.cc)
+target_link_libraries(tricert_tune_writer PUBLIC tricert_tuning tricert_reports nlohmann_json::nlohmann_json)

@@ -61,6 +61,7 @@
 #include "reports/version.h"
 #include "sim/scenario.h"
 #include "tools/tricert/report_job.h"
+#include "tools/tricert/tune_job.h"
 #include "verify/check_flight.h"
 #include "verify/compare.h"
 #include "verify/prove.h"
@@ -71,7 +72,7 @@ namespace {
 
 /// The subcommands, as the usage errors list them.
 constexpr const char* kCommands =
-    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report, optbench";
+    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report, optbench, tune";
 
 
 /// The main job's shipped configuration (README's first command).
@@ -699,6 +700,7 @@ Invocation Parse(const std::vector<std::string>& args) {
                  "cec14_f30, or the groups classic, cec2014, default, all (default: default)");
   ob->add_option("--algorithms", v.optbench.algorithms, "Algorithms, comma-separated: IAO, AO, random, DE, SADE, PSO, CMA-ES, ABC, GWO (default all)");
   ob->add_option("--threads", v.optbench.threads, "Runs at once, in [1, 64] (default: the machine's hardware threads); the results do not depend on it");
+  AddTuneCommand(app, &v.tune);  // tools/tricert/tune_job.h
 
   const auto known = [&app](const std::string& name) {
     for (const CLI::App* sub : app.get_subcommands({})) {
@@ -770,6 +772,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   if (!fw_qemu_text.empty()) v.firmware.qemu = fw_qemu_text;
   if (v.command == "optbench") OptbenchOptionsFrom(v.optbench);  // a bad flag is refused before any run
   v.check.require = verify::RequirementFilter::Parse(require);
+  if (v.command == "tune") CheckTuneArgs(&v.tune);
   return v;
 }
 
@@ -792,6 +795,7 @@ int Execute(const Invocation& v) {
     }
     return Report(v.file.empty() ? std::string(kDefaultReport) : v.file, v.from, v.out, v.jobs, v.max_memory_bytes);
   }
+  if (v.command == "tune") return RunTune(v.tune);
   throw ConfigError(std::string("no subcommand: expected one of ") + kCommands);
 }
 
