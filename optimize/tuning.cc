@@ -25,6 +25,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// A barrier ratio counts at most this much in the barrier penalty (a diverged flight's is
 /// inf; the flight stops at divergence_stop_ratio anyway).
 constexpr double kRatioCap = 100.0;
+/// The most a flown candidate can score, in units of P: its flight cost capped at 1, and
+/// every penalty at its largest severity (integration 1, barrier 6 (kRatioCap - 1) + 1,
+/// saturation 1, attainability 1, certificate kRatioCap), each 1 + severity.
+constexpr double kMaxFlownScore = 1.0 + 2.0 + (2.0 + 6.0 * (kRatioCap - 1.0)) + 2.0 + 2.0 + (1.0 + kRatioCap);
 
 double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -109,9 +113,10 @@ TuneEvaluation ChannelObjective::Evaluate(const controller::ChannelGains& g, boo
   ev.flight_cost = kInf;
   ev.itae = ev.effort = ev.itae_ratio = ev.effort_ratio = kInf;
   if (!ev.analysis.Guaranteed()) {
-    add("gains", -ev.analysis.rho);
-    // Refused without flying: the flight cost counts as P (fly_always only reports it).
-    ev.objective = total(p);
+    // Refused without flying: above every flown candidate (a refused one must never win
+    // by escaping the penalties a flight would have), and more the farther rho is from 0.
+    ev.penalties.emplace_back("gains", p * (1.0 + kMaxFlownScore + std::max(0.0, -ev.analysis.rho)));
+    ev.objective = total(p);  // the flight cost counts as P (fly_always only reports it)
     if (!fly_always) return ev;
   }
 
@@ -176,7 +181,15 @@ TuneEvaluation ChannelObjective::Evaluate(const controller::ChannelGains& g, boo
   }
   if (s.full_vehicle && tune_.attainability && !smp.empty()) {
     try {
-      const verify::TrajectoryAttainability a = verify::CheckFlightAttainability(s, r);
+      // Only the time outside scores: every sample's inside/outside is that of its own set
+      // whatever the reuse (verify/attainability.h), so sets are reused while they bound
+      // the margin to 90% and the worst margin is reported to 1 N m. Measured on
+      // paper_case1_full_hover: 14 ms a flight instead of the defaults' 48 ms (the flight
+      // itself takes 25 ms), the same 0.54 s outside and worst margin.
+      verify::TrajectoryCheckOptions options;
+      options.reuse_fraction = 0.9;
+      options.worst_margin_resolution_Nm = 1.0;
+      const verify::TrajectoryAttainability a = verify::CheckFlightAttainability(s, r, options);
       ev.attain_time_outside_s = a.time_outside_s;
       ev.attain_worst_margin_Nm = a.worst_margin_Nm;
       if (a.time_outside_s > 0) add("attainability", a.time_outside_s / duration);

@@ -20,10 +20,13 @@
 /// channel flying its base gains), so the base scores 1 + w and w (effort_weight) weighs
 /// the effort against the tracking, both dimensionless.
 ///
-/// Penalties, each P (1 + severity) with P = [tune] penalty, added to min(flight cost, P)
-/// (a penalised candidate is never better than P, and its landscape is not flat):
+/// Penalties, each P (1 + severity) with P = [tune] penalty (severities capped, see below),
+/// added to min(flight cost, P) (a penalised candidate is never better than P, and its
+/// landscape is not flat):
 ///   gains        rho <= 0 (controller::AnalyzeGains of the candidate's channel): not flown;
-///                severity -rho [s]; the flight cost counts as P
+///                P (705 - rho / (1/s)) plus P for the flight cost, above every flown
+///                candidate (at most 704 P: every penalty below at its largest severity),
+///                so that the search never escapes a flight's penalties into rho <= 0
 ///   integration  the flight's integration failed: severity 1 - t_end / duration
 ///   barrier      a true |e1| >= kb in ANY channel: severity sum over the violating
 ///                channels of (max |e1|/kb - 1), each ratio capped at 100, plus

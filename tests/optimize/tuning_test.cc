@@ -165,11 +165,12 @@ TEST(TuningTest, GainsBreakingRhoArePenalisedWithoutFlyingAndMoreTheFurtherTheyA
   g0.l = 1.0;
   g1.l = 0.8;
   const TuneEvaluation e0 = f.Evaluate(g0), e1 = f.Evaluate(g1);
-  // THEN neither is flown, each scores P (its flight cost) + P (1 - rho), the farther more
+  // THEN neither is flown, each scores P (its flight cost) + P (705 - rho): above the most
+  // a flown candidate can score (704 P), and the farther the more
   EXPECT_FALSE(e0.flown);
   EXPECT_FALSE(e1.flown);
-  EXPECT_DOUBLE_EQ(e0.objective, kP + kP * (1.0 + 0.0));
-  EXPECT_DOUBLE_EQ(e1.objective, kP + kP * (1.0 + 0.2));
+  EXPECT_DOUBLE_EQ(e0.objective, kP + kP * (705.0 + 0.0));
+  EXPECT_DOUBLE_EQ(e1.objective, kP + kP * (705.0 + 0.2));
   EXPECT_GT(e1.objective, e0.objective);
   ASSERT_EQ(e0.penalties.size(), 1u);
   EXPECT_EQ(e0.penalties[0].first, "gains");
