@@ -364,6 +364,25 @@ TEST(GainFilesTest, TheTunersGainsTomlRoundTripsThroughTheScenarioLoaderBitForBi
   EXPECT_EQ(loaded.gain_files, (std::vector<std::string>{"tuned/gains.toml"}));
 }
 
+TEST(GainFilesTest, TheShippedTunedSetLoadsAndKeepsThePapersConditions) {
+  // GIVEN the set `tricert tune` wrote for paper_case1 (scenarios/gains/paper_case1_tuned.toml,
+  // its header the command that reproduces it)
+  const fs::path shipped = fs::path(kSourceDir) / "scenarios" / "gains" / "paper_case1_tuned.toml";
+  const std::string header = ReadText(shipped);
+  EXPECT_TRUE(Contains(header, "# Reproduce: tricert tune scenarios/paper_case1.toml --channel all --budget 3000 --seed 1"));
+  // WHEN paper_case1 loads it
+  const fs::path dir = FreshDir();
+  WriteText(dir / "case1.toml", Case1WithGainFiles("[\"" + shipped.string() + "\"]"));
+  const sim::Scenario s = sim::LoadScenario(dir / "case1.toml");
+  // THEN every channel has the paper's rho > 0 (the tuner refuses rho <= 0), the roll
+  // channel is the README's Table 3 column, and it differs from the paper's
+  const sim::GainSet& g = s.Gains("IAO_TUNED");
+  for (int i = 0; i < 6; ++i) EXPECT_GT(controller::AnalyzeGains(g.channel[i]).rho, 0.0) << model::ChannelName(i);
+  EXPECT_NEAR(g.channel[model::kRoll].c_a, 7.6968, 5e-5);
+  EXPECT_NEAR(g.channel[model::kRoll].tau_s, 0.1316, 5e-5);
+  EXPECT_NE(g.channel[model::kRoll].c_a, kPaperTable3RollAfter.c_a);
+}
+
 TEST(GainFilesTest, AMissingFileIsAnErrorNamingTheField) {
   const fs::path dir = FreshDir();
   const std::string text = Case1WithGainFiles("[\"nope.toml\"]");
