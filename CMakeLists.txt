@@ -34,6 +34,14 @@ if(TRICERT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(TRICERT_SANITIZE OR TRICERT_FUZZ)
+  # Under ASan, Eigen stops trusting glibc's 16-byte malloc alignment and switches to its own
+  # offset-prefixed allocator, while Debian's libpagmo (built without ASan) allocates the Eigen
+  # members of pagmo::cmaes with plain malloc: the destructor inlined in our code then frees
+  # them the other way (a heap-buffer-overflow in handmade_aligned_free). Keep the library's
+  # choice, which is true on x86-64 glibc and in ASan's allocator (both align to 16).
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode)
