@@ -18,15 +18,6 @@ namespace tricert::optimize {
 
 namespace {
 
-/// "text" in double quotes, as the messages print a name (appended, not by operator+: GCC 12's
-/// -Wrestrict misfires on "\"" + std::string(...)).
-std::string Quoted(std::string_view text) {
-  std::string q = "\"";
-  q.append(text);
-  q += '"';
-  return q;
-}
-
 constexpr int kMaxDim = 100;  // the largest of kBenchmarkDims: the work vector lives on the stack
 
 /// g(z) of a classic function, minimum g(0) = 0; `w` are its precomputed per-coordinate

@@ -16,19 +16,6 @@ namespace tricert::optimize {
 
 namespace {
 
-/// "text" in double quotes, as the messages print a name (appended, not by operator+: GCC 12's
-/// -Wrestrict misfires on "\"" + std::string(...)).
-std::string Quoted(std::string_view text) {
-  std::string q = "\"";
-  q.append(text);
-  q += '"';
-  return q;
-}
-
-double NowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 double FloorError(double e) { return e < kErrorFloor ? 0.0 : e; }
 
 /// Two-sided p of a standard normal z.

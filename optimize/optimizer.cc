@@ -11,11 +11,16 @@
 
 namespace tricert::optimize {
 
-namespace {
 double NowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-}  // namespace
+
+std::string Quoted(std::string_view text) {
+  std::string q = "\"";
+  q.append(text);
+  q += '"';
+  return q;
+}
 
 std::string_view StopReasonName(StopReason r) {
   switch (r) {

@@ -100,6 +100,12 @@ class Evaluator {
   double start_s_;
 };
 
+/// Seconds of the steady clock (the wall times of optimize/'s results).
+double NowS();
+/// "text" in double quotes, as the messages print a name (appended, not by operator+: GCC 12's
+/// -Wrestrict misfires on "\"" + std::string(...)).
+std::string Quoted(std::string_view text);
+
 /// x clamped into the box, coordinate by coordinate.
 void Clamp(const Box& box, std::span<double> x);
 

@@ -26,20 +26,7 @@ namespace tricert::optimize {
 
 namespace {
 
-/// "text" in double quotes, as the messages print a name (appended, not by operator+: GCC 12's
-/// -Wrestrict misfires on "\"" + std::string(...)).
-std::string Quoted(std::string_view text) {
-  std::string q = "\"";
-  q.append(text);
-  q += '"';
-  return q;
-}
-
 constexpr int kPopulation = 30;  // N of every population-based algorithm but CMA-ES (peers.h)
-
-double NowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 /// The budget's bookkeeping, shared by every copy pagmo makes of the problem.
 struct Counter {

@@ -30,10 +30,6 @@ constexpr double kRatioCap = 100.0;
 /// saturation 1, attainability 1, certificate kRatioCap), each 1 + severity.
 constexpr double kMaxFlownScore = 1.0 + 2.0 + (2.0 + 6.0 * (kRatioCap - 1.0)) + 2.0 + 2.0 + (1.0 + kRatioCap);
 
-double NowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 bool Flies(const sim::Scenario& s, int channel) { return channel >= 0 && channel < s.NumChannels(); }
 
 /// The decay problem of the certificate: `tricert prove`'s box (verify::DecayProblem's
