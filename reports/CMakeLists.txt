@@ -8,7 +8,7 @@ add_custom_target(tricert_git_revision
 # reports/: serialisation only (CSV, result/verdict/proof/compare/run JSON, console text,
 # the report document's renderers: HTML, JUnit, gnuplot plots;
 # provenance); every value comes from the typed results of verify/.
-add_library(tricert_reports run_writer.cc verdict.cc compare_writer.cc proof_writer.cc console.cc campaign_writer.cc
+add_library(tricert_reports run_writer.cc verdict.cc compare_writer.cc proof_writer.cc certificate_writer.cc console.cc campaign_writer.cc
             report_config.cc report_document.cc gnuplot.cc plots.cc html_report.cc junit_writer.cc)
 add_dependencies(tricert_reports tricert_git_revision)
 target_include_directories(tricert_reports PUBLIC ${CMAKE_BINARY_DIR}/generated)

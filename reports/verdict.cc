@@ -88,6 +88,7 @@ json EvidenceJson(const sim::Scenario& s, const verify::CheckedFlight& f, const 
       return f.attainability ? AttainabilityJson(*f.attainability) : json{{"summary", q.summary}};
     case RequirementKind::kTransition:
       return f.result.transition ? TransitionJson(*f.result.transition) : json{{"summary", q.summary}};
+    case RequirementKind::kCertificate: return {{"summary", q.summary}};  // tricert certify's own document
   }
   return json::object();
 }

@@ -12,7 +12,8 @@ target_link_libraries(tricert_attainability PUBLIC tricert_controller tricert_mo
 # verify/: the verdict, the barrier monitor, the requirements, Lyapunov envelopes, interval
 # proofs and certificates, the error budget, metrics, comparison, and CheckFlight.
 add_library(tricert_verify verdict.cc barrier.cc lyapunov.cc envelope.cc budget.cc certificate.cc metrics.cc
-            compare.cc interval_proof.cc peak_gain.cc attack.cc flight_attainability.cc check_flight.cc prove.cc)
+            compare.cc interval_proof.cc peak_gain.cc attack.cc flight_attainability.cc check_flight.cc prove.cc
+            cascade_certificate.cc)
 target_link_libraries(tricert_verify PUBLIC tricert_sim tricert_attainability tricert_interval tricert_controller tricert_model
                       tricert_common
                       PRIVATE PkgConfig::TricertMpfr Eigen3::Eigen)
@@ -20,3 +21,5 @@ target_link_libraries(tricert_verify PUBLIC tricert_sim tricert_attainability tr
 set_source_files_properties(interval_proof.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
 # The peak-gain bound (issue 16): its L1 norms and contraction run in the upward mode.
 set_source_files_properties(peak_gain.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
+# The cascade certificate's coupling bounds run on the MPFR-rounded Interval.
+set_source_files_properties(cascade_certificate.cc PROPERTIES COMPILE_OPTIONS -frounding-math)

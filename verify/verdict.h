@@ -40,6 +40,7 @@ enum class RequirementKind {
   kActuators,          ///< ALLOC: every commanded input produced (doc 02 s1 "Actuators")
   kAttainability,      ///< ATTAIN: commanded moments inside the attainable set (doc 02 s4)
   kTransition,         ///< TRANS: the transition completed within its stated bounds
+  kCertificate,        ///< CERT-<ch>, CERT-CASCADE: the composite loop's certificate (verify/cascade_certificate.h)
 };
 
 /// One checked requirement of a flight. Its evidence lives in the typed results of the

@@ -17,3 +17,7 @@ tricert_add_test(verify_check_flight_test SOURCES check_flight_test.cc LIBS tric
 tricert_add_test(verify_peak_gain_test SOURCES peak_gain_test.cc LIBS tricert_verify PkgConfig::TricertMpfr PkgConfig::TricertGmp)
 set_source_files_properties(peak_gain_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)
 tricert_add_test(verify_attack_test SOURCES attack_test.cc LIBS tricert_verify tricert_reports)
+# The cascade's small-gain certificate (issue 16 part 2).
+tricert_add_test(verify_cascade_certificate_test SOURCES cascade_certificate_test.cc
+                 LIBS tricert_verify tricert_reports PkgConfig::TricertMpfr PkgConfig::TricertGmp)
+set_source_files_properties(cascade_certificate_test.cc PROPERTIES COMPILE_OPTIONS -frounding-math)

@@ -65,6 +65,8 @@
 #include "verify/check_flight.h"
 #include "verify/compare.h"
 #include "verify/prove.h"
+#include "verify/cascade_certificate.h"
+#include "reports/certificate_writer.h"
 
 namespace tricert::cli {
 
@@ -72,7 +74,7 @@ namespace {
 
 /// The subcommands, as the usage errors list them.
 constexpr const char* kCommands =
-    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report, optbench, tune";
+    "simulate, check-gains, compare, trim, prove, run, montecarlo, replay, falsify, numerics, firmware-check, report, optbench, tune, certify";
 
 
 /// The main job's shipped configuration (README's first command).
@@ -196,6 +198,16 @@ int Prove(const std::string& file, const verify::ProveRequest& request, const st
   std::fputs(reports::ProofText(proof).c_str(), stdout);
   std::printf("  wrote %s/proof.json\n", out.c_str());
   return verify::ExitCode(proof.verdict);
+}
+
+/// `tricert certify`: the small-gain certificate of the composite loop (issue 16 part 2).
+int Certify(const std::string& file, const verify::CertifyRequest& request, const std::string& out) {
+  const auto s = sim::LoadScenario(file);
+  const verify::CascadeCertificate c = verify::CertifyCascade(s, request);
+  WriteFileAtomically(std::filesystem::path(out) / "certificate.json", reports::CertificateJson(s, c).dump(2) + "\n");
+  std::fputs(reports::CertificateText(c).c_str(), stdout);
+  std::printf("  wrote %s/certificate.json\n", out.c_str());
+  return verify::ExitCode(verify::Decide(c.requirements));
 }
 
 int Run(const std::vector<std::string>& files, const verify::CheckOptions& check, const std::string& out, bool strict,
@@ -618,6 +630,16 @@ Invocation Parse(const std::vector<std::string>& args) {
   prv->add_option("--attack-seed", attack_seed_text, "Seed of --attack's random telegraph inputs, an integer in [0, 2^63 - 1] (default 1)");
   prv->add_option("--out", v.out, "Output folder for proof.json")->required();
 
+  auto* cert = app.add_subcommand("certify", "Small-gain certificate of the whole cascade: every channel's bound for the "
+                                             "composite loop with the scenario's disturbances (certificate.json: CERT-<ch>, CERT-CASCADE)");
+  cert->add_option("scenario", v.file, "Scenario TOML file")->required();
+  cert->add_option("--gains", v.certify.gains, "Gain set name (default: the scenario's default_gains)");
+  cert->add_option("--noise-sigmas", v.certify.noise_sigmas,
+                   "Bound of the Gaussian noise in standard deviations (plus the bias), in [1, 20] (default 6)");
+  std::string cert_iterations_text;
+  cert->add_option("--max-iterations", cert_iterations_text, "Iterations of the small-gain loop, in [1, 10^6] (default 20000)");
+  cert->add_option("--out", v.out, "Output folder for certificate.json")->required();
+
   auto* run = app.add_subcommand("run", "Fly every gain set of each scenario in both modes; print the verdicts");
   run->add_option("scenarios", v.files, "Scenario TOML files")->required();
   run->add_option("--require", require, require_help);
@@ -723,7 +745,7 @@ Invocation Parse(const std::vector<std::string>& args) {
   for (CLI::App* sub : app.get_subcommands()) v.command = sub->get_name();
   if (!v.out.empty() || v.command == "simulate" || v.command == "compare" || v.command == "run" || v.command == "prove" ||
       v.command == "montecarlo" || v.command == "replay" || v.command == "falsify" || v.command == "numerics" ||
-      v.command == "firmware-check" || v.command == "report") {
+      v.command == "firmware-check" || v.command == "report" || v.command == "certify") {
     if (v.out.empty()) throw ConfigError("--out = \"\": expected a folder");
   }
   if (!memory_text.empty()) v.max_memory_bytes = ParseBytes("--max-memory", memory_text);
@@ -773,6 +795,10 @@ Invocation Parse(const std::vector<std::string>& args) {
   if (v.command == "optbench") OptbenchOptionsFrom(v.optbench);  // a bad flag is refused before any run
   v.check.require = verify::RequirementFilter::Parse(require);
   if (v.command == "tune") CheckTuneArgs(&v.tune);
+  if (!cert_iterations_text.empty()) {
+    v.certify.max_iterations = static_cast<int>(ParseUnsigned("--max-iterations", cert_iterations_text, 1000000));
+  }
+  if (v.command == "certify") CheckFinite("--noise-sigmas", v.certify.noise_sigmas, true);
   return v;
 }
 
@@ -781,6 +807,7 @@ int Execute(const Invocation& v) {
   if (v.command == "check-gains") return CheckGains(v.file, v.gains);
   if (v.command == "trim") return Trim(v.file, v.airspeeds);
   if (v.command == "prove") return Prove(v.file, v.prove, v.out, v.arithmetic);
+  if (v.command == "certify") return Certify(v.file, v.certify, v.out);
   if (v.command == "compare") return Compare(v.file, v.mode, v.seed, v.check, v.out, v.window_start_s, v.max_memory_bytes);
   if (v.command == "run") return Run(v.files, v.check, v.out, v.strict, v.max_memory_bytes, v.jobs);
   if (v.command == "montecarlo") return MonteCarlo(v.file, v.out, v.threads, v.resume);

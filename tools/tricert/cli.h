@@ -16,13 +16,14 @@
 #include "tools/tricert/optbench_job.h"
 #include "tools/tricert/tune_job.h"
 #include "verify/check_flight.h"
+#include "verify/cascade_certificate.h"
 #include "verify/prove.h"
 
 namespace tricert::cli {
 
 /// A parsed command line.
 struct Invocation {
-  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check | report | optbench | tune
+  std::string command;  ///< simulate | check-gains | compare | trim | prove | run | montecarlo | replay | falsify | numerics | firmware-check | report | optbench | tune | certify
   std::string file, gains, mode, out;
   std::optional<std::uint64_t> seed;
   verify::CheckOptions check;
@@ -43,6 +44,7 @@ struct Invocation {
   std::string from;           ///< report --from: a result.json to render again
   OptbenchArgs optbench;      ///< optbench's flags (tools/tricert/optbench_job.h)
   TuneArgs tune;              ///< tune's flags (tools/tricert/tune_job.h)
+  verify::CertifyRequest certify;  ///< certify's flags (verify/cascade_certificate.h)
 };
 
 /// --help, --version or a usage error: what to print and the exit code (0 or 2).

@@ -134,6 +134,7 @@ const char* CheckOf(verify::RequirementKind k) {
     case verify::RequirementKind::kActuators: return "actuator limits and allocation shortfall (sim/simulate.h)";
     case verify::RequirementKind::kAttainability: return "attainable moment set, CGAL hulls (verify/attainability.h)";
     case verify::RequirementKind::kTransition: return "transition statistics (sim/transition_stats.h)";
+    case verify::RequirementKind::kCertificate: return "small-gain certificate of the cascade (verify/cascade_certificate.h)";
   }
   return "verify::CheckFlight";
 }
