@@ -43,6 +43,8 @@
 #include <string>
 
 #include "sim/scenario.h"
+#include "sim/simulate.h"
+#include "verify/cascade_certificate.h"
 #include "verify/interval_proof.h"
 #include "model/control_plant.h"
 #include "verify/peak_gain.h"
@@ -184,6 +186,33 @@ BENCHMARK_CAPTURE(BM_TightBound, IAOBS_yaw, "IAOBS", "yaw")->Name("tight/IAOBS/y
 BENCHMARK_CAPTURE(BM_TightBound, BS_altitude, "BS", "altitude")->Name("tight/BS/altitude")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TightBound, BS_roll, "BS", "roll")->Name("tight/BS/roll")->Unit(benchmark::kMillisecond);
 
+/// `tricert certify` without the file I/O (issue 16 part 2), and its baseline: one
+/// continuous-mode flight of the same scenario, what `tricert simulate --mode continuous`
+/// waits for. The ratio is printed at the end.
+void BM_Certify(benchmark::State& state, const char* file) {
+  const tricert::sim::Scenario s = tricert::sim::LoadScenario(std::string(TRICERT_SOURCE_DIR "/scenarios/") + file);
+  int closed = 0;
+  for (auto _ : state) {
+    const v::CascadeCertificate c = v::CertifyCascade(s, {});
+    benchmark::DoNotOptimize(c.iterations);
+    closed = c.closed ? 1 : 0;
+  }
+  state.counters["closed"] = closed;
+}
+void BM_Flight(benchmark::State& state, const char* file) {
+  const tricert::sim::Scenario s = tricert::sim::LoadScenario(std::string(TRICERT_SOURCE_DIR "/scenarios/") + file);
+  tricert::sim::RunOptions o;
+  o.mode = tricert::sim::Mode::kContinuous;
+  for (auto _ : state) {
+    const tricert::sim::SimulationResult r = tricert::sim::Simulate(s, o);
+    benchmark::DoNotOptimize(r.t_end);
+  }
+}
+BENCHMARK_CAPTURE(BM_Certify, hover_certify, "hover_certify.toml")->Name("certify/hover_certify")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, hover_certify, "hover_certify.toml")->Name("flight/hover_certify")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Certify, paper_case2, "paper_case2.toml")->Name("certify/paper_case2")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Flight, paper_case2, "paper_case2.toml")->Name("flight/paper_case2")->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_ProveChannelRoll)->Name("prove/paper_case1_roll")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ProvePaperRho)->Name("prove/paper_rho")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ProveRho17)->Name("prove/rho_1.7")->Unit(benchmark::kMillisecond);
@@ -209,12 +238,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
     Ratio("enclosure, MPFR / double", "enclosure/mpfr", "enclosure");
     Ratio("cos+sin, MPFR / double", "cos_sin/mpfr", "cos_sin/double");
     Ratio("enclosure / point baseline", "enclosure", "point_baseline");
+    Ratio("certify / one continuous flight, hover_certify", "certify/hover_certify", "flight/hover_certify", "ms");
+    Ratio("certify / one continuous flight, paper_case2", "certify/paper_case2", "flight/paper_case2", "ms");
   }
 
  private:
-  void Ratio(const char* what, const std::string& num, const std::string& den) {
+  void Ratio(const char* what, const std::string& num, const std::string& den, const char* unit = "ns per evaluation") {
     if (ns_.count(num) && ns_.count(den) && ns_[den] > 0) {
-      std::printf("%s: %.1f (%.1f ns vs %.1f ns per evaluation)\n", what, ns_[num] / ns_[den], ns_[num], ns_[den]);
+      std::printf("%s: %.1f (%.1f vs %.1f %s)\n", what, ns_[num] / ns_[den], ns_[num], ns_[den], unit);
     }
   }
   std::map<std::string, double> ns_;
