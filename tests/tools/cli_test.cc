@@ -564,6 +564,28 @@ TEST(CliTest, ProveCertifiesTheHoverFlightsRollBound) {
   EXPECT_FALSE(c["at_rho_m"]["certified"].get<bool>());  // the paper's rho is too small for it
 }
 
+TEST(CliTest, CertifyWritesTheCascadeCertificateAndRefusesBadFlags) {
+  // GIVEN hover_certify WHEN certified THEN certificate.json holds CERT-<ch> for the six
+  // channels and CERT-CASCADE, decided (exit 0 or 1), its verdict the exit code's
+  const fs::path dir = FreshDir();
+  const std::string hover = std::string(TRICERT_SOURCE_DIR) + "/scenarios/hover_certify.toml";
+  const CliRun r = Tricert({"certify", hover, "--gains", "BS", "--out", dir.string()}, dir);
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << Describe(r);
+  const auto j = nlohmann::json::parse(ReadText(dir / "certificate.json"));
+  EXPECT_EQ(j["schema"], "tricert.verdict/2");
+  ASSERT_EQ(j["requirements"].size(), 7u);
+  EXPECT_EQ(j["requirements"][3]["id"], "CERT-roll");
+  EXPECT_EQ(j["requirements"][6]["id"], "CERT-CASCADE");
+  EXPECT_EQ(j["verdict"], r.exit_code == 0 ? "pass" : "fail");
+  EXPECT_NE(r.out.find("CERT-CASCADE"), std::string::npos) << Describe(r);
+  // WHEN a flag is out of range THEN exit 2 naming it, nothing written
+  const fs::path bad = FreshDir();
+  const CliRun b = Tricert({"certify", hover, "--noise-sigmas", "0.5", "--out", bad.string()}, bad);
+  EXPECT_EQ(b.exit_code, 2) << Describe(b);
+  EXPECT_NE(b.err.find("--noise-sigmas"), std::string::npos) << Describe(b);
+  EXPECT_FALSE(fs::exists(bad / "certificate.json"));
+}
+
 }  // namespace
 
 namespace {
