@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <complex>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -168,6 +169,69 @@ LinearPart AttitudePart(const controller::ChannelGains& g, double a, double wn, 
   return p;
 }
 
+// Joint-loop names.
+constexpr const char* kInF = "f = -a r' - d (position law's known part)";
+constexpr const char* kInRho1 = "rho1 (attitude reference's nonlinear rest)";
+constexpr const char* kInRho2 = "rho2 (thrust direction's nonlinear rest)";
+constexpr const char* kInDpA = "d' (attitude)";
+constexpr const char* kInPsiA = "psi (attitude barrier term)";
+constexpr const char* kInDnA = "dn (attitude input noise)";
+constexpr const char* kOutE1A = "e1 (attitude)";
+constexpr const char* kOutVA = "v (attitude)";
+
+/// The joint loop (header step 2b): the position channel, the command filter (q, q') and
+/// the attitude channel that steers it, inputs and outputs as JointLoopMatrix documents.
+LinearPart JointPart(const controller::ChannelGains& gp, double ap, const controller::ChannelGains& ga, double aa,
+                     double wn, double zeta, double g, double sigma, const std::array<double, 10>& x0) {
+  LinearPart p;
+  p.a = JointLoopMatrix(gp, ap, ga, wn, zeta, g, sigma);
+  const std::array<double, 4> cv = LawRow(gp, ap);
+  const double w2 = wn * wn;
+  // A column entering the filter's q'' with coefficient c also enters the attitude
+  // channel's e2' and z' with -c (r'' = q'').
+  const auto via_filter = [](std::vector<double>* col, double c) {
+    (*col)[5] += c;
+    (*col)[7] -= c;
+    (*col)[9] -= c;
+  };
+  std::vector<double> dp(10, 0.0), r2(10, 0.0), dn(10, 0.0), psi(10, 0.0), f(10, 0.0), rho1(10, 0.0), rho2(10, 0.0),
+      dpa(10, 0.0), psia(10, 0.0), dna(10, 0.0);
+  dp[2] = 1.0;
+  r2[1] = -1.0;
+  r2[3] = -1.0;
+  dn[1] = 1.0;
+  dn[2] = -gp.l;
+  // psi_p: -1 in e2' from the law, +1 from dv = ... - v_p; through phi_d = sigma v_p / g.
+  via_filter(&psi, -w2 * sigma / g);
+  f[1] = -1.0;
+  via_filter(&f, w2 * sigma / g);
+  rho1[1] = 0.0;
+  via_filter(&rho1, w2);
+  rho2[1] = 1.0;
+  dpa[8] = 1.0;
+  psia[7] = -1.0;
+  dna[7] = 1.0;
+  dna[8] = -ga.l;
+  p.in = {kInDp, kInR2, kInDn, kInPsi, kInF, kInRho1, kInRho2, kInDpA, kInPsiA, kInDnA};
+  p.cols = {dp, r2, dn, psi, f, rho1, rho2, dpa, psia, dna};
+  std::vector<double> e1(10, 0.0), v(10, 0.0), e1a(10, 0.0), dang(10, 0.0), va(10, 0.0);
+  e1[0] = 1.0;
+  for (int j = 0; j < 4; ++j) {
+    v[static_cast<std::size_t>(j)] = cv[static_cast<std::size_t>(j)];
+    dang[static_cast<std::size_t>(j)] = -sigma * cv[static_cast<std::size_t>(j)] / g;
+  }
+  e1a[6] = 1.0;
+  dang[4] = 1.0;
+  dang[6] = 1.0;
+  const std::array<double, 4> la = LawRow(ga, aa);
+  va[5] = -aa;  // r' of the attitude channel is q'
+  for (int j = 0; j < 4; ++j) va[static_cast<std::size_t>(6 + j)] = la[static_cast<std::size_t>(j)];
+  p.out = {kOutE1, kOutV, kOutE1A, kOutDang, kOutVA};
+  p.rows = {e1, v, e1a, dang, va};
+  p.x0.assign(x0.begin(), x0.end());
+  return p;
+}
+
 // ---------------------------------------------------------------------------------------
 // Steps 4-5: the hypotheses and the map F.
 
@@ -200,6 +264,7 @@ struct Exogenous {
 /// What one evaluation of F found besides H' (the derived bounds, for the report).
 struct Derived {
   std::array<double, 6> delta{}, dv{}, dn{}, v_att{};
+  std::array<double, 2> rho1{}, rho2{};  ///< the joint loops' remainders ((y, roll), (x, pitch))
   double u1_min_N{0}, u1_max_N{0}, tilt_cos_min{1};
 };
 
@@ -212,6 +277,7 @@ struct Model {
   std::array<controller::ChannelGains, 6> gains{};
   Exogenous x;
   std::array<LinearPart, 6> parts;
+  std::array<LinearPart, 2> joint;  ///< (y, roll) and (x, pitch): header step 2b
   int channels{6};
 };
 
@@ -393,6 +459,150 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
   return r;
 }
 
+/// F of the joint loops (header step 5 with step 2b; cascade, psi_d = 0): the lateral and
+/// longitudinal loops closed in their linear parts, the rest (the nonlinear remainders
+/// rho1, rho2 of the attitude references and the thrust direction, the barrier terms, the
+/// altitude's u1) bounded from H.
+FResult FJoint(const Model& md, const std::array<double, kH>& h) {
+  FResult r;
+  const auto fail = [&r](std::string why) {
+    r.ok = false;
+    r.why = std::move(why);
+    return r;
+  };
+  const I g(md.g), m(md.m);
+  const I vh(h[kV + 0]), vx(h[kV + 1]), vy(h[kV + 2]);
+  const I g_lo = g - vh;
+  if (!(Lo(g_lo) > 0.0)) return fail("the thrust may reach 0: |v_h| = " + Num(h[kV]) + " m/s^2 reaches g");
+  // psi_d = 0: sin(phi_d) = uy_cmd, sin(theta_d) = -ux_cmd / cos(phi_d).
+  const I ux_b = vx / g_lo, uy_b = vy / g_lo;
+  if (!(Up(uy_b) < md.sin_limit)) {
+    return fail("the roll reference may saturate: |sin(phi_d)| <= " + Num(Up(uy_b)) + " reaches sin(limit) = " +
+                Num(md.sin_limit));
+  }
+  const double angd_phi = AsinUp(Up(uy_b));
+  const I c_phid(Lo(bn::cos(I(0.0, angd_phi))), 1.0);
+  const I s_theta = ux_b / I(Lo(c_phid));
+  if (!(Up(s_theta) < md.sin_limit)) {
+    return fail("the pitch reference may saturate: |sin(theta_d)| <= " + Num(Up(s_theta)) + " reaches sin(limit) = " +
+                Num(md.sin_limit));
+  }
+  const double angd_theta = AsinUp(Up(s_theta));
+  r.h[kAngd + 0] = angd_phi;
+  r.h[kAngd + 1] = angd_theta;
+  const double phi_max = Up(I(h[kAngd]) + I(h[kDang]));
+  const double theta_max = Up(I(h[kAngd + 1]) + I(h[kDang + 1]));
+  const double psi_max = h[kDang + 2];
+  if (!(phi_max < 1.5 && theta_max < 1.5 && psi_max < 1.5)) return fail("the attitude box reaches pi/2");
+  const I c_min = I(Lo(bn::cos(I(0.0, phi_max)))) * I(Lo(bn::cos(I(0.0, theta_max))));
+  r.d.tilt_cos_min = Lo(c_min);
+  if (!(Lo(c_min) > md.tilt_guard)) {
+    return fail("the tilt guard may act: cos(phi) cos(theta) >= " + Num(Lo(c_min)) + " is not above " +
+                Num(md.tilt_guard));
+  }
+  const I mu(Lo(g_lo), Up((g + vh) / I(Lo(c_min))));  // u1 / m = (v_h + g) / (cos phi cos theta)
+  r.d.u1_min_N = Lo(m * mu);
+  r.d.u1_max_N = Up(m * mu);
+  if (!(r.d.u1_min_N > md.thrust_floor && r.d.u1_min_N > md.thrust_min)) {
+    return fail("the thrust floor may act: u1 >= " + Num(r.d.u1_min_N) + " N");
+  }
+  if (!(r.d.u1_max_N < md.thrust_max)) {
+    return fail("the thrust limit may act: u1 <= " + Num(r.d.u1_max_N) + " N reaches " + Num(md.thrust_max) + " N");
+  }
+  // The box of the actual attitude and the partial derivatives of h_y = uy - phi and h_x =
+  // ux + theta (both 0 at phi = theta = psi = 0), for the mean-value bounds of rho2.
+  const I phi(-phi_max, phi_max), theta(-theta_max, theta_max), psi(-psi_max, psi_max);
+  const I sf = bn::sin(phi), cf = bn::cos(phi), st = bn::sin(theta), ct = bn::cos(theta), sp = bn::sin(psi),
+          cp = bn::cos(psi);
+  const I uy_box = -(cf * st * sp - sf * cp), ux_box = -(cf * st * cp + sf * sp);
+  const I hy_phi = sf * st * sp + cf * cp - I(1.0), hy_theta = -(cf * ct * sp), hy_psi = -(cf * st * cp + sf * sp);
+  const I hx_phi = sf * st * cp - cf * sp, hx_theta = I(1.0) - cf * ct * cp, hx_psi = cf * st * sp - sf * cp;
+  const I pm(phi_max), tm(theta_max), ym(psi_max);
+  const I dmu = Max(bn::abs(I(mu.upper()) - g), bn::abs(g - I(mu.lower())));
+  // rho2 = (u1/m) u - sigma g angle = (u1/m - g) u + g h.
+  const I rho2_y = dmu * I(MagUp(uy_box)) + g * (I(MagUp(hy_phi)) * pm + I(MagUp(hy_theta)) * tm + I(MagUp(hy_psi)) * ym);
+  const I rho2_x = dmu * I(MagUp(ux_box)) + g * (I(MagUp(hx_phi)) * pm + I(MagUp(hx_theta)) * tm + I(MagUp(hx_psi)) * ym);
+  // rho1 = angle_d - sigma v / g: the asin's rest plus v (c / (v_h + g) / cos(phi_d)^k - 1 / g).
+  const I cm(Lo(c_min), 1.0), vhg(Lo(g_lo), Up(g + vh));
+  const I asin_rest_y = bn::asin(I(Up(uy_b))) - I(Up(uy_b));
+  const I rho1_y = I(Up(asin_rest_y)) + vy * I(MagUp(cm / vhg - I(1.0) / g));
+  const I tb = s_theta;
+  const I asin_rest_x = bn::asin(I(Up(tb))) - I(Up(tb));
+  const I rho1_x = I(Up(asin_rest_x)) + vx * I(MagUp(cm / (vhg * c_phid) - I(1.0) / g));
+  const double n1 = Up(I(md.x.u1_noise_N) / m);
+  const I dir = Min(I(1.0), bn::sin(I(phi_max)) + bn::sin(I(theta_max)));
+  const std::array<double, 3> dn_pos = {n1, Up(I(n1) * dir), Up(I(n1) * dir)};
+
+  const auto clamp_check = [&](int ch, double e) -> bool {
+    return e < md.clamp[static_cast<std::size_t>(ch)] * md.kb[static_cast<std::size_t>(ch)];
+  };
+  const auto clamp_fail = [&](int ch, double e) {
+    return fail(std::string("the barrier clamp may act in ") + model::ChannelName(ch) + ": |e1| <= " + Num(e) +
+                " reaches " + Num(md.clamp[static_cast<std::size_t>(ch)]) + " kb");
+  };
+  for (int ch = 0; ch < 6; ++ch) {
+    if (!clamp_check(ch, h[kE + ch])) return clamp_fail(ch, h[kE + ch]);
+    r.d.delta[static_cast<std::size_t>(ch)] = SectorBoundUpper(h[kE + ch], md.kb[static_cast<std::size_t>(ch)]);
+  }
+  const auto dnk = [&](int k) {
+    return Up(I(md.x.moment_noise_Nm[static_cast<std::size_t>(k)]) / I(md.inertia[static_cast<std::size_t>(k)]));
+  };
+  const auto moment_check = [&](int ch, double v_att) -> std::string {
+    const int k = ch - 3;
+    const double moment = Up(I(md.inertia[static_cast<std::size_t>(k)]) * I(v_att));
+    if (moment < md.moment_limit[static_cast<std::size_t>(k)]) return {};
+    return std::string("the moment limit may act in ") + model::ChannelName(ch) + ": |M| <= " + Num(moment) +
+           " N m reaches " + Num(md.moment_limit[static_cast<std::size_t>(k)]) + " N m";
+  };
+
+  // Altitude: its own part, no input error (u1 from the measured attitude).
+  {
+    const LinearPart& p = md.parts[0];
+    const std::vector<double> w = {md.x.xi[0], md.x.ref_accel[0], 0.0, dn_pos[0], r.d.delta[0]};
+    r.d.dn[0] = dn_pos[0];
+    r.h[kE + 0] = OutputBound(p, p.Out(kOutE1), w, 0.0);
+    r.h[kV + 0] = Up(I(OutputBound(p, p.Out(kOutV), w, 0.0)) + I(r.d.delta[0]) +
+                     I(std::abs(md.a[0])) * I(md.x.ref_rate[0]) + I(md.x.d_max[0]));
+  }
+  // The joint loops: (y, roll) and (x, pitch).
+  for (int loop = 0; loop < 2; ++loop) {
+    const int pc = loop == 0 ? 2 : 1, ac = loop == 0 ? 3 : 4;
+    const LinearPart& p = md.joint[static_cast<std::size_t>(loop)];
+    const double f = Up(I(std::abs(md.a[static_cast<std::size_t>(pc)])) * I(md.x.ref_rate[static_cast<std::size_t>(pc)]) +
+                        I(md.x.d_max[static_cast<std::size_t>(pc)]));
+    const double rho1 = Up(loop == 0 ? rho1_y : rho1_x), rho2 = Up(loop == 0 ? rho2_y : rho2_x);
+    const double dp = r.d.delta[static_cast<std::size_t>(pc)], da = r.d.delta[static_cast<std::size_t>(ac)];
+    const std::vector<double> w = {md.x.xi[static_cast<std::size_t>(pc)], md.x.ref_accel[static_cast<std::size_t>(pc)],
+                                   dn_pos[static_cast<std::size_t>(pc)], dp, f, rho1, rho2,
+                                   md.x.xi[static_cast<std::size_t>(ac)], da, dnk(ac - 3)};
+    r.d.dn[static_cast<std::size_t>(pc)] = dn_pos[static_cast<std::size_t>(pc)];
+    r.d.dn[static_cast<std::size_t>(ac)] = dnk(ac - 3);
+    r.d.dv[static_cast<std::size_t>(pc)] = rho2;  // the input error's nonlinear rest (its linear part is in the loop)
+    r.d.rho1[static_cast<std::size_t>(loop)] = rho1;
+    r.d.rho2[static_cast<std::size_t>(loop)] = rho2;
+    r.h[kE + pc] = OutputBound(p, p.Out(kOutE1), w, 0.0);
+    r.h[kV + pc] = Up(I(OutputBound(p, p.Out(kOutV), w, 0.0)) + I(dp) + I(f));
+    r.h[kE + ac] = OutputBound(p, p.Out(kOutE1A), w, 0.0);
+    r.h[kDang + ac - 3] = Up(I(OutputBound(p, p.Out(kOutDang), w, 0.0)) + (I(dp) + I(f)) / g + I(rho1));
+    const double v_att = Up(I(OutputBound(p, p.Out(kOutVA), w, 0.0)) + I(da) + I(md.x.d_max[static_cast<std::size_t>(ac)]));
+    r.d.v_att[static_cast<std::size_t>(ac)] = v_att;
+    if (const std::string why = moment_check(ac, v_att); !why.empty()) return fail(why);
+  }
+  // Yaw: its own part with the filter (psi_d constant: no input through it).
+  {
+    const LinearPart& p = md.parts[5];
+    const std::vector<double> w = {0.0, md.x.xi[5], r.d.delta[5], dnk(2)};
+    r.d.dn[5] = dnk(2);
+    r.h[kE + 5] = OutputBound(p, p.Out(kOutE1), w, 0.0);
+    r.h[kDang + 2] = OutputBound(p, p.Out(kOutDang), w, 0.0);
+    const double v_att = Up(I(OutputBound(p, p.Out(kOutV), w, 0.0)) + I(r.d.delta[5]) + I(md.x.d_max[5]));
+    r.d.v_att[5] = v_att;
+    if (const std::string why = moment_check(5, v_att); !why.empty()) return fail(why);
+  }
+  r.ok = true;
+  return r;
+}
+
 bool Below(const std::array<double, kH>& fh, const std::array<double, kH>& h) {
   for (int j = 0; j < kH; ++j) {
     if (!(fh[j] < h[j] || fh[j] == 0.0)) return false;
@@ -400,29 +610,111 @@ bool Below(const std::array<double, kH>& fh, const std::array<double, kH>& h) {
   return true;
 }
 
+using FMap = FResult (*)(const Model&, const std::array<double, kH>&);
+
+/// Spectral radius of a nonnegative matrix's principal submatrix on `idx`.
+double SpectralRadius(const Eigen::MatrixXd& j, const std::vector<int>& idx) {
+  Eigen::MatrixXd s(static_cast<int>(idx.size()), static_cast<int>(idx.size()));
+  for (std::size_t a = 0; a < idx.size(); ++a) {
+    for (std::size_t b = 0; b < idx.size(); ++b) s(static_cast<int>(a), static_cast<int>(b)) = j(idx[a], idx[b]);
+  }
+  const Eigen::VectorXcd ev = s.eigenvalues();
+  double rho = 0.0;
+  for (int i = 0; i < ev.size(); ++i) rho = std::max(rho, std::abs(ev(i)));
+  return rho;
+}
+
 /// Step 6: the finite-difference Jacobian of F at h, its spectral radius and the loop gains.
-void LoopGains(const Model& md, const std::array<double, kH>& h, CascadeCertificate* out) {
-  const FResult base = F(md, h);
+void LoopGains(const Model& md, FMap f, bool joint, const std::array<double, kH>& h, CertifyMethod* out) {
+  const FResult base = f(md, h);
   if (!base.ok) return;
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(kH, kH);
   for (int c = 0; c < kH; ++c) {
     std::array<double, kH> hp = h;
     const double step = 1e-6 * std::max(h[c], 1e-6);
     hp[c] += step;
-    const FResult fp = F(md, hp);
+    const FResult fp = f(md, hp);
     if (!fp.ok) continue;
     for (int r = 0; r < kH; ++r) j(r, c) = std::max(0.0, (fp.h[r] - base.h[r]) / step);
   }
-  const Eigen::VectorXcd ev = j.eigenvalues();
-  double rho = 0.0;
-  for (int i = 0; i < ev.size(); ++i) rho = std::max(rho, std::abs(ev(i)));
-  out->spectral_radius = rho;
+  std::vector<int> all(kH);
+  for (int i = 0; i < kH; ++i) all[static_cast<std::size_t>(i)] = i;
+  out->spectral_radius = SpectralRadius(j, all);
   if (md.position_only) return;
+  if (joint) {
+    // The joint loops' own hypotheses: what is left of each loop once its linear part is closed.
+    out->loops.push_back({"lateral (y, roll): remainders", SpectralRadius(j, {kE + 2, kE + 3, kV + 2, kDang + 0, kAngd + 0})});
+    out->loops.push_back({"longitudinal (x, pitch): remainders", SpectralRadius(j, {kE + 1, kE + 4, kV + 1, kDang + 1, kAngd + 1})});
+    return;
+  }
   // Around each attitude loop: Dang_k <- Rate_k (the attitude part), Rate_k <- (two steps:
   // through v, v' of the position channels) <- Dang_k.
   const Eigen::MatrixXd j2 = j * j;
   out->loops.push_back({"roll -> y -> roll", j(kDang + 0, kRate + 0) * j2(kRate + 0, kDang + 0)});
   out->loops.push_back({"pitch -> x -> pitch", j(kDang + 1, kRate + 1) * j2(kRate + 1, kDang + 1)});
+}
+
+/// Step 5: H_(n+1) = F(H_n) (1 + 1e-6) from H_0 = 0, until F(H) < H or a limit may act.
+struct Iteration {
+  CertifyMethod method;
+  bool have_ok{false};
+  FResult last;                       ///< F at the last H where it was defined
+  std::array<double, kH> last_h{};    ///< that H
+};
+
+Iteration Iterate(const Model& md, FMap f, bool joint, const char* name, int max_iterations) {
+  Iteration it;
+  it.method.name = name;
+  std::array<double, kH> h{};
+  bool failed = false;
+  for (int n = 1; n <= max_iterations; ++n) {
+    const FResult fh = f(md, h);
+    it.method.iterations = n;
+    if (!fh.ok) {
+      failed = true;
+      it.method.why = fh.why;
+      break;
+    }
+    it.last = fh;
+    it.last_h = h;
+    it.have_ok = true;
+    if (n > 1 && Below(fh.h, h)) {
+      it.method.closed = true;
+      break;
+    }
+    bool huge = false;
+    for (int j = 0; j < kH; ++j) {
+      h[j] = Up(I(fh.h[j]) * I(1.0 + 1e-6));
+      if (!(h[j] < 1e12)) huge = true;
+    }
+    if (huge) {
+      failed = true;
+      it.method.why = "the bounds diverge";
+      break;
+    }
+  }
+  if (!it.method.closed && !failed) {
+    it.method.why = "the iteration did not close within " + std::to_string(max_iterations) + " steps";
+  }
+  if (it.have_ok) LoopGains(md, f, joint, it.last_h, &it.method);
+  std::string loops;
+  for (const LoopGain& l : it.method.loops) loops += "; " + l.loop + " gain " + Num(l.gain);
+  const std::string radius = "spectral radius of the Jacobian of F " + Num(it.method.spectral_radius) + loops;
+  if (it.method.closed) {
+    it.method.why = "closes: F(H) < H in every bound after " + std::to_string(it.method.iterations) + " iterations (" +
+                    radius + ")";
+  } else {
+    std::string worst;
+    for (const LoopGain& l : it.method.loops) {
+      if (l.gain >= 1.0) worst += "; the loop " + l.loop + " has gain " + Num(l.gain) + " >= 1 (by " + Num(l.gain - 1.0) + ")";
+    }
+    if (it.method.spectral_radius >= 1.0) {
+      worst += "; the Jacobian of F has spectral radius " + Num(it.method.spectral_radius) + " >= 1 (by " +
+               Num(it.method.spectral_radius - 1.0) + ")";
+    }
+    it.method.why = "fails: " + it.method.why + worst + " (" + radius + ")";
+  }
+  return it;
 }
 
 double SinusoidAmp(const sim::SinusoidTerm& t) { return std::hypot(t.cos_amp, t.sin_amp); }
@@ -500,6 +792,35 @@ SquareMatrix AttitudeWithFilterMatrix(const controller::ChannelGains& g, double 
   m(3, 1) = tzw;
   m(5, 0) = w2;
   m(5, 1) = tzw;
+  return m;
+}
+
+SquareMatrix JointLoopMatrix(const controller::ChannelGains& gp, double ap, const controller::ChannelGains& ga,
+                             double wn, double zeta, double g, double sigma) {
+  SquareMatrix m(10);
+  const SquareMatrix p = ExactChannelMatrix(gp), a = ExactChannelMatrix(ga);
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      m(i, j) = p(i, j);
+      m(6 + i, 6 + j) = a(i, j);
+    }
+  }
+  const std::array<double, 4> cv = LawRow(gp, ap);
+  // dv = sigma g (e1_a + q) - v_p (+ rho2, - f, + psi_p: inputs), into the position e2'.
+  m(1, 6) += sigma * g;
+  m(1, 4) += sigma * g;
+  for (int j = 0; j < 4; ++j) m(1, j) -= cv[static_cast<std::size_t>(j)];
+  // The filter: q'' = wn^2 (phi_d - q) - 2 zeta wn q', phi_d = sigma v_p / g (+ inputs).
+  const double w2 = wn * wn, tzw = 2.0 * zeta * wn;
+  m(4, 5) = 1.0;
+  m(5, 4) = -w2;
+  m(5, 5) = -tzw;
+  for (int j = 0; j < 4; ++j) m(5, j) += w2 * sigma * cv[static_cast<std::size_t>(j)] / g;
+  // The attitude channel tracks q: r'' = q'' enters its e2' and z' with -1.
+  for (int j = 0; j < 10; ++j) {
+    m(7, j) -= m(5, j);
+    m(9, j) -= m(5, j);
+  }
   return m;
 }
 
@@ -637,45 +958,72 @@ CascadeCertificate CertifyCascade(const sim::Scenario& s, const CertifyRequest& 
     }
   }
 
-  // Step 5: the loop.
-  std::array<double, kH> h{};
-  FResult last;
-  std::array<double, kH> last_ok_h{};
-  bool have_ok = false;
-  bool failed_limit = false;
-  if (parts_ok && out.not_covered.empty()) {
-    for (int it = 1; it <= q.max_iterations; ++it) {
-      const FResult f = F(md, h);
-      out.iterations = it;
-      if (!f.ok) {
-        failed_limit = true;
-        why = f.why;
-        break;
-      }
-      last = f;
-      last_ok_h = h;
-      have_ok = true;
-      if (it > 1 && Below(f.h, h)) {
-        out.closed = true;
-        break;
-      }
-      bool huge = false;
-      for (int j = 0; j < kH; ++j) {
-        h[j] = Up(I(f.h[j]) * I(1.0 + 1e-6));
-        if (!(h[j] < 1e12)) huge = true;
-      }
-      if (huge) {
-        failed_limit = true;
-        why = "the bounds diverge";
-        break;
+  // The joint loops (header step 2b): psi_d = 0 and the cascade plant.
+  // Step 5: the loop, by each method that applies; the first that closes decides. The
+  // joint loops (header step 2b; cascade, psi_d = 0) are built only when the per-channel
+  // form does not close (they cost 10 to 20 times more).
+  std::vector<Iteration> runs;
+  if (parts_ok) runs.push_back(Iterate(md, F, false, "per-channel small gain", q.max_iterations));
+  bool joint_applies = parts_ok && !out.position_only && md.psi_d == 0.0 && !runs.back().method.closed;
+  CertifyMethod joint_refused;  // a joint loop whose linear part is not certified
+  if (joint_applies) {
+    for (int loop = 0; loop < 2 && joint_applies; ++loop) {
+      const int pc = loop == 0 ? 2 : 1, ac = loop == 0 ? 3 : 4;
+      const LinearPart& pp = md.parts[static_cast<std::size_t>(pc)];
+      const int kk = ac - 3;
+      const std::array<double, 10> x0 = {pp.x0[0], pp.x0[1], pp.x0[2], pp.x0[3],
+                                         s.initial[static_cast<std::size_t>(6 + 2 * kk)], 0.0, 0.0,
+                                         s.initial[static_cast<std::size_t>(7 + 2 * kk)], d0[static_cast<std::size_t>(ac)], 0.0};
+      LinearPart& jp = md.joint[static_cast<std::size_t>(loop)];
+      jp = JointPart(md.gains[static_cast<std::size_t>(pc)], md.a[static_cast<std::size_t>(pc)], md.gains[static_cast<std::size_t>(ac)],
+                     md.a[static_cast<std::size_t>(ac)], cc.command_filter_wn_rad_s, cc.command_filter_zeta, md.g,
+                     loop == 0 ? 1.0 : -1.0, x0);
+      std::string w;
+      if (!BoundAll(q.peak_gain, &jp, &w)) {
+        joint_applies = false;
+        joint_refused.name = "joint loops";
+        const std::string which = loop == 0 ? "the lateral (y, roll)" : "the longitudinal (x, pitch)";
+        // An eigenvalue in the right half-plane (double estimate) refutes the loop's stability
+        // at hover; otherwise the bound merely was not certified.
+        Eigen::MatrixXd am(10, 10);
+        for (int a = 0; a < 10; ++a) {
+          for (int b = 0; b < 10; ++b) am(a, b) = jp.a(a, b);
+        }
+        const Eigen::VectorXcd ev = am.eigenvalues();
+        double re = -HUGE_VAL;
+        std::complex<double> worst;
+        for (int e = 0; e < ev.size(); ++e) {
+          if (ev(e).real() > re) {
+            re = ev(e).real();
+            worst = ev(e);
+          }
+        }
+        joint_refused.why = "fails: " + which + " loop's linear part: " + w + "; its largest eigenvalue (double) " +
+                            Num(worst.real()) + (worst.imag() >= 0 ? " + " : " - ") + Num(std::abs(worst.imag())) + "i" +
+                            (re > 0 ? ": the cascade's linearisation at hover is unstable" : "");
       }
     }
-    if (!out.closed && !failed_limit) {
-      failed_limit = true;
-      why = "the iteration did not close within " + std::to_string(q.max_iterations) + " steps";
-    }
-    if (have_ok) LoopGains(md, last_ok_h, &out);
   }
+
+  if (joint_applies) runs.push_back(Iterate(md, FJoint, true, "joint loops", q.max_iterations));
+  const Iteration* chosen = nullptr;
+  for (const Iteration& r : runs) {
+    out.methods.push_back(r.method);
+    if (r.method.closed && chosen == nullptr) chosen = &r;
+  }
+  if (!joint_refused.name.empty()) out.methods.push_back(joint_refused);
+  if (chosen == nullptr && !runs.empty()) chosen = &runs.back();  // the sharpest one's failure
+  out.closed = chosen != nullptr && chosen->method.closed;
+  const bool have_ok = chosen != nullptr && chosen->have_ok;
+  const bool joint_chosen = chosen != nullptr && chosen->method.name == "joint loops";
+  if (chosen != nullptr) {
+    out.method = chosen->method.name;
+    out.iterations = chosen->method.iterations;
+    out.spectral_radius = chosen->method.spectral_radius;
+    out.loops = chosen->method.loops;
+  }
+  const FResult last = have_ok ? chosen->last : FResult{};
+  const std::array<double, kH> last_ok_h = have_ok ? chosen->last_h : std::array<double, kH>{};
 
   // The channels' certificates at the last H (the certified one when closed).
   const bool decided = out.not_covered.empty() && parts_ok;
@@ -690,7 +1038,10 @@ CascadeCertificate CertifyCascade(const sim::Scenario& s, const CertifyRequest& 
     c.ref_rate = x.ref_rate[static_cast<std::size_t>(i)];
     c.ref_accel = x.ref_accel[static_cast<std::size_t>(i)];
     if (i < 3) c.measurement_noise = x.meas_noise[static_cast<std::size_t>(i)];
-    const LinearPart& p = md.parts[static_cast<std::size_t>(i)];
+    const bool in_joint = joint_chosen && (i == 1 || i == 2 || i == 3 || i == 4);
+    const int loop = (i == 2 || i == 3) ? 0 : 1;
+    const LinearPart& p = in_joint ? md.joint[static_cast<std::size_t>(loop)] : md.parts[static_cast<std::size_t>(i)];
+    c.part = in_joint ? (loop == 0 ? "joint loop (y, filter, roll)" : "joint loop (x, filter, pitch)") : "channel";
     for (std::size_t j = 0; j < p.x0.size() && j < c.x0.size(); ++j) c.x0[j] = p.x0[j];
     c.mu = p.k.mu;
     if (have_ok) {
@@ -700,27 +1051,22 @@ CascadeCertificate CertifyCascade(const sim::Scenario& s, const CertifyRequest& 
       c.input_noise = last.d.dn[static_cast<std::size_t>(i)];
       if (i < 3) {
         c.v_bound = last.h[kV + i];
-        c.v_rate_bound = out.position_only ? 0.0 : last.h[kVd + i];
+        c.v_rate_bound = out.position_only || joint_chosen ? 0.0 : last.h[kVd + i];
       } else {
         c.v_bound = last.d.v_att[static_cast<std::size_t>(i)];
         c.attitude_error_bound = last.h[kDang + i - 3];
-        c.rate_bound = last.h[kOm + i - 3];
+        c.rate_bound = joint_chosen ? 0.0 : last.h[kOm + i - 3];
       }
-      // The inputs' bounds as the last F used them (H).
-      std::vector<double> w;
-      if (i < 3) {
-        w = {c.xi, c.ref_accel, c.input_error, c.input_noise, c.delta};
-        if (c.measurement_noise > 0.0) w.push_back(c.measurement_noise);
-      } else {
-        w = {i < 5 ? last_ok_h[kRate + i - 3] : 0.0, c.xi, c.delta, c.input_noise};
+      if (in_joint) {
+        c.rho1 = last.d.rho1[static_cast<std::size_t>(loop)];
+        c.rho2 = last.d.rho2[static_cast<std::size_t>(loop)];
       }
       for (std::size_t r = 0; r < p.rows.size(); ++r) {
         for (std::size_t j = 0; j < p.cols.size(); ++j) {
-          c.linear_gains.push_back({p.out[r], p.in[j], p.gain[r][j], p.estimate[r][j], j < w.size() ? w[j] : 0.0});
+          c.linear_gains.push_back({p.out[r], p.in[j], p.gain[r][j], p.estimate[r][j]});
         }
       }
     }
-    const std::string ch = model::ChannelName(i);
     const std::string unit = model::ChannelUnit(i);
     if (!decided) {
       c.verdict = Verdict::kInconclusive;
@@ -728,10 +1074,10 @@ CascadeCertificate CertifyCascade(const sim::Scenario& s, const CertifyRequest& 
     } else if (out.closed) {
       c.verdict = c.e1_bound < c.kb ? Verdict::kPass : Verdict::kFail;
       c.summary = "|e1| <= " + Num(c.e1_bound) + " " + unit + " (" + Num(c.e1_bound / c.kb, 3) +
-                  " kb) for all t, in the composite loop";
+                  " kb) for all t, in the composite loop (" + out.method + ")";
     } else {
       c.verdict = Verdict::kInconclusive;
-      c.summary = "not certified: the cascade certificate failed (" + why + ")";
+      c.summary = "not certified: the cascade certificate failed";
     }
     out.channels.push_back(std::move(c));
   }
@@ -746,30 +1092,18 @@ CascadeCertificate CertifyCascade(const sim::Scenario& s, const CertifyRequest& 
   }
 
   // CERT-CASCADE.
-  std::string loops;
-  for (const LoopGain& l : out.loops) loops += "; " + l.loop + " gain " + Num(l.gain);
-  const std::string radius = "spectral radius of the coupling's Jacobian " + Num(out.spectral_radius) + loops;
   if (!out.not_covered.empty()) {
     out.verdict = Verdict::kInconclusive;
     out.why = "outside the model: " + out.not_covered.front();
   } else if (!parts_ok) {
     out.verdict = Verdict::kInconclusive;
     out.why = why;
-  } else if (out.closed) {
-    out.verdict = Verdict::kPass;
-    out.why = "the small-gain loop closes: F(H) < H in every bound after " + std::to_string(out.iterations) +
-              " iterations (" + radius + ")";
   } else {
-    out.verdict = Verdict::kFail;
-    std::string worst;
-    for (const LoopGain& l : out.loops) {
-      if (l.gain >= 1.0) worst += "; the loop " + l.loop + " has gain " + Num(l.gain) + " >= 1 (by " + Num(l.gain - 1.0) + ")";
+    out.verdict = out.closed ? Verdict::kPass : Verdict::kFail;
+    out.why = out.closed ? "certified by the " + out.method + ": " : "refuted by every method: ";
+    for (std::size_t k = 0; k < out.methods.size(); ++k) {
+      out.why += (k ? "; " : "") + out.methods[k].name + " " + out.methods[k].why;
     }
-    if (out.spectral_radius >= 1.0) {
-      worst += "; the coupling's Jacobian has spectral radius " + Num(out.spectral_radius) + " >= 1 (by " +
-               Num(out.spectral_radius - 1.0) + ")";
-    }
-    out.why = "refuted: " + why + worst + " (" + radius + ")";
   }
   for (const ChannelCertificate& c : out.channels) {
     Requirement r;

@@ -27,6 +27,17 @@
 ///    phi_d', q2' = -wn^2 q1 - 2 zeta wn q2 = r''): six states (q1, q2, e1, e2, dtilde, z),
 ///    input phi_d'. Outputs: e1, the attitude error to the raw reference phi - phi_d = e1 +
 ///    q1, the rate phi' = e2 + q2 - c_a e1, and v.
+/// 2b. The joint loops (cascade, psi_d = 0): the position channel, the command filter (q, q')
+///    and the attitude channel that steers it as one linear part of 10 states, the coupling's
+///    linear part closed inside it: y is steered by roll with phi_d = v_y / g + rho1 and
+///    dv_y = g (phi - phi_d) ... exactly, (u1/m) uy(phi, theta, psi) - v_y = g (e1_roll + q) +
+///    rho2 - v_y; x by pitch with the signs of theta_d ~ -v_x / g. The remainders rho1 (the
+///    asin's and the thrust normalisation's rest) and rho2 ((u1/m - g) uy + g (uy - phi), by
+///    the mean-value theorem on the attitude box) are second order at hover: bounded from H
+///    like every other input. Altitude and yaw keep their own parts. The per-channel form
+///    (1, 2, 4) takes the loop gain of each path (the derivative phi_d' through the filter's
+///    lag, 2/wn, times the position law's v' per unit input error, about c_b): at the shipped
+///    gains that product is above 1, while the joint loop is well damped.
 /// 3. Every linear gain (output row c, input column b) as the rigorous L1 norm of c e^(At) b
 ///    (verify/peak_gain.h BoundResponse), the initial state's response by its rigorous sup.
 /// 4. The couplings on interval arithmetic (MPFR transcendentals): the attitude references'
@@ -44,6 +55,8 @@
 ///    limit of the law is checked inside the certified box (barrier clamp, |phi_d| and
 ///    |theta_d| below the attitude limit, the tilt guard, the thrust limits and floor, the
 ///    moment limits): if one may act, the certificate is refused, naming it.
+///    The per-channel form is tried first, the joint loops when it does not close; the first
+///    that closes certifies (each is sound on its own).
 /// 6. The loop gains, for the report: the Jacobian of F at the last H by finite differences,
 ///    its spectral radius and each attitude error's gain around its own loop (roll through
 ///    y, pitch through x). An estimate, beside the rigorous decision of 5.
@@ -88,7 +101,6 @@ struct LinearGain {
   std::string input;
   double upper{0};
   double estimate{0};
-  double input_bound{0};  ///< the input's bound at the certified H
 };
 
 /// One channel's part of the certificate.
@@ -112,6 +124,9 @@ struct ChannelCertificate {
   double v_rate_bound{0};    ///< |v'(t)| (position channels of the cascade)
   double attitude_error_bound{0};  ///< |angle - angle_d| (attitude channels)
   double rate_bound{0};      ///< |angle'| (attitude channels)
+  double rho1{0};            ///< joint loop: the attitude reference's remainder
+  double rho2{0};            ///< joint loop: the thrust direction's remainder
+  std::string part;          ///< "channel" or the joint loop it was bounded in
   std::vector<LinearGain> linear_gains;
   Verdict verdict{Verdict::kInconclusive};
   std::string summary;
@@ -119,8 +134,19 @@ struct ChannelCertificate {
 
 /// One named loop gain of the coupling (an estimate: finite differences of F).
 struct LoopGain {
-  std::string loop;   ///< "roll -> y -> roll", "pitch -> x -> pitch"
-  double gain{0};     ///< d(|angle - angle_d| bound) / d(its hypothesis) around the loop
+  std::string loop;   ///< "roll -> y -> roll", "pitch -> x -> pitch", or a joint loop's remainders
+  double gain{0};     ///< around the loop (per-channel), or the spectral radius of its hypotheses (joint)
+};
+
+/// One way of closing the loop (step 5): "per-channel small gain" (steps 1, 2, 4) or
+/// "joint loops" (step 2b).
+struct CertifyMethod {
+  std::string name;
+  bool closed{false};
+  int iterations{0};
+  std::string why;            ///< "closes: ..." or "fails: <the limit or the gain>"
+  double spectral_radius{0};  ///< of the finite-difference Jacobian of F at the last H
+  std::vector<LoopGain> loops;
 };
 
 /// One hypothesis of step 5: its value H_j and the bound F_j(H) it gives (F_j < H_j, or
@@ -139,7 +165,9 @@ struct CascadeCertificate {
   std::vector<std::string> not_covered;  ///< the scenario's features outside the model
   std::vector<std::string> assumptions;  ///< in words, what the certificate assumes
   std::vector<ChannelCertificate> channels;  ///< the active ones, model::Channel order
-  bool closed{false};         ///< F(H) < H in every component
+  bool closed{false};         ///< F(H) < H in every component, by `method`
+  std::string method;         ///< the method that decides (the first that closes, else the last tried)
+  std::vector<CertifyMethod> methods;  ///< every method tried
   int iterations{0};
   std::string why;            ///< what closed the loop, or which limit or product failed it
   double spectral_radius{0};  ///< of the finite-difference Jacobian of F at the last H
@@ -162,6 +190,14 @@ SquareMatrix ExactChannelMatrix(const controller::ChannelGains& gains);
 /// The attitude channel with its command filter (header step 2; rows and columns q1, q2, e1,
 /// e2, dtilde, z).
 SquareMatrix AttitudeWithFilterMatrix(const controller::ChannelGains& gains, double wn_rad_s, double zeta);
+
+/// The joint loop of header step 2b, rows and columns: the position channel's (e1, e2,
+/// dtilde, z) (0-3), the command filter's (q, q') (4, 5), the attitude channel's (e1, e2,
+/// dtilde, z) (6-9). sigma = +1 for y steered by roll (phi_d ~ v_y / g, dv_y ~ g (phi -
+/// phi_d)), -1 for x steered by pitch (theta_d ~ -v_x / g, dv_x ~ -g (theta - theta_d)); g the
+/// controller's gravity, ap the position channel's model damping.
+SquareMatrix JointLoopMatrix(const controller::ChannelGains& position, double ap, const controller::ChannelGains& attitude,
+                             double wn_rad_s, double zeta, double g, double sigma);
 
 /// An upper bound of max |psi'(e)| over |e| <= E, psi(e) = e tan(pi e^2 / (2 kb^2))^2:
 /// tan(s)^2 + 2 (pi E^2 / kb^2) tan(s) / cos(s)^2 at s = pi E^2 / (2 kb^2) (increasing in E);

@@ -77,8 +77,8 @@
 
 namespace tricert::verify {
 
-/// The largest state dimension of BoundResponse (the cascade of issue 16 part 2 fits).
-inline constexpr int kMaxPeakGainOrder = 8;
+/// The largest state dimension of BoundResponse (the joint loops of issue 16 part 2 have 10).
+inline constexpr int kMaxPeakGainOrder = 12;
 
 /// A real n x n matrix, row-major.
 struct SquareMatrix {

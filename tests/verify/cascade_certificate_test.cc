@@ -242,20 +242,9 @@ sim::Scenario HoverWith(const controller::ChannelGains& attitude, const controll
   return s;
 }
 
-// A planted pair with time-scale separation (fast attitude, slow position) closes the loop
-// on hover_certify, and every certified bound contains the flown signal (continuous mode,
-// the certificate's setting): |e1|, |phi - phi_d|, |v| and the x, y input error.
-TEST(CertifyCascade, ClosesWithTimeScaleSeparationAndContainsTheFlight) {
-  const sim::Scenario s = HoverWith({12.0, 12.0, 3.0, 0.05}, {0.5, 1.0, 2.0, 0.5});
-  const CascadeCertificate c = CertifyCascade(s, {});
-  ASSERT_TRUE(c.closed) << c.why;
-  EXPECT_EQ(c.verdict, Verdict::kPass);
-  ASSERT_EQ(c.requirements.size(), 7u);
-  EXPECT_EQ(c.requirements.back().id, "CERT-CASCADE");
-  EXPECT_EQ(Decide(c.requirements), Verdict::kPass);
-  EXPECT_LT(c.spectral_radius, 1.0);
-  ASSERT_EQ(c.loops.size(), 2u);
-  for (const LoopGain& l : c.loops) EXPECT_LT(l.gain, 1.0) << l.loop;
+/// Every certified bound contains the flown signal (continuous mode, the certificate's
+/// setting): |e1|, |phi - phi_d|, |v| and, certified per channel, the x, y input error.
+void ExpectContainsTheFlight(const sim::Scenario& s, const CascadeCertificate& c) {
   sim::RunOptions o;
   o.mode = sim::Mode::kContinuous;
   const sim::SimulationResult r = sim::Simulate(s, o);
@@ -273,28 +262,62 @@ TEST(CertifyCascade, ClosesWithTimeScaleSeparationAndContainsTheFlight) {
     EXPECT_LE(e1, ch.e1_bound * (1 + 1e-9) + 1e-12) << name;
     EXPECT_LT(ch.e1_bound, ch.kb) << name;
     EXPECT_LE(v, ch.v_bound * (1 + 1e-9) + 1e-12) << name;
-    if (i == 1 || i == 2) {
+    if ((i == 1 || i == 2) && ch.part == "channel") {
       EXPECT_LE(dv, ch.input_error * (1 + 1e-9) + 1e-12) << name;
     }
     if (i >= 3) {
       EXPECT_LE(dang, ch.attitude_error_bound * (1 + 1e-9) + 1e-12) << name;
     }
   }
-  // The roll disturbance drives y through the coupling: a nonzero bound there, and the
-  // flight moved y.
-  EXPECT_GT(c.channels[2].e1_bound, 0.0);
 }
 
-// The paper's attitude gains with a fast position loop (no time-scale separation): the
-// certificate refuses and names the failing loop and its gain.
-TEST(CertifyCascade, RefusesAPlantedPairWithoutTimeScaleSeparation) {
-  const sim::Scenario s = HoverWith(kAttitude, {2.0, 6.0, 10.0, 0.1});
+// A planted pair with time-scale separation (fast attitude, slow position): the per-channel
+// small-gain form closes the loop on hover_certify, and its bounds contain the flight.
+TEST(CertifyCascade, PerChannelFormClosesWithTimeScaleSeparation) {
+  const sim::Scenario s = HoverWith({12.0, 12.0, 3.0, 0.05}, {0.5, 1.0, 2.0, 0.5});
+  const CascadeCertificate c = CertifyCascade(s, {});
+  ASSERT_TRUE(c.closed) << c.why;
+  EXPECT_EQ(c.method, "per-channel small gain");
+  EXPECT_EQ(c.verdict, Verdict::kPass);
+  ASSERT_EQ(c.requirements.size(), 7u);
+  EXPECT_EQ(c.requirements.back().id, "CERT-CASCADE");
+  EXPECT_EQ(Decide(c.requirements), Verdict::kPass);
+  EXPECT_LT(c.spectral_radius, 1.0);
+  ASSERT_EQ(c.loops.size(), 2u);
+  for (const LoopGain& l : c.loops) EXPECT_LT(l.gain, 1.0) << l.loop;
+  // The roll disturbance drives y through the coupling: a nonzero bound there.
+  EXPECT_GT(c.channels[2].e1_bound, 0.0);
+  ExpectContainsTheFlight(s, c);
+}
+
+// Table 3's attitude gains with this project's position gains (no time-scale separation):
+// the per-channel form refuses and names its failing loop gain (>= 1); the joint loops,
+// closed exactly in their linear parts, certify, and contain the flight.
+TEST(CertifyCascade, PerChannelFormRefusesTable3GainsTheJointLoopsCertifyThem) {
+  const sim::Scenario s = HoverWith(kAttitude, kPosition);
+  const CascadeCertificate c = CertifyCascade(s, {});
+  ASSERT_EQ(c.methods.size(), 2u);
+  EXPECT_EQ(c.methods[0].name, "per-channel small gain");
+  EXPECT_FALSE(c.methods[0].closed);
+  ASSERT_EQ(c.methods[0].loops.size(), 2u);
+  EXPECT_GE(c.methods[0].loops[0].gain, 1.0);
+  EXPECT_NE(c.methods[0].why.find(">= 1 (by"), std::string::npos) << c.methods[0].why;
+  EXPECT_TRUE(c.methods[1].closed) << c.methods[1].why;
+  EXPECT_EQ(c.method, "joint loops");
+  EXPECT_EQ(c.verdict, Verdict::kPass);
+  for (const LoopGain& l : c.loops) EXPECT_LT(l.gain, 0.2) << l.loop;  // second-order remainders at hover
+  ExpectContainsTheFlight(s, c);
+}
+
+// A slow attitude loop under a fast position loop: the joint loop's linear part is not
+// Hurwitz (the cascade is unstable at hover) and the per-channel gain is far above 1: refuted.
+TEST(CertifyCascade, RefusesAPlantedUnstablePair) {
+  const sim::Scenario s = HoverWith({1.0, 0.6, 1.1, 1.0}, {5.0, 10.0, 20.0, 0.05});
   const CascadeCertificate c = CertifyCascade(s, {});
   EXPECT_FALSE(c.closed);
   EXPECT_EQ(c.verdict, Verdict::kFail);
   EXPECT_EQ(Decide(c.requirements), Verdict::kFail);
-  ASSERT_EQ(c.loops.size(), 2u);
-  EXPECT_GE(std::max(c.loops[0].gain, c.loops[1].gain), 1.0);
+  EXPECT_NE(c.why.find("unstable"), std::string::npos) << c.why;
   EXPECT_NE(c.why.find(">= 1 (by"), std::string::npos) << c.why;
   for (const ChannelCertificate& ch : c.channels) EXPECT_EQ(ch.verdict, Verdict::kInconclusive);
 }

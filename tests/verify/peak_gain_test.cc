@@ -338,8 +338,8 @@ TEST(PeakGainTest, EightStateCascadeLikeSystemIsBounded) {
   }
   EXPECT_GE(r.l1_upper, est);
   EXPECT_LE(r.l1_upper / est - 1.0, 1e-5) << r.l1_upper << " vs " << est;
-  // AND orders outside [1, 8] are refused
-  EXPECT_THROW(CertifyContraction(SquareMatrix(9)), std::invalid_argument);
+  // AND orders outside [1, kMaxPeakGainOrder] are refused
+  EXPECT_THROW(CertifyContraction(SquareMatrix(kMaxPeakGainOrder + 1)), std::invalid_argument);
 }
 
 TEST(PeakGainTest, SectorBoundEnclosesDeltaAndIsInfiniteAtTheBarrier) {
