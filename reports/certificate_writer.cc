@@ -20,7 +20,7 @@ json ChannelEvidence(const verify::ChannelCertificate& c, bool position_only) {
   json gains = json::array();
   for (const verify::LinearGain& g : c.linear_gains) {
     gains.push_back({{"output", g.output}, {"input", g.input}, {"gain_upper", Num(g.upper)},
-                     {"gain_estimate", Num(g.estimate)}, {"input_bound", Num(g.input_bound)}});
+                     {"gain_estimate", Num(g.estimate)}});
   }
   json ev = {{"channel", model::ChannelName(c.channel)},
              {"unit", model::ChannelUnit(c.channel)},
@@ -38,7 +38,12 @@ json ChannelEvidence(const verify::ChannelCertificate& c, bool position_only) {
              {"input_noise_bound", Num(c.input_noise)},
              {"initial_state", c.x0},
              {"contraction_rate_per_s", c.mu},
+             {"bounded_in", c.part},
              {"linear_gains", gains}};
+  if (c.part != "channel") {
+    ev["rho1_bound"] = Num(c.rho1);
+    ev["rho2_bound"] = Num(c.rho2);
+  }
   if (c.channel < 3 && !position_only) ev["v_rate_bound"] = Num(c.v_rate_bound);
   if (c.channel >= 3) {
     ev["attitude_error_bound"] = Num(c.attitude_error_bound);
@@ -54,7 +59,16 @@ json CascadeEvidence(const verify::CascadeCertificate& c) {
   }
   json loops = json::array();
   for (const verify::LoopGain& l : c.loops) loops.push_back({{"loop", l.loop}, {"gain", Num(l.gain)}});
+  json methods = json::array();
+  for (const verify::CertifyMethod& m : c.methods) {
+    json ml = json::array();
+    for (const verify::LoopGain& l : m.loops) ml.push_back({{"loop", l.loop}, {"gain", Num(l.gain)}});
+    methods.push_back({{"name", m.name}, {"closed", m.closed}, {"iterations", m.iterations}, {"why", m.why},
+                       {"spectral_radius", Num(m.spectral_radius)}, {"loop_gains", ml}});
+  }
   json ev = {{"closed", c.closed},
+             {"method", c.method},
+             {"methods", methods},
              {"iterations", c.iterations},
              {"why", c.why},
              {"plant", c.position_only ? "position_only" : "cascade"},

@@ -32,6 +32,7 @@ const std::vector<KindInfo>& Kinds() {
       {StageKind::kMonteCarlo, "montecarlo", {"campaign", "threads", "required"}},
       {StageKind::kNumerics, "numerics", {"scenario", "samples", "required"}},
       {StageKind::kFirmwareCheck, "firmware_check", {"scenario", "required"}},
+      {StageKind::kCertify, "certify", {"scenario", "gains", "required"}},
   };
   return kKinds;
 }

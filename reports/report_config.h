@@ -27,9 +27,10 @@ enum class StageKind {
   kMonteCarlo,     ///< a Monte-Carlo campaign (montecarlo::RunCampaign, Summarise, Recheck)
   kNumerics,       ///< the firmware's float32 error analysis (issue 13)
   kFirmwareCheck,  ///< the firmware build's checks (issue 13)
+  kCertify,        ///< the small-gain certificate of the whole cascade (verify::CertifyCascade)
 };
 
-/// "compare", "flight", "gains", "prove", "montecarlo", "numerics", "firmware_check".
+/// "compare", "flight", "gains", "prove", "montecarlo", "numerics", "firmware_check", "certify".
 const char* StageKindName(StageKind k) noexcept;
 
 /// Which of the paper's figures a stage's flights redraw (doc 06: "the paper's own figures
@@ -46,9 +47,9 @@ struct StageConfig {
   StageKind kind{StageKind::kFlight};
   std::string title;        ///< for the report ("" = the id)
   std::string where;        ///< "file:line:col: " of the stage's table, for messages
-  std::filesystem::path scenario;  ///< compare, flight, gains, prove: the scenario file
+  std::filesystem::path scenario;  ///< compare, flight, gains, prove, certify: the scenario file
   std::filesystem::path campaign;  ///< montecarlo: the campaign file
-  std::string gains;        ///< flight, gains, prove: a gain set ("" = the scenario's default)
+  std::string gains;        ///< flight, gains, prove, certify: a gain set ("" = the scenario's default)
   /// compare: the controller whose requirements decide ("" = the scenario's default gain
   /// set); the others are the paper's baselines, reported but not deciding.
   std::string candidate;

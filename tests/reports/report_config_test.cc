@@ -31,7 +31,7 @@ std::string ErrorOf(const std::string& text) {
 TEST(ReportConfigTest, TheShippedDefaultLoadsWithEveryStageKind) {
   const auto c = LoadReportConfig(kSource + "/scenarios/default_report.toml");
   EXPECT_EQ(c.name, "default_report");
-  bool kinds[7] = {};
+  bool kinds[8] = {};
   for (const auto& s : c.stages) kinds[static_cast<int>(s.kind)] = true;
   for (bool k : kinds) EXPECT_TRUE(k);
   EXPECT_EQ(c.hash.rfind("fnv1a64:", 0), 0u);

@@ -78,7 +78,9 @@ class ReportE2eTest : public ::testing::Test {
           "[[stage]]\nid = \"gains_bs\"\nkind = \"gains\"\nscenario = \"" + kSource + "/scenarios/paper_case1.toml\"\n"
           "gains = \"BS\"\n"
           "[[stage]]\nid = \"firmware_check\"\nkind = \"firmware_check\"\nscenario = \"" + kSource +
-          "/scenarios/paper_case1.toml\"\n");
+          "/scenarios/paper_case1.toml\"\n"
+          "[[stage]]\nid = \"certify_case2\"\nkind = \"certify\"\nscenario = \"" + kSource +
+          "/scenarios/paper_case2.toml\"\nrequired = false\n");
     rc_ = Sh(Quote(kBinary) + " report " + Quote((root_ / "small.toml").string()) + " --out " + Quote(out_.string()) + " > " +
              Quote((root_ / "stdout.txt").string()) + " 2>&1");
   }
@@ -106,6 +108,21 @@ TEST_F(ReportE2eTest, ThePlantedFailureFailsTheReportInJsonHtmlAndJunit) {
     if (q["id"] == "firmware_check.FIRMWARE") EXPECT_EQ(q["verdict"], "pass") << q["summary"];
   }
   EXPECT_TRUE(found);
+  // the cascade certificate's stage: its requirements (not deciding here), its file and its claim
+  int cert = 0;
+  for (const auto& q : doc["requirements"]) {
+    const std::string id = q["id"];
+    if (id.rfind("certify_case2.CERT-", 0) == 0) {
+      ++cert;
+      EXPECT_FALSE(q["required"].get<bool>());
+      EXPECT_EQ(q["evidence"]["file"], "stages/certify_case2/certificate.json");
+    }
+  }
+  EXPECT_EQ(cert, 4);  // altitude, x, y, CASCADE
+  EXPECT_TRUE(fs::exists(out_ / "stages" / "certify_case2" / "certificate.json"));
+  bool claim = false;
+  for (const auto& c : doc["claims"]) claim = claim || c["id"] == "THEOREM1-COMPOSITE-certify_case2";
+  EXPECT_TRUE(claim);
   const std::string junit = Read(out_ / "junit.xml");
   EXPECT_TRUE(std::regex_search(junit, std::regex("name=\"gains_bs\\.GAINS\" time=\"0\">\\s*<failure type=\"fail\"")));
   EXPECT_TRUE(std::regex_search(junit, std::regex("name=\"gains_iaobs\\.GAINS\" time=\"0\"/>")));

@@ -30,11 +30,13 @@
 #include "montecarlo/runner.h"
 #include "montecarlo/statistics.h"
 #include "reports/campaign_writer.h"
+#include "reports/certificate_writer.h"
 #include "reports/numerics_writer.h"
 #include "reports/compare_writer.h"
 #include "reports/proof_writer.h"
 #include "reports/run_writer.h"
 #include "sim/scenario.h"
+#include "verify/cascade_certificate.h"
 #include "verify/check_flight.h"
 #include "verify/compare.h"
 #include "verify/prove.h"
@@ -116,6 +118,7 @@ struct StageOutcome {
   std::vector<verify::FlightMetrics> metrics;
   std::vector<controller::GainAnalysis> gains;
   std::optional<verify::ChannelProof> proof;
+  std::optional<verify::CascadeCertificate> certificate;
   std::optional<montecarlo::CampaignSummary> campaign;
   std::optional<firmware::NumericsReport> numerics;
 };
@@ -149,12 +152,17 @@ PreparedStage Prepare(const StageConfig& cfg) {
   const std::string where = cfg.where + "stage '" + cfg.id + "': ";
   try {
     if (cfg.kind == StageKind::kCompare || cfg.kind == StageKind::kFlight || cfg.kind == StageKind::kGains ||
-        cfg.kind == StageKind::kProve) {
+        cfg.kind == StageKind::kProve || cfg.kind == StageKind::kCertify) {
       p.scenario = sim::LoadScenario(cfg.scenario);
       const sim::Scenario& s = *p.scenario;
       const std::string& name = cfg.kind == StageKind::kCompare ? cfg.candidate : cfg.gains;
       if (s.IsPid(name) && cfg.kind != StageKind::kFlight && cfg.kind != StageKind::kCompare) {
         throw ConfigError("gains = \"PID\": expected a BLF gain set (the PID baseline has no gain conditions)");
+      }
+      if (cfg.kind == StageKind::kCertify) {
+        verify::CertifyRequest r;
+        r.gains = name;
+        verify::Validate(r, s);
       }
       p.gains = s.IsPid(name) ? name : s.Gains(name).name;
       if (const auto why = s.SkipReason(p.gains)) throw ConfigError("\"" + p.gains + "\" cannot fly " + s.name + ": " + *why);
@@ -312,6 +320,43 @@ StageOutcome RunGains(const PreparedStage& p) {
   x.evidence_file = "result.json";
   x.evidence_field = "stages[id=" + cfg.id + "].result.channels";
   st.requirements.push_back(x);
+  return st;
+}
+
+/// The cascade certificate (issue 16 part 2): certificate.json, and one requirement per
+/// CERT-<ch> and CERT-CASCADE, the stage's id in front.
+StageOutcome RunCertify(const PreparedStage& p, const ReportJobOptions& o) {
+  const StageConfig& cfg = *p.cfg;
+  StageOutcome st;
+  verify::CertifyRequest r;
+  r.gains = p.gains;
+  verify::CascadeCertificate c = verify::CertifyCascade(*p.scenario, r);
+  const fs::path file = fs::path("stages") / cfg.id / "certificate.json";
+  WriteFileAtomically(PathUnder(o.out, file), reports::CertificateJson(*p.scenario, c).dump(2) + "\n");
+  st.files.push_back(Rel(file));
+  for (const verify::Requirement& q : c.requirements) {
+    ReportRequirement x;
+    x.id = cfg.id + "." + q.id;
+    x.stage = cfg.id;
+    x.check = CheckOf(q.kind);
+    x.requires_ = q.requires_;
+    x.source = q.source;
+    x.verdict = q.verdict;
+    x.required = cfg.required;
+    x.summary = q.summary;
+    x.evidence_file = Rel(file);
+    x.evidence_field = "requirements[id=" + q.id + "].evidence";
+    st.requirements.push_back(x);
+  }
+  json channels = json::object();
+  for (const verify::ChannelCertificate& ch : c.channels) {
+    channels[model::ChannelName(ch.channel)] = {{"verdict", verify::VerdictName(ch.verdict)},
+                                                {"e1_bound", ch.e1_bound}, {"kb", ch.kb}};
+  }
+  st.result = {{"scenario", c.scenario}, {"gains", c.gains}, {"verdict", verify::VerdictName(c.verdict)},
+               {"method", c.method}, {"closed", c.closed}, {"why", c.why}, {"channels", channels},
+               {"certificate", Rel(file)}};
+  st.certificate = std::move(c);
   return st;
 }
 
@@ -534,6 +579,7 @@ StageOutcome RunStage(const PreparedStage& p, const ReportJobOptions& o, int thr
     case StageKind::kMonteCarlo: st = RunMonteCarlo(p, o, threads); break;
     case StageKind::kNumerics: st = RunNumerics(p, o); break;
     case StageKind::kFirmwareCheck: st = RunFirmwareCheck(p, o); break;
+    case StageKind::kCertify: st = RunCertify(p, o); break;
   }
   st.run = true;
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -690,6 +736,27 @@ std::vector<Claim> Claims(const std::vector<const StageConfig*>& cfgs, const std
     c.status = p.verdict == Verdict::kPass ? ClaimStatus::kSupported
                : p.verdict == Verdict::kFail ? ClaimStatus::kContradicted : ClaimStatus::kNotChecked;
     c.evidence.push_back("stages/" + cfgs[k]->id + "/proof.json");
+    claims.push_back(c);
+  }
+  // Theorem 1 (1) for the composite loop: the cascade certificates.
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    if (cfgs[k]->kind != StageKind::kCertify || !st[k].certificate) continue;
+    const verify::CascadeCertificate& cc = *st[k].certificate;
+    Claim c;
+    c.id = "THEOREM1-COMPOSITE-" + cfgs[k]->id;
+    c.paper = "Theorem 1 (1): every tracking error of the closed loop (all channels together, " + cc.scenario + ", " +
+              cc.gains + ") stays inside its barrier";
+    c.rule = "tricert certify closes the composite loop (CERT-CASCADE passes) and every CERT-<ch> bound is below kb";
+    std::string bounds;
+    for (const verify::ChannelCertificate& ch : cc.channels) {
+      bounds += std::string(bounds.empty() ? "" : ", ") + model::ChannelName(ch.channel) + " " +
+                FormatMeasured(ch.e1_bound / ch.kb, 3) + " kb";
+    }
+    c.found = std::string(cc.closed ? "certified by the " + cc.method + ": " + bounds : cc.why);
+    // A certificate that does not close does not contradict the claim (it may be the method's
+    // conservatism): the claim is then not checked.
+    c.status = cc.verdict == Verdict::kPass ? ClaimStatus::kSupported : ClaimStatus::kNotChecked;
+    c.evidence.push_back("stages/" + cfgs[k]->id + "/certificate.json");
     claims.push_back(c);
   }
   // Table 3: the gains.
