@@ -165,6 +165,49 @@ TEST(AttitudeWithFilterMatrix, IsTheFilteredClosedLoop) {
 
 // The stiff attitude part (wn^2 = 400 in A) is certified at the certificate's resolution,
 // and its rigorous L1 norm sits just above the plain trapezoid.
+// The joint loop's matrix is the cascade's linearisation at hover: a hover_certify flight
+// with its roll disturbance scaled down 1000 times (the remainders rho1, rho2 and psi are
+// then of second order and below) against the linear part driven by the same d' from rest:
+// e1 of y and of roll agree to 1e-4 of their peaks (measured: 6e-6 and 2.4e-5).
+TEST(JointLoopMatrix, IsTheCascadesLinearisationAtHover) {
+  sim::Scenario s = sim::LoadScenario(kDir + "/scenarios/hover_certify.toml");
+  for (auto& t : s.disturbance.terms[3]) t.sin_amp *= 1e-3;
+  const double amp = s.disturbance.terms[3].front().sin_amp, w = s.disturbance.terms[3].front().w_rad_s;
+  const sim::GainSet& gs = s.Gains("");
+  sim::RunOptions o;
+  o.mode = sim::Mode::kContinuous;
+  const sim::SimulationResult r = sim::Simulate(s, o);
+  ASSERT_TRUE(r.integration_ok);
+  const controller::ControllerConfig cc = s.ControllerFor(gs);
+  const std::array<double, 6> damping = s.ModelDamping();
+  const SquareMatrix a = JointLoopMatrix(gs.channel[2], damping[2], gs.channel[3], cc.command_filter_wn_rad_s,
+                                         cc.command_filter_zeta, cc.gravity_m_s2, 1.0);
+  std::vector<double> x(10, 0.0);
+  const auto f = [&](double t, const std::vector<double>& v) {
+    std::vector<double> y = MatVec(a, v);
+    y[8] += amp * w * std::cos(w * t);  // d' of roll into its dtilde
+    return y;
+  };
+  const double h = 1e-3;
+  double peak_y = 0, peak_r = 0, err_y = 0, err_r = 0;
+  std::size_t k = 0;
+  for (int step = 0; k < r.samples.size(); ++step) {
+    const double t = step * h;
+    if (std::abs(t - r.samples[k].t) < h / 2) {
+      peak_y = std::max(peak_y, std::abs(r.samples[k].e1_true[2]));
+      peak_r = std::max(peak_r, std::abs(r.samples[k].e1_true[3]));
+      err_y = std::max(err_y, std::abs(r.samples[k].e1_true[2] - x[0]));
+      err_r = std::max(err_r, std::abs(r.samples[k].e1_true[3] - x[6]));
+      ++k;
+    }
+    Rk4(f, t, h, &x);
+  }
+  ASSERT_GT(peak_y, 0.0);
+  ASSERT_GT(peak_r, 0.0);
+  EXPECT_LT(err_y, 1e-4 * peak_y) << err_y << " of " << peak_y;
+  EXPECT_LT(err_r, 1e-4 * peak_r) << err_r << " of " << peak_r;
+}
+
 TEST(AttitudeWithFilterMatrix, ItsGainsAreCertified) {
   const SquareMatrix a = AttitudeWithFilterMatrix(kAttitude, 20.0, 1.0);
   const Contraction k = CertifyContraction(a);
