@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <complex>
+#include <functional>
+#include <span>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -68,32 +70,37 @@ bool BoundAll(const PeakGainOptions& o, LinearPart* p, std::string* why) {
   p->estimate = p->gain;
   p->init.assign(p->rows.size(), 0.0);
   p->init_extra.assign(p->rows.size(), 0.0);
-  for (std::size_t r = 0; r < p->rows.size(); ++r) {
-    for (std::size_t c = 0; c < p->cols.size(); ++c) {
-      const ResponseBound b = BoundResponse(p->a, p->k, p->rows[r], p->cols[c], o);
-      if (!b.certified) {
-        *why = "the gain " + p->in[c] + " -> " + p->out[r] + " is not certified: " + b.why;
+  std::vector<std::span<const double>> rows;
+  for (const std::vector<double>& r : p->rows) rows.emplace_back(r);
+  // One propagation per input column (or initial state) for all the output rows.
+  const auto respond = [&](const std::vector<double>& x0, const std::string& what,
+                           const std::function<void(std::size_t, const ResponseBound&)>& take) {
+    const std::vector<ResponseBound> b = BoundResponses(p->a, p->k, rows, x0, o);
+    for (std::size_t r = 0; r < b.size(); ++r) {
+      if (!b[r].certified) {
+        *why = what + " -> " + p->out[r] + " is not certified: " + b[r].why;
         return false;
       }
-      p->gain[r][c] = b.l1_upper;
-      p->estimate[r][c] = b.l1_estimate;
+      take(r, b[r]);
     }
-    if (nonzero(p->x0)) {
-      const ResponseBound b = BoundResponse(p->a, p->k, p->rows[r], p->x0, o);
-      if (!b.certified) {
-        *why = "the initial state's response of " + p->out[r] + " is not certified: " + b.why;
-        return false;
-      }
-      p->init[r] = b.sup_upper;
+    return true;
+  };
+  for (std::size_t c = 0; c < p->cols.size(); ++c) {
+    if (!respond(p->cols[c], "the gain " + p->in[c], [&](std::size_t r, const ResponseBound& b) {
+          p->gain[r][c] = b.l1_upper;
+          p->estimate[r][c] = b.l1_estimate;
+        })) {
+      return false;
     }
-    if (!p->extra_x0.empty() && nonzero(p->extra_x0)) {
-      const ResponseBound b = BoundResponse(p->a, p->k, p->rows[r], p->extra_x0, o);
-      if (!b.certified) {
-        *why = "the initial filter offset's response of " + p->out[r] + " is not certified: " + b.why;
-        return false;
-      }
-      p->init_extra[r] = b.sup_upper;
-    }
+  }
+  if (nonzero(p->x0) &&
+      !respond(p->x0, "the initial state's response", [&](std::size_t r, const ResponseBound& b) { p->init[r] = b.sup_upper; })) {
+    return false;
+  }
+  if (!p->extra_x0.empty() && nonzero(p->extra_x0) &&
+      !respond(p->extra_x0, "the initial filter offset's response",
+               [&](std::size_t r, const ResponseBound& b) { p->init_extra[r] = b.sup_upper; })) {
+    return false;
   }
   return true;
 }

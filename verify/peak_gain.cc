@@ -347,17 +347,22 @@ void Validate(const PeakGainOptions& o, std::string_view where) {
                1000000000);
 }
 
-ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::span<const double> c,
-                            std::span<const double> x0, const PeakGainOptions& o, bool record_steps) {
+std::vector<ResponseBound> BoundResponses(const SquareMatrix& a, const Contraction& k,
+                                          std::span<const std::span<const double>> rows, std::span<const double> x0,
+                                          const PeakGainOptions& o, bool record_steps) {
   CheckOrder(a.n);
   Validate(o, "peak_gain");
   const int n = a.n;
   const auto un = static_cast<std::size_t>(n);
-  if (c.size() != un || x0.size() != un) throw std::invalid_argument("peak gain: c and x0 must have the order of A");
-  ResponseBound r;
+  const std::size_t nr = rows.size();
+  if (x0.size() != un) throw std::invalid_argument("peak gain: c and x0 must have the order of A");
+  for (const auto& c : rows) {
+    if (c.size() != un) throw std::invalid_argument("peak gain: c and x0 must have the order of A");
+  }
+  std::vector<ResponseBound> out(nr);
   if (!k.verified || k.p.n != n) {
-    r.why = "no verified contraction of A: " + k.why;
-    return r;
+    for (ResponseBound& r : out) r.why = "no verified contraction of A: " + k.why;
+    return out;
   }
   const bool zero = std::all_of(x0.begin(), x0.end(), [](double v) { return v == 0.0; });
   double norm_a = 0.0;
@@ -366,17 +371,28 @@ ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::sp
     for (int j = 0; j < n; ++j) row += std::abs(a(i, j));
     norm_a = std::max(norm_a, row);
   }
-  r.dt = o.step_scale / norm_a;  // norm_a > 0: a zero A is not Hurwitz
+  const double dt = o.step_scale / norm_a;  // norm_a > 0: a zero A is not Hurwitz
+  for (ResponseBound& r : out) r.dt = dt;
   if (zero) {
-    r.certified = true;
-    r.why = "x0 = 0: the response is 0";
-    return r;
+    for (ResponseBound& r : out) {
+      r.certified = true;
+      r.why = "x0 = 0: the response is 0";
+    }
+    return out;
   }
 
-  const double dt = r.dt;
-  double err = 0.0, sum = 0.0, sup = 0.0, est = 0.0;
-  bool done = false;
+  /// One output row's running sums (the state, its error and the steps are shared).
+  struct Row {
+    std::array<UI, kMaxPeakGainOrder> ca{}, cr{}, cg{};
+    double cn{0}, apriori{0};
+    double sum{0}, sup{0}, est{0}, h_prev{0};
+    bool done{false};
+    std::size_t steps{0};
+  };
+  std::vector<Row> rs(nr);
+  double err = 0.0;
   std::size_t step = 0;
+  std::size_t open = nr;
   {
     const UpwardRoundingScope upward;
     const ExpParts<UI> e = EncloseExpT<UI>(a, dt, o.taylor_order);
@@ -392,26 +408,6 @@ ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::sp
       w[q] = AddUp(rad, MulUp(gamma, std::abs(mid[q])));
     }
     const double eta = 2.0 * n * std::numeric_limits<double>::denorm_min();  // exact
-    // Step 3's rows: c e^(A s) x = c x + s (c A x) + c R(s) x with R(s) = e^(A s) - I - s A in
-    // over_tail, so the first-order part's range over the step is exact (its two ends) and
-    // only the O(dt^2) rest is an interval product with the point.
-    std::array<UI, kMaxPeakGainOrder> ca{}, cr{}, cg{};
-    UI c2(0.0);
-    for (int j = 0; j < n; ++j) {
-      UI sa(0.0), sr(0.0), sg(0.0);
-      for (int i = 0; i < n; ++i) {
-        const double ci = c[static_cast<std::size_t>(i)];
-        sa += UI(a(i, j)) * ci;
-        sr += e.over_tail(i, j) * ci;
-        sg += e.integral(i, j) * ci;
-      }
-      ca[static_cast<std::size_t>(j)] = sa * UI(dt);
-      cr[static_cast<std::size_t>(j)] = sr;
-      cg[static_cast<std::size_t>(j)] = sg;
-      c2 += bn::square(UI(c[static_cast<std::size_t>(j)]));
-    }
-    // ||c||_(P^-1) <= ||c||_2 / sqrt(lambda_min), ||v||_P <= sqrt(lambda_max) ||v||_2.
-    const double cn = (bn::sqrt(c2) / bn::sqrt(UI(k.lambda_min_lower))).upper();
     const double smax = bn::sqrt(UI(k.lambda_max_upper)).upper();
     const double decay = MpfrExp(-(UI(k.mu) * UI(dt)).lower(), RoundDir::kUp);
     const double inv_mu = (UI(1.0) / UI(k.mu)).upper();
@@ -421,85 +417,138 @@ ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::sp
     std::array<double, kMaxPeakGainOrder> x{}, xn{};
     std::copy(x0.begin(), x0.end(), x.begin());
     const std::span<const double> xs(x.data(), un);
-    // A-priori bounds: the scale below which a tail is negligible whatever the sum.
-    const double apriori = MulUp(MulUp(cn, PNormUpper(pi, xs)), inv_mu);
-    double h_prev = 0.0;
-    for (int i = 0; i < n; ++i) h_prev += c[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)];
-    r.sup_estimate = std::abs(h_prev);
-    constexpr std::size_t kCheckEvery = 64;
-    for (; step <= o.max_steps; ++step) {
-      if (step % kCheckEvery == 0) {
-        const double tail_sup = MulUp(cn, AddUp(PNormUpper(pi, xs), err));
-        const double tail = MulUp(tail_sup, inv_mu);
-        if ((tail <= o.tail_fraction * sum || tail <= 1e-12 * apriori) && (tail_sup <= sup || tail <= 1e-12 * apriori)) {
-          r.tail = tail;
-          r.tail_sup = tail_sup;
-          sup = std::max(sup, tail_sup);
-          sum = AddUp(sum, tail);
-          done = true;
-          break;
+    const double x0_p = PNormUpper(pi, xs);
+    for (std::size_t ri = 0; ri < nr; ++ri) {
+      const std::span<const double> c = rows[ri];
+      Row& row = rs[ri];
+      // Step 3's rows: c e^(A s) x = c x + s (c A x) + c R(s) x with R(s) = e^(A s) - I - s A
+      // in over_tail, so the first-order part's range over the step is exact (its two ends)
+      // and only the O(dt^2) rest is an interval product with the point.
+      UI c2(0.0);
+      for (int j = 0; j < n; ++j) {
+        UI sa(0.0), sr(0.0), sg(0.0);
+        for (int i = 0; i < n; ++i) {
+          const double ci = c[static_cast<std::size_t>(i)];
+          sa += UI(a(i, j)) * ci;
+          sr += e.over_tail(i, j) * ci;
+          sg += e.integral(i, j) * ci;
         }
+        row.ca[static_cast<std::size_t>(j)] = sa * UI(dt);
+        row.cr[static_cast<std::size_t>(j)] = sr;
+        row.cg[static_cast<std::size_t>(j)] = sg;
+        c2 += bn::square(UI(c[static_cast<std::size_t>(j)]));
+      }
+      // ||c||_(P^-1) <= ||c||_2 / sqrt(lambda_min), ||v||_P <= sqrt(lambda_max) ||v||_2.
+      row.cn = (bn::sqrt(c2) / bn::sqrt(UI(k.lambda_min_lower))).upper();
+      // A-priori bounds: the scale below which a tail is negligible whatever the sum.
+      row.apriori = MulUp(MulUp(row.cn, x0_p), inv_mu);
+      for (int i = 0; i < n; ++i) row.h_prev += c[static_cast<std::size_t>(i)] * x[static_cast<std::size_t>(i)];
+      out[ri].sup_estimate = std::abs(row.h_prev);
+    }
+    constexpr std::size_t kCheckEvery = 64;
+    for (; step <= o.max_steps && open > 0; ++step) {
+      if (step % kCheckEvery == 0) {
+        const double xp = PNormUpper(pi, xs);
+        for (std::size_t ri = 0; ri < nr; ++ri) {
+          Row& row = rs[ri];
+          if (row.done) continue;
+          const double tail_sup = MulUp(row.cn, AddUp(xp, err));
+          const double tail = MulUp(tail_sup, inv_mu);
+          if ((tail <= o.tail_fraction * row.sum || tail <= 1e-12 * row.apriori) &&
+              (tail_sup <= row.sup || tail <= 1e-12 * row.apriori)) {
+            out[ri].tail = tail;
+            out[ri].tail_sup = tail_sup;
+            row.sup = std::max(row.sup, tail_sup);
+            row.sum = AddUp(row.sum, tail);
+            row.done = true;
+            row.steps = step;
+            out[ri].final_error = err;
+            --open;
+          }
+        }
+        if (open == 0) break;
       }
       if (step == o.max_steps) break;
-      // Step 3: the sup over [t_k, t_k + dt] and the step's integral.
-      UI h0(0.0), h1(0.0), y(0.0);
-      for (std::size_t j = 0; j < un; ++j) {
-        h0 += UI(c[j]) * x[j];
-        h1 += ca[j] * x[j];
-        y += cr[j] * x[j];
-      }
-      const UI h_end = h0 + h1;
-      y += UI(std::min(h0.lower(), h_end.lower()), std::max(h0.upper(), h_end.upper()));
-      const double extra = MulUp(cn, err);
-      const double ymag = AddUp(Mag(y), extra);
-      sup = std::max(sup, ymag);
-      if (y.lower() > 0.0 || y.upper() < 0.0) {
-        UI z(0.0);
-        for (std::size_t j = 0; j < un; ++j) z += cg[j] * x[j];
-        sum = AddUp(sum, AddUp(Mag(z), MulUp(dt, extra)));
-      } else {
-        sum = AddUp(sum, MulUp(dt, ymag));
-        ++r.sign_change_steps;
-      }
-      if (record_steps) {
-        r.step_sup.push_back(ymag);
-        r.partial_l1.push_back(sum);
+      // Step 3: per open row, the sup over [t_k, t_k + dt] and the step's integral.
+      const double cerr = err;
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Row& row = rs[ri];
+        if (row.done) continue;
+        const std::span<const double> c = rows[ri];
+        UI h0(0.0), h1(0.0), y(0.0);
+        for (std::size_t j = 0; j < un; ++j) {
+          h0 += UI(c[j]) * x[j];
+          h1 += row.ca[j] * x[j];
+          y += row.cr[j] * x[j];
+        }
+        const UI h_end = h0 + h1;
+        y += UI(std::min(h0.lower(), h_end.lower()), std::max(h0.upper(), h_end.upper()));
+        const double extra = MulUp(row.cn, cerr);
+        const double ymag = AddUp(Mag(y), extra);
+        row.sup = std::max(row.sup, ymag);
+        if (y.lower() > 0.0 || y.upper() < 0.0) {
+          UI z(0.0);
+          for (std::size_t j = 0; j < un; ++j) z += row.cg[j] * x[j];
+          row.sum = AddUp(row.sum, AddUp(Mag(z), MulUp(dt, extra)));
+        } else {
+          row.sum = AddUp(row.sum, MulUp(dt, ymag));
+          ++out[ri].sign_change_steps;
+        }
+        if (record_steps) {
+          out[ri].step_sup.push_back(ymag);
+          out[ri].partial_l1.push_back(row.sum);
+        }
       }
       // Step 2: the point step and the error recursion.
       double v2 = 0.0;
       for (std::size_t i = 0; i < un; ++i) {
-        double s = 0.0, vi = eta;
+        double sacc = 0.0, vi = eta;
         for (std::size_t j = 0; j < un; ++j) {
-          s += mid[i * un + j] * x[j];
+          sacc += mid[i * un + j] * x[j];
           vi = AddUp(vi, MulUp(w[i * un + j], std::abs(x[j])));
         }
-        xn[i] = s;
+        xn[i] = sacc;
         v2 = AddUp(v2, MulUp(vi, vi));
       }
       err = AddUp(MulUp(decay, err), MulUp(smax, std::sqrt(Opaque(v2))));
       x = xn;
-      double h = 0.0;
-      for (std::size_t i = 0; i < un; ++i) h += c[i] * x[i];
-      est += 0.5 * dt * (std::abs(h_prev) + std::abs(h));
-      r.sup_estimate = std::max(r.sup_estimate, std::abs(h));
-      h_prev = h;
+      for (std::size_t ri = 0; ri < nr; ++ri) {
+        Row& row = rs[ri];
+        if (row.done) continue;
+        const std::span<const double> c = rows[ri];
+        double h = 0.0;
+        for (std::size_t i = 0; i < un; ++i) h += c[i] * x[i];
+        row.est += 0.5 * dt * (std::abs(row.h_prev) + std::abs(h));
+        out[ri].sup_estimate = std::max(out[ri].sup_estimate, std::abs(h));
+        row.h_prev = h;
+      }
     }
   }  // the upward mode
-  r.steps = step;
-  r.t_final = static_cast<double>(step) * dt;
-  r.final_error = err;
-  r.l1_estimate = est;
-  if (!done || !std::isfinite(sum) || !std::isfinite(sup)) {
-    r.why = "the response had not decayed to " + FormatNumber(o.tail_fraction) + " of its integral after " +
-            std::to_string(o.max_steps) + " steps (T = " + FormatMeasured(r.t_final, 4) + " s)";
-    return r;
+  for (std::size_t ri = 0; ri < nr; ++ri) {
+    ResponseBound& r = out[ri];
+    const Row& row = rs[ri];
+    r.steps = row.done ? row.steps : step;
+    r.t_final = static_cast<double>(r.steps) * dt;
+    if (!row.done) r.final_error = err;
+    r.l1_estimate = row.est;
+    if (!row.done || !std::isfinite(row.sum) || !std::isfinite(row.sup)) {
+      r.why = "the response had not decayed to " + FormatNumber(o.tail_fraction) + " of its integral after " +
+              std::to_string(o.max_steps) + " steps (T = " + FormatMeasured(r.t_final, 4) + " s)";
+      continue;
+    }
+    r.l1_upper = row.sum;
+    r.sup_upper = row.sup;
+    r.certified = true;
+    r.why = "int |h| <= " + FormatMeasured(row.sum, 6) + " (double trapezoid " + FormatMeasured(row.est, 6) + "), T = " +
+            FormatMeasured(r.t_final, 4) + " s, dt = " + FormatMeasured(dt, 3) + " s";
   }
-  r.l1_upper = sum;
-  r.sup_upper = sup;
-  r.certified = true;
-  r.why = "int |h| <= " + FormatMeasured(sum, 6) + " (double trapezoid " + FormatMeasured(est, 6) + "), T = " +
-          FormatMeasured(r.t_final, 4) + " s, dt = " + FormatMeasured(dt, 3) + " s";
-  return r;
+  return out;
+}
+
+ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& k, std::span<const double> c,
+                            std::span<const double> x0, const PeakGainOptions& o, bool record_steps) {
+  const std::array<std::span<const double>, 1> rows{c};
+  return BoundResponses(a, k, rows, x0, o, record_steps).front();
 }
 
 SquareMatrix ChannelErrorMatrix(const controller::ChannelGains& g) {

@@ -183,6 +183,14 @@ ResponseBound BoundResponse(const SquareMatrix& a, const Contraction& contractio
                             std::span<const double> x0, const PeakGainOptions& options = {},
                             bool record_steps = false);
 
+/// The same for several output rows of one response x(t) = e^(At) x0: the state and its
+/// error bound are propagated once, each row's sums as BoundResponse's, each row stopping at
+/// its own T (the result of row i is BoundResponse(a, contraction, rows[i], x0, ...)'s, bit
+/// for bit).
+std::vector<ResponseBound> BoundResponses(const SquareMatrix& a, const Contraction& contraction,
+                                          std::span<const std::span<const double>> rows, std::span<const double> x0,
+                                          const PeakGainOptions& options = {}, bool record_steps = false);
+
 /// The channel's A of the file comment (doc 01 s5).
 SquareMatrix ChannelErrorMatrix(const controller::ChannelGains& gains);
 
