@@ -503,7 +503,7 @@ INSTANTIATE_TEST_SUITE_P(
                  {"tune.before = \"BSX\"", "one of the gain sets: IAOBS, BS"}},
         TuneEdit{"negative_weight", "effort_weight = 1.0", "effort_weight = -1.0", "-1.0",
                  {"tune.effort_weight = -1", "[0, 1e+06]"}},
-        TuneEdit{"channel_override", "position = { c_a = [0.2, 5.0]", "yaw = { c_b = [0.0, 2.0] }\nposition = { c_a = [0.2, 5.0]",
+        TuneEdit{"channel_override", "position = { c_a = [0.05, 5.0]", "yaw = { c_b = [0.0, 2.0] }\nposition = { c_a = [0.05, 5.0]",
                  "[0.0, 2.0]", {"tune.yaw.c_b = [0, 2] 1/s", "(the law's domain)"}}),
     [](const ::testing::TestParamInfo<TuneEdit>& info) { return std::string(info.param.label); });
 
