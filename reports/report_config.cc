@@ -26,7 +26,7 @@ struct KindInfo {
 const std::vector<KindInfo>& Kinds() {
   static const std::vector<KindInfo> kKinds = {
       {StageKind::kCompare, "compare", {"scenario", "mode", "candidate", "require", "paper_figures"}},
-      {StageKind::kFlight, "flight", {"scenario", "gains", "mode", "seed", "require", "paper_figures"}},
+      {StageKind::kFlight, "flight", {"scenario", "gains", "mode", "seed", "require", "paper_figures", "required"}},
       {StageKind::kGains, "gains", {"scenario", "gains", "required"}},
       {StageKind::kProve, "prove", {"scenario", "channel", "gains", "arithmetic", "required"}},
       {StageKind::kMonteCarlo, "montecarlo", {"campaign", "threads", "required"}},

@@ -37,6 +37,13 @@ TEST(ReportConfigTest, TheShippedDefaultLoadsWithEveryStageKind) {
   EXPECT_EQ(c.hash.rfind("fnv1a64:", 0), 0u);
 }
 
+TEST(ReportConfigTest, AFlightStageMayBeABaselineThatDoesNotDecide) {
+  const auto c = LoadReportConfigFromString(
+      "name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"flight\"\nscenario = \"paper_case2.toml\"\nrequired = false\n", kFile);
+  ASSERT_EQ(c.stages.size(), 1u);
+  EXPECT_FALSE(c.stages[0].required);
+}
+
 TEST(ReportConfigTest, AnUnknownFieldIsAnErrorWithLineAndColumn) {
   const std::string e = ErrorOf("name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"gains\"\nscenario = \"paper_case1.toml\"\ngainz = \"BS\"\n");
   EXPECT_NE(e.find("r.toml:6:"), std::string::npos) << e;

@@ -269,7 +269,9 @@ StageOutcome RunFlight(const PreparedStage& p, const ReportJobOptions& o, int th
   check.require = p.filter;
   check.threads = threads;
   FlightSlot slot = TakeFlightFolder(o.out, cfg.id, p.gains, ModeFlown(s, cfg.mode));
-  FlightRecord r{&s, verify::CheckFlight(s, opt, check), p.gains, true, slot.rel};
+  // required = false: a baseline flight (say the paper's gain set beside the candidate's),
+  // its requirements reported, not deciding.
+  FlightRecord r{&s, verify::CheckFlight(s, opt, check), p.gains, cfg.required, slot.rel};
   reports::WriteRunOutputs(*slot.folder, s, r.flight);
   for (const auto& q : r.flight.requirements) st.requirements.push_back(FromFlight(cfg.id, r, q));
   st.files = {r.dir + "/trajectory.csv", r.dir + "/result.json", r.dir + "/verdict.json"};
@@ -677,7 +679,8 @@ std::vector<Claim> Claims(const std::vector<const StageConfig*>& cfgs, const std
     if (cfgs[k]->kind != StageKind::kProve || !st[k].proof) continue;
     const verify::ChannelProof& p = *st[k].proof;
     Claim c;
-    c.id = "THEOREM1-PROOF-" + p.channel;
+    // One claim per prove stage: a baseline's (required = false) carries its stage id.
+    c.id = "THEOREM1-PROOF-" + p.channel + (cfgs[k]->required ? "" : "-" + cfgs[k]->id);
     c.paper = "Theorem 1's decay inequality V' + rho V - M <= 0 (the " + p.channel + " channel, " + p.scenario + ")";
     c.rule = "the interval proof closes on the box at the paper's rho and M (whether {V <= c} is a certified invariant set "
              "inside the box is reported beside it)";
