@@ -364,7 +364,7 @@ TYPED_TEST_SUITE(BlfChannelScalarTest, ::tricert::testing::ReducedPrecisionScala
 
 TYPED_TEST(BlfChannelScalarTest, MatchesDoubleReference) {
   using T = TypeParam;
-  // GIVEN the shipped roll gains (IAOBS), kb = 0.35 rad, and 1000 seeded random states
+  // GIVEN the paper's roll gains (IAOBS_PAPER, Table 3), kb = 0.35 rad, and 1000 seeded random states
   // with |e1| <= 0.9 kb. The inputs are drawn as T values and given to both channels, so
   // only the arithmetic and the rounding of the gains differ.
   ChannelConfig cfg;

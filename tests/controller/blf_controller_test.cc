@@ -32,7 +32,7 @@ using ::tricert::testing::Tolerance;
 constexpr double kMass = 9.0, kG = 9.8;
 constexpr std::array<double, 3> kJ{2.1653, 2.5376, 0.6027};
 
-/// The shipped IAOBS set (doc 01 s6) with the doc 01 s7 barriers and damping.
+/// The paper's IAOBS_PAPER set (Table 3 "after", doc 01 s6) with the doc 01 s7 barriers and damping.
 ControllerConfig MakeConfig() {
   ControllerConfig c;
   const ChannelGains pos{1.0, 2.0, 10.0, 0.2};

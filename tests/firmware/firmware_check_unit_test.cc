@@ -89,6 +89,7 @@ TEST(FirmwareCheck, WritesNotRunWhenTheElfIsAbsent) {
   EXPECT_EQ(j["verdict"], "not_run");
   EXPECT_TRUE(std::filesystem::exists(dir / "firmware_check.md"));
   EXPECT_TRUE(std::filesystem::exists(dir / "IAOBS" / "inputs.bin"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "IAOBS_PAPER" / "inputs.bin"));
   std::filesystem::remove_all(dir);
 }
 

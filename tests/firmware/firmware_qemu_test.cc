@@ -136,7 +136,7 @@ TEST(FirmwareCheck, ContractionOffMatchesTheHostExceptTheListedLibmUlps) {
   const auto r = fw::RunFirmwareCheck(Case1(), o, dir);
   EXPECT_EQ(r.verdict, tricert::verify::Verdict::kPass);
   for (const auto& b : r.builds) {
-    ASSERT_EQ(b.runs.size(), 3u) << b.build.name;  // IAOBS, BS, PID
+    ASSERT_EQ(b.runs.size(), 4u) << b.build.name;  // IAOBS_PAPER, BS, IAOBS, PID
     for (const auto& run : b.runs) {
       EXPECT_TRUE(run.failure.empty()) << run.failure;
       EXPECT_EQ(run.records, 1500);  // 1200 recorded + 300 envelope

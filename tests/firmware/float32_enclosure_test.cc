@@ -358,7 +358,7 @@ TEST(Float32EnclosureTest, LibmTableHoldsForGlibc) {
 constexpr double kMass = 9.0, kG = 9.8;
 constexpr std::array<double, 3> kJ{2.1653, 2.5376, 0.6027};
 
-/// The shipped IAOBS set (doc 01 s6) with the doc 01 s7 barriers (as the controller tests),
+/// The paper's IAOBS_PAPER set (Table 3 "after", doc 01 s6) with the doc 01 s7 barriers (as the controller tests),
 /// the control-oriented plant (no allocation: its LP branches leave boxes undecided).
 FlightParams MakeParams() {
   FlightParams p;

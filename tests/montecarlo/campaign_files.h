@@ -39,7 +39,7 @@ inline std::string Replaced(std::string text, const std::vector<std::pair<std::s
 /// DIR/base.toml: paper_case2 flown for `duration_s` (>= 1 s; its statistics windows from 0.5 s).
 inline std::filesystem::path WriteShortCase2(const std::filesystem::path& dir, const std::string& duration_s) {
   const auto p = dir / "base.toml";
-  WriteText(p, Replaced(ReadText(kCase2), {{"duration_s = 12.0", "duration_s = " + duration_s},
+  WriteText(p, Replaced(ScenarioText(kCase2), {{"duration_s = 12.0", "duration_s = " + duration_s},
                                            {"steady_state_after_s = 4.0", "steady_state_after_s = 0.5"},
                                            {"observer_after_s = 2.0", "observer_after_s = 0.5"}}));
   return p;

@@ -104,7 +104,10 @@ TEST(TuneCliTest, ATinyRollTuningWritesEveryFileAndItsGainsLoadAndFly) {
   std::string scenario = ReadText("scenarios/paper_case1.toml");
   const std::string key = "default_gains = \"IAOBS\"\n";
   ASSERT_NE(scenario.find(key), std::string::npos);
-  scenario.replace(scenario.find(key), key.size(), "default_gains = \"TUNED\"\ngain_files = [\"tune/gains.toml\"]\n");
+  scenario.replace(scenario.find(key), key.size(), "default_gains = \"TUNED\"\n");
+  const std::string files = "gain_files = [\"gains/paper_case1_iaobs.toml\"]\n";  // the shipped IAOBS's, not beside dir
+  ASSERT_NE(scenario.find(files), std::string::npos);
+  scenario.replace(scenario.find(files), files.size(), "gain_files = [\"tune/gains.toml\"]\n");
   {
     std::ofstream f(dir / "case1_tuned.toml");
     f << scenario;

@@ -32,6 +32,7 @@ namespace fs = std::filesystem;
 using tricert::testing::kCase1;
 using tricert::testing::kSourceDir;
 using tricert::testing::ReadText;
+using tricert::testing::ScenarioText;
 
 constexpr double kP = 1000.0;  // paper_case1.toml's [tune] penalty
 
@@ -227,7 +228,7 @@ TEST(TuningTest, SaturationBeyondTheAllowedTimeIsPenalised) {
 TEST(TuningTest, TheCertificateTermPenalisesALevelSetOutsideTheBoxAndProvesTheOthers) {
   // GIVEN hover_certify (the flight `tricert prove --channel roll` certifies) with a
   // [tune] table that scores the certificate
-  std::string text = ReadText(kSourceDir + "/scenarios/hover_certify.toml");
+  std::string text = ScenarioText(kSourceDir + "/scenarios/hover_certify.toml");
   text += "\n[tune]\ncertificate = true\n"
           "attitude = { c_a = [1.0, 20.0], c_b = [0.6, 15.0], l = [1.0, 20.0], tau_s = [0.02, 1.0] }\n"
           "position = { c_a = [0.2, 5.0], c_b = [0.6, 10.0], l = [1.0, 20.0], tau_s = [0.02, 1.0] }\n";
@@ -322,10 +323,12 @@ TEST(TuningTest, ScenariosWithoutATuneTableOrAChannelTheyDoNotFlyAreRefused) {
 // ---------------------------------------------------------------------------------------
 // gains.toml and [scenario] gain_files.
 
-/// paper_case1's text with [scenario] gain_files = [files].
+/// paper_case1's text with [scenario] gain_files = [files] in place of its own (the file of
+/// its tool-tuned IAOBS), flying the paper's IAOBS_PAPER by default.
 std::string Case1WithGainFiles(const std::string& files) {
   std::string text = ReadText(kCase1);
-  EXPECT_TRUE(EditOnce(&text, "default_gains = \"IAOBS\"\n", "default_gains = \"IAOBS\"\ngain_files = " + files + "\n"));
+  EXPECT_TRUE(EditOnce(&text, "default_gains = \"IAOBS\"\n", "default_gains = \"IAOBS_PAPER\"\n"));
+  EXPECT_TRUE(EditOnce(&text, "gain_files = [\"gains/paper_case1_iaobs.toml\"]\n", "gain_files = " + files + "\n"));
   return text;
 }
 
@@ -365,21 +368,22 @@ TEST(GainFilesTest, TheTunersGainsTomlRoundTripsThroughTheScenarioLoaderBitForBi
 }
 
 TEST(GainFilesTest, TheShippedTunedSetLoadsAndKeepsThePapersConditions) {
-  // GIVEN the set `tricert tune` wrote for paper_case1 (scenarios/gains/paper_case1_tuned.toml,
-  // its header the command that reproduces it)
-  const fs::path shipped = fs::path(kSourceDir) / "scenarios" / "gains" / "paper_case1_tuned.toml";
+  // GIVEN the set `tricert tune` wrote for paper_case1 (scenarios/gains/paper_case1_iaobs.toml,
+  // its header the command that reproduces it), the set paper_case1 flies as IAOBS
+  const fs::path shipped = fs::path(kSourceDir) / "scenarios" / "gains" / "paper_case1_iaobs.toml";
   const std::string header = ReadText(shipped);
-  EXPECT_TRUE(Contains(header, "# Reproduce: tricert tune scenarios/paper_case1.toml --channel all --budget 3000 --seed 1"));
-  // WHEN paper_case1 loads it
-  const fs::path dir = FreshDir();
-  WriteText(dir / "case1.toml", Case1WithGainFiles("[\"" + shipped.string() + "\"]"));
-  const sim::Scenario s = sim::LoadScenario(dir / "case1.toml");
+  EXPECT_TRUE(Contains(header, "# Reproduce: tricert tune scenarios/paper_case1.toml --channel all --budget 3000 --seed 1 "
+                               "--algorithm IAO --name IAOBS"));
+  EXPECT_TRUE(Contains(header, "\n[gains.IAOBS]\n"));
+  // WHEN paper_case1 loads it (its gain_files)
+  const sim::Scenario s = sim::LoadScenario(kCase1);
   // THEN every channel has the paper's rho > 0 (the tuner refuses rho <= 0), the roll
   // channel is the README's Table 3 column, and it differs from the paper's
-  const sim::GainSet& g = s.Gains("IAO_TUNED");
+  const sim::GainSet& g = s.Gains("IAOBS");
+  EXPECT_TRUE(Contains(g.where, shipped.string() + ":")) << g.where;
   for (int i = 0; i < 6; ++i) EXPECT_GT(controller::AnalyzeGains(g.channel[i]).rho, 0.0) << model::ChannelName(i);
-  EXPECT_NEAR(g.channel[model::kRoll].c_a, 7.6968, 5e-5);
-  EXPECT_NEAR(g.channel[model::kRoll].tau_s, 0.1316, 5e-5);
+  EXPECT_NEAR(g.channel[model::kRoll].c_a, 7.2703, 5e-5);
+  EXPECT_NEAR(g.channel[model::kRoll].tau_s, 0.1508, 5e-5);
   EXPECT_NE(g.channel[model::kRoll].c_a, kPaperTable3RollAfter.c_a);
 }
 
@@ -439,12 +443,12 @@ TEST(GainFilesTest, AGainFileHoldsGainSetsOnlyAndItsErrorsAreLocatedInIt) {
                            "attitude = { c_a = 7, c_b = 4, l = 1.5, tau_s = 0.25 }\n";
   WriteText(dir / "gains.toml", good);
   std::string text = ReadText(dir / "case1.toml");
-  const auto at = text.find("[gains.IAOBS]");
+  const auto at = text.find("[gains.IAOBS_PAPER]");
   const auto end = text.find("[pid]");
   ASSERT_NE(at, std::string::npos);
   ASSERT_NE(end, std::string::npos);
   text.erase(at, end - at);
-  ASSERT_TRUE(EditOnce(&text, "default_gains = \"IAOBS\"\n", ""));
+  ASSERT_TRUE(EditOnce(&text, "default_gains = \"IAOBS_PAPER\"\n", ""));
   ASSERT_TRUE(EditOnce(&text, "before = \"BS\"\n", "before = \"ONLY\"\n"));
   WriteText(dir / "only.toml", text);
   const sim::Scenario s = sim::LoadScenario(dir / "only.toml");
@@ -468,7 +472,7 @@ class TuneFieldTest : public ::testing::TestWithParam<TuneEdit> {};
 TEST_P(TuneFieldTest, TheErrorNamesFileLineColumnFieldAndExpectation) {
   const TuneEdit& e = GetParam();
   // GIVEN paper_case1.toml with one edit of its [tune] table
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   std::size_t at = 0;
   ASSERT_TRUE(EditOnce(&text, e.from, e.to, &at));
   const std::string name = std::string("tune_") + e.label + ".toml";
@@ -500,7 +504,7 @@ INSTANTIATE_TEST_SUITE_P(
                  {"unknown field tune.populaton", "population"}},
         TuneEdit{"population", "population = 30\n", "population = 2\n", "2", {"tune.population = 2", "[4, 10000]"}},
         TuneEdit{"unknown_before", "before = \"BS\"", "before = \"BSX\"", "\"BSX\"",
-                 {"tune.before = \"BSX\"", "one of the gain sets: IAOBS, BS"}},
+                 {"tune.before = \"BSX\"", "one of the gain sets: IAOBS_PAPER, BS, IAOBS"}},
         TuneEdit{"negative_weight", "effort_weight = 1.0", "effort_weight = -1.0", "-1.0",
                  {"tune.effort_weight = -1", "[0, 1e+06]"}},
         TuneEdit{"channel_override", "position = { c_a = [0.05, 5.0]", "yaw = { c_b = [0.0, 2.0] }\nposition = { c_a = [0.05, 5.0]",
@@ -524,7 +528,7 @@ TEST(TuneTableTest, TheShippedTablesHoldBothColumnsOfTable3AndTheBeforeSets) {
 }
 
 TEST(TuneTableTest, AttainabilityDoesNotApplyToThePositionOnlyPlant) {
-  std::string text = ReadText(tricert::testing::kCase2);
+  std::string text = ScenarioText(tricert::testing::kCase2);
   text += "\n[tune]\nattainability = true\nposition = { c_a = [0.2, 5.0], c_b = [0.6, 10.0], l = [1.0, 20.0], "
           "tau_s = [0.02, 1.0] }\n";
   const std::string msg = LoadError(text, "case2_tune.toml");

@@ -33,9 +33,9 @@ verify::CheckedFlight Fly(const sim::Scenario& s, const std::string& gains, cons
   return verify::CheckFlight(s, o, c);
 }
 
-TEST(VerdictTest, IaobsCase1PassesEveryRequirementButAttainabilityWithEvidence) {
+TEST(VerdictTest, IaobsPaperCase1PassesEveryRequirementButAttainabilityWithEvidence) {
   const sim::Scenario s = sim::LoadScenario(kCase1);
-  const auto f = Fly(s, "IAOBS");
+  const auto f = Fly(s, "IAOBS_PAPER");
   const json j = VerdictJson(s, f);
   EXPECT_EQ(j["schema"], kVerdictSchema);
   std::set<std::string> ids;
@@ -99,7 +99,7 @@ TEST(VerdictTest, PidHasNoLyapunovOrGainRequirementsAndASwitchedOffCheckIsNotRun
 TEST(VerdictTest, Case2PassesEveryRequirementIncludingAttainability) {
   // GIVEN Case 2 (position system, ideal attitude: no moments, the thrust near hover)
   const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml");
-  const auto f = Fly(s, "IAOBS");
+  const auto f = Fly(s, "IAOBS_PAPER");
   const json j = VerdictJson(s, f);
   for (const auto& q : j["requirements"]) EXPECT_EQ(q["verdict"], "pass") << q.dump(2);
   EXPECT_EQ(j["verdict"], "pass");

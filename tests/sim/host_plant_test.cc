@@ -19,6 +19,7 @@ namespace {
 using tricert::testing::CompareNear;
 using tricert::testing::kSourceDir;
 using tricert::testing::ReadText;
+using tricert::testing::ScenarioText;
 
 const std::string kFullHover = kSourceDir + "/scenarios/paper_case1_full_hover.toml";
 
@@ -213,7 +214,7 @@ TEST(HostPlantTest, ObserversGetTheThrustAxisOrTheRotorForceOfTheCommandedOrMeas
 
 TEST(HostPlantTest, FullVehicleFlightRunsAndReportsTheAllocation) {
   // GIVEN the full-vehicle hover circle cut to 2 s
-  std::string text = ReadText(kFullHover);
+  std::string text = ScenarioText(kFullHover);
   const std::string from = "duration_s = 12.0";
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos);
@@ -262,7 +263,7 @@ double WorstUseFrom(const SimulationResult& r, const Scenario& s, double t0) {
 }
 
 /// The hover circle flown at a sample period (sampled-data) or continuously (period 0).
-SimulationResult FlyHoverCircle(const Scenario& base, double period_s, const std::string& gains = "IAOBS") {
+SimulationResult FlyHoverCircle(const Scenario& base, double period_s, const std::string& gains = "IAOBS_PAPER") {
   Scenario s = base;
   RunOptions opt;
   opt.gains = gains;
@@ -275,7 +276,7 @@ TEST(FullVehicleFindingTest, TheHoverCircleStaysInsideAndItsBarrierUseFallsAsThe
   // GIVEN Case 1's circle on the full vehicle with the tilt held in rotor mode (doc 01 s8:
   // "stays inside every barrier"; issue 11's targets)
   const Scenario s = LoadScenario(kFullHover);
-  // WHEN IAOBS flies it sampled at 100, 200, 500 and 1000 Hz and continuously
+  // WHEN the paper's IAOBS_PAPER flies it sampled at 100, 200, 500 and 1000 Hz and continuously
   double previous = HUGE_VAL;
   for (const double period : {0.01, 0.005, 0.002, 0.001, 0.0}) {
     const auto r = FlyHoverCircle(s, period);

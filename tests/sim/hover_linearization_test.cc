@@ -35,7 +35,7 @@ Scenario HoverHold() {
 /// The largest real part of the closed loop's eigenvalues at its hover equilibrium (zero
 /// eigenvalues, of actuator states that do not move, left out).
 double RightmostRealPart(const Scenario& s) {
-  ClosedLoop loop(s, "IAOBS", s.seed);
+  ClosedLoop loop(s, "IAOBS_PAPER", s.seed);
   const HostPlant& plant = loop.plant();
   const int np = plant.size(), n = loop.continuous_size();
   std::vector<double> z(static_cast<std::size_t>(n));

@@ -36,6 +36,7 @@ using tricert::testing::kCase1;
 using tricert::testing::kCase2;
 using tricert::testing::kSourceDir;
 using tricert::testing::ReadText;
+using tricert::testing::ScenarioText;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -106,14 +107,14 @@ TEST(ScenarioTest, PaperCase1LoadsTheValuesItStates) {
   for (int i = 0; i < 6; ++i) EXPECT_EQ(s.kb[i], kb[i]) << model::ChannelName(i);
   const model::PlantState x0{9.7, 0, 0.5, 0, -0.3, 0, 0.1, 0, -0.1, 0, 0.2, 0};
   for (int i = 0; i < model::kPlantStateSize; ++i) EXPECT_EQ(s.initial[i], x0[i]) << "x0[" << i << "]";
-  ASSERT_EQ(s.gain_sets.size(), 2u);
-  const GainSet& ia = s.Gains("IAOBS");
+  ASSERT_EQ(s.gain_sets.size(), 3u);  // IAOBS_PAPER, BS inline; IAOBS from gain_files
+  const GainSet& ia = s.Gains("IAOBS_PAPER");
   EXPECT_EQ(ia.channel[model::kRoll].c_a, 7.4261);
   EXPECT_EQ(ia.channel[model::kYaw].tau_s, 0.2265);
   EXPECT_EQ(ia.channel[model::kAltitude].l, 10.0);
   EXPECT_EQ(ia.channel[model::kY].tau_s, 0.2);
   EXPECT_EQ(s.Gains("BS").channel[model::kPitch].l, 1.0);
-  EXPECT_EQ(&s.Gains(""), &ia);  // "" = the default set
+  EXPECT_EQ(&s.Gains(""), &s.Gains("IAOBS"));  // "" = the default set, the tool-tuned one
   // The controller configuration carries the gain set, kb and a = -G/m, -G/J (doc 01 s4).
   const auto c = s.ControllerFor(ia);
   EXPECT_EQ(c.channels[model::kPitch].gains.c_b, 4.2764);
@@ -190,7 +191,7 @@ class BadScenarioTest : public ::testing::TestWithParam<BadEdit> {};
 TEST_P(BadScenarioTest, ConfigErrorNamesFileLineColumnFieldAndExpectation) {
   const BadEdit& b = GetParam();
   // GIVEN paper_case1.toml with one edit
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   Place place;
   ASSERT_TRUE(EditOnce(&text, b.from, b.to, &place, b.column_marker));
   const std::string name = std::string("bad_") + b.label + ".toml";
@@ -224,7 +225,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadEdit{"yaw_in_degrees", "yaw_deg = 0.0", "yaw_deg = 200.0", "200.0",
                 {"reference.yaw_deg = 200 deg: expected a value in [-180, 180] deg"}},
         BadEdit{"negative_tau", "tau_s = 0.2265 }", "tau_s = -0.5 }", "-0.5",
-                {"gains.IAOBS.attitude.tau_s = -0.5 s: expected a value > 0 s"}},
+                {"gains.IAOBS_PAPER.attitude.tau_s = -0.5 s: expected a value > 0 s"}},
         BadEdit{"kb_zero", "altitude_m = 0.5", "altitude_m = 0", "0",
                 {"barrier.altitude_m = 0 m: expected a value in (0, 10000] m"}},
         // 9.0 m against h_d = 10 m: |e1(0)| = 1 m >= kb = 0.5 m.
@@ -232,7 +233,7 @@ INSTANTIATE_TEST_SUITE_P(
                 {"initial.h_m = 9", "altitude channel", "|e1(0)| = 1 m", "kb = 0.5 m"}},
         // toml++ locates the misspelt key's value, not the key: the column is that of 7.4261.
         BadEdit{"unknown_field", "{ c_a = 7.4261", "{ c_aa = 7.4261", "c_aa",
-                {"unknown field gains.IAOBS.attitude.c_aa", "expected"}},
+                {"unknown field gains.IAOBS_PAPER.attitude.c_aa", "expected"}},
         BadEdit{"bad_choice", "mode = \"sampled\"", "mode = \"sample\"", "\"sample\"",
                 {"integration.mode = \"sample\"", "expected one of \"continuous\", \"sampled\""}},
         BadEdit{"both_deg_and_rad", "yaw_deg = 0.0", "yaw_deg = 0.0\nyaw_rad = 0.0", "",
@@ -241,7 +242,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(ScenarioTest, UnknownFieldErrorListsTheAcceptedFields) {
   // GIVEN a misspelt gain (c_aa for c_a)
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   Place place;
   ASSERT_TRUE(EditOnce(&text, "{ c_a = 7.4261", "{ c_aa = 7.4261", &place));
   // WHEN it is loaded
@@ -249,12 +250,12 @@ TEST(ScenarioTest, UnknownFieldErrorListsTheAcceptedFields) {
   ASSERT_FALSE(msg.empty());
   // THEN the message says which fields the table accepts (the "accepted range" of a name):
   // ConfigReader::Finish() lists the keys the table's reader asked for
-  EXPECT_TRUE(Contains(msg, "expected one of the fields of [gains.IAOBS.attitude]: c_a, c_b, l, tau_s")) << msg;
+  EXPECT_TRUE(Contains(msg, "expected one of the fields of [gains.IAOBS_PAPER.attitude]: c_a, c_b, l, tau_s")) << msg;
 }
 
 TEST(ScenarioTest, UnknownDefaultGainSetNamesFieldLineAndKnownSets) {
   // GIVEN a default_gains that names no [gains.*] table
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   Place place;
   ASSERT_TRUE(EditOnce(&text, "default_gains = \"IAOBS\"", "default_gains = \"IAOBSX\"", &place,
                        "\"IAOBSX\""));
@@ -272,12 +273,12 @@ TEST(ScenarioTest, UnknownDefaultGainSetNamesFieldLineAndKnownSets) {
                             std::to_string(place.column) + ": ";
   // (ValidateOrThrow(Scenario) checks it; the reader adds the value's position.)
   EXPECT_TRUE(Contains(msg, where + "scenario.default_gains = \"IAOBSX\": expected one of the "
-                              "[gains.NAME] tables: IAOBS, BS")) << msg;
+                              "[gains.NAME] tables: IAOBS_PAPER, BS, IAOBS")) << msg;
 }
 
 TEST(ScenarioTest, ContinuousMethodIsAutoByDefaultAndAnUnknownOneIsRefusedWithItsPosition) {
   // GIVEN Case 1 as shipped ("auto") and without the field
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   EXPECT_EQ(LoadScenario(kCase1).integration.continuous_method, "auto");
   Place place;
   std::string without = text;
@@ -313,28 +314,31 @@ TEST(ScenarioTest, ContinuousMethodIsAutoByDefaultAndAnUnknownOneIsRefusedWithIt
 
 TEST(ScenarioTest, DefaultGainSetIsTheFirstInTheFile) {
   // GIVEN Case 1 without default_gains (scenarios/README.md: "default: the first")
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   Place place;
   ASSERT_TRUE(EditOnce(&text, "default_gains = \"IAOBS\"\n", "\n", &place));
   // WHEN it is loaded
   const Scenario s = LoadScenarioFromString(text, "no_default_gains.toml");
-  // THEN the default is the first set of the file, [gains.IAOBS], not the alphabetically
-  // first "BS" (ConfigReader::Keys() returns the file order)
-  EXPECT_EQ(s.default_gains, "IAOBS");
-  ASSERT_EQ(s.gain_sets.size(), 2u);
-  EXPECT_EQ(s.gain_sets[0].name, "IAOBS");
+  // THEN the default is the first set of the file, [gains.IAOBS_PAPER], not the
+  // alphabetically first "BS" (ConfigReader::Keys() returns the file order) nor the gain
+  // file's IAOBS (inline sets come first)
+  EXPECT_EQ(s.default_gains, "IAOBS_PAPER");
+  ASSERT_EQ(s.gain_sets.size(), 3u);
+  EXPECT_EQ(s.gain_sets[0].name, "IAOBS_PAPER");
+  EXPECT_EQ(s.gain_sets[2].name, "IAOBS");
 }
 
 TEST(ScenarioTest, SamplePeriodTooLongForTheForwardEulerObserverIsRefused) {
-  // GIVEN Case 2 at 10 Hz: l * sample_period_s = 10 * 0.1 = 1 for IAOBS's position channels
-  std::string text = ReadText(kCase2);
+  // GIVEN Case 2 at 10 Hz: l * sample_period_s = 10 * 0.1 = 1 for IAOBS_PAPER's position
+  // channels (the first set checked)
+  std::string text = ScenarioText(kCase2);
   Place place;
   ASSERT_TRUE(EditOnce(&text, "sample_period_s = 0.01", "sample_period_s = 0.1", &place));
   // WHEN it is loaded THEN the error names the gain set, channel and condition
   const std::string msg = LoadError(text, "case2_10hz.toml");
   ASSERT_FALSE(msg.empty());
   EXPECT_TRUE(Contains(msg, "case2_10hz.toml"));
-  EXPECT_TRUE(Contains(msg, "gains.IAOBS.altitude"));
+  EXPECT_TRUE(Contains(msg, "gains.IAOBS_PAPER.altitude"));
   EXPECT_TRUE(Contains(msg, "l * sample_period_s < 1"));
 }
 
@@ -388,7 +392,7 @@ TEST(ScenarioTest, ObserverFeedAndFrontPairParseTheirValuesOrAreRefusedWithTheir
     SCOPED_TRACE(k.key);
     // WHEN each value is given THEN it is the one the scenario holds (the others default)
     for (std::size_t v = 0; v < k.values.size(); ++v) {
-      std::string text = ReadText(kFullHoverFile);
+      std::string text = ScenarioText(kFullHoverFile);
       Place place;
       ASSERT_TRUE(EditOnce(&text, "thrust_min_N = 0.0\n",
                            "thrust_min_N = 0.0\n" + std::string(k.key) + " = \"" + k.values[v] + "\"\n", &place));
@@ -400,7 +404,7 @@ TEST(ScenarioTest, ObserverFeedAndFrontPairParseTheirValuesOrAreRefusedWithTheir
     }
     // WHEN an unknown value is given THEN the error has the value's file:line:col, the
     // field, the value and the choices
-    std::string text = ReadText(kFullHoverFile);
+    std::string text = ScenarioText(kFullHoverFile);
     Place place;
     ASSERT_TRUE(EditOnce(&text, "thrust_min_N = 0.0\n", "thrust_min_N = 0.0\n" + std::string(k.key) + " = \"both\"\n",
                          &place, "\"both\""));
@@ -420,7 +424,7 @@ TEST(ScenarioTest, ObserverFeedAndFrontPairApplyToTheFullVehicleOnly) {
       // GIVEN the cascade (Case 1) or the position-only plant (Case 2) with the key set in
       // its file, to its default value too
       for (const std::string& value : k.values) {
-        std::string text = ReadText(*file);
+        std::string text = ScenarioText(*file);
         Place place;
         ASSERT_TRUE(EditOnce(&text, "thrust_min_N = 0.0\n",
                              "thrust_min_N = 0.0\n" + std::string(k.key) + " = \"" + value + "\"\n", &place,
@@ -486,7 +490,7 @@ TEST(ScenarioValidateTest, DefaultGainsMustNameASetInCxxToo) {
   ASSERT_TRUE(ThrowsConfigError([&] { ValidateOrThrow(s); }, &i));
   EXPECT_EQ(i.field, "scenario.default_gains");
   EXPECT_EQ(i.value, "\"NOPE\"");
-  EXPECT_EQ(i.expected, "one of the [gains.NAME] tables: IAOBS, BS");
+  EXPECT_EQ(i.expected, "one of the [gains.NAME] tables: IAOBS_PAPER, BS, IAOBS");
 }
 
 TEST(ScenarioValidateTest, EachPartRejectsABadValueWithFieldValueRangeAndUnit) {
@@ -561,7 +565,7 @@ TEST(ScenarioValidateTest, TransitionLimitsAgainstTheVehicleAreTheScenariosCheck
 
 TEST(ScenarioValidateTest, BackTransitionFieldsAreCheckedAndNamed) {
   const std::string file = kSourceDir + "/scenarios/back_transition.toml";
-  const std::string text = ReadText(file);
+  const std::string text = ScenarioText(file);
   // GIVEN the back-transition scenario with one field edited WHEN loaded THEN a located
   // error names the field, its value and what was expected
   struct Bad {
@@ -604,7 +608,7 @@ TEST(ScenarioValidateTest, BackTransitionFieldsAreCheckedAndNamed) {
   }
   // AND a back-transition time on a reference that is not a transition is an error, not
   // ignored: in a file (an unknown field) and in C++ (no value: it does not apply)
-  std::string hover = ReadText(kSourceDir + "/scenarios/paper_case1_full_hover.toml");
+  std::string hover = ScenarioText(kSourceDir + "/scenarios/paper_case1_full_hover.toml");
   const auto at = hover.find("[reference]");
   ASSERT_NE(at, std::string::npos);
   hover.insert(hover.find('\n', at) + 1, "back_start_s = 5.0\n");
@@ -624,13 +628,13 @@ TEST(ScenarioValidateTest, BackTransitionFieldsAreCheckedAndNamed) {
 
 TEST(ScenarioValidateTest, ACrossFieldErrorFromAFileIsLocatedAtTheFieldItNames) {
   // GIVEN Case 1 with a sample period that does not divide the duration
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   Place place;
   ASSERT_TRUE(EditOnce(&text, "sample_period_s = 0.01", "sample_period_s = 0.007", &place, "0.007"));
   // WHEN loaded THEN the error is at scenario.duration_s's value (the field it names), with
   // the condition in words
   const std::string msg = LoadError(text, "bad_period.toml");
-  std::string text0 = ReadText(kCase1);
+  std::string text0 = ScenarioText(kCase1);
   Place duration;
   ASSERT_TRUE(EditOnce(&text0, "duration_s = 12.0", "duration_s = 12.0", &duration, "12.0"));
   EXPECT_TRUE(Contains(msg, "bad_period.toml:" + std::to_string(duration.line) + ":" +
@@ -651,7 +655,7 @@ namespace {
 
 /// The shipped file's text with `from` replaced (the test fails if it is not there).
 std::string Edit(const std::string& file, const std::string& from, const std::string& to) {
-  std::string text = ReadText(file);
+  std::string text = ScenarioText(file);
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) text.replace(at, from.size(), to);

@@ -37,13 +37,14 @@ using tricert::testing::kCase1;
 using tricert::testing::kCase2;
 using tricert::testing::kSourceDir;
 using tricert::testing::ReadText;
+using tricert::testing::ScenarioText;
 
-const std::string kReferenceAnswer = kSourceDir + "/tests/sim/data/paper_case1_iaobs_sampled.json";
+const std::string kReferenceAnswer = kSourceDir + "/tests/sim/data/paper_case1_iaobs_paper_sampled.json";
 
 
 /// Case 1 with one integrator step allowed per sample interval: its integration must fail.
 Scenario CaseOneWithOneStepPerSample() {
-  std::string text = ReadText(kCase1);
+  std::string text = ScenarioText(kCase1);
   const std::string from = "rtol = 1e-8\n";
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos);
@@ -61,7 +62,7 @@ SimulationResult Fly(const Scenario& s, const std::string& gains, Mode mode,
 }
 
 // ---------------------------------------------------------------------------------------
-// Both paper cases, both modes, both gain sets keep every channel inside its barrier.
+// Both paper cases, both modes, every BLF gain set keeps every channel inside its barrier.
 
 struct FlightCase {
   const char* label;
@@ -98,9 +99,11 @@ TEST_P(BarrierTest, EveryChannelStaysInsideItsBarrier) {
     EXPECT_GE(c.max_barrier_ratio, 0.0);
     EXPECT_TRUE(std::isfinite(c.rms_error));
   }
-  if (s.plant == model::PlantKind::kCascade) {
+  if (s.plant == model::PlantKind::kCascade && std::string(fc.gains) != "IAOBS") {
     // Case 1 starts off the reference: h 0.3 m below (0.6 kb), x 0.5 m off (0.5 kb). Doc 01
-    // s6: these initial values are the worst utilisations of the flight.
+    // s6: with the paper's sets these initial values are the worst utilisations of the
+    // flight (the tool-tuned IAOBS's x, tau_s = 0.011 s, overshoots to 0.549 kb: its own
+    // bound is checked by the tuner's barrier term and above).
     EXPECT_TRUE(CompareNear(r.channels[model::kAltitude].max_barrier_ratio, 0.6, 1e-12, 0.0));
     EXPECT_TRUE(CompareNear(r.channels[model::kX].max_barrier_ratio, 0.5, 1e-12, 0.0));
   }
@@ -109,39 +112,44 @@ TEST_P(BarrierTest, EveryChannelStaysInsideItsBarrier) {
 INSTANTIATE_TEST_SUITE_P(
     PaperCases, BarrierTest,
     ::testing::Values(
-        FlightCase{"case1_continuous_IAOBS", "scenarios/paper_case1.toml", Mode::kContinuous, "IAOBS"},
+        FlightCase{"case1_continuous_IAOBS_PAPER", "scenarios/paper_case1.toml", Mode::kContinuous, "IAOBS_PAPER"},
         FlightCase{"case1_continuous_BS", "scenarios/paper_case1.toml", Mode::kContinuous, "BS"},
-        FlightCase{"case1_sampled_IAOBS", "scenarios/paper_case1.toml", Mode::kSampled, "IAOBS"},
+        FlightCase{"case1_sampled_IAOBS_PAPER", "scenarios/paper_case1.toml", Mode::kSampled, "IAOBS_PAPER"},
         FlightCase{"case1_sampled_BS", "scenarios/paper_case1.toml", Mode::kSampled, "BS"},
-        FlightCase{"case2_continuous_IAOBS", "scenarios/paper_case2.toml", Mode::kContinuous, "IAOBS"},
+        FlightCase{"case2_continuous_IAOBS_PAPER", "scenarios/paper_case2.toml", Mode::kContinuous, "IAOBS_PAPER"},
         FlightCase{"case2_continuous_BS", "scenarios/paper_case2.toml", Mode::kContinuous, "BS"},
-        FlightCase{"case2_sampled_IAOBS", "scenarios/paper_case2.toml", Mode::kSampled, "IAOBS"},
-        FlightCase{"case2_sampled_BS", "scenarios/paper_case2.toml", Mode::kSampled, "BS"}),
+        FlightCase{"case2_sampled_IAOBS_PAPER", "scenarios/paper_case2.toml", Mode::kSampled, "IAOBS_PAPER"},
+        FlightCase{"case2_sampled_BS", "scenarios/paper_case2.toml", Mode::kSampled, "BS"},
+        // The tool-tuned default set (scenarios/gains/paper_case1_iaobs*.toml).
+        FlightCase{"case1_continuous_IAOBS", "scenarios/paper_case1.toml", Mode::kContinuous, "IAOBS"},
+        FlightCase{"case1_sampled_IAOBS", "scenarios/paper_case1.toml", Mode::kSampled, "IAOBS"},
+        FlightCase{"case2_continuous_IAOBS", "scenarios/paper_case2.toml", Mode::kContinuous, "IAOBS"},
+        FlightCase{"case2_sampled_IAOBS", "scenarios/paper_case2.toml", Mode::kSampled, "IAOBS"}),
     [](const ::testing::TestParamInfo<FlightCase>& info) { return std::string(info.param.label); });
 
 // ---------------------------------------------------------------------------------------
-// IAOBS tracks the Case 1 circle better than BS after the transient.
+// IAOBS_PAPER tracks the Case 1 circle better than BS after the transient.
 
-TEST(SimulateTest, IaobsHasSmallerSteadyPositionErrorThanBsInCase1) {
+TEST(SimulateTest, IaobsPaperHasSmallerSteadyPositionErrorThanBsInCase1) {
   // Measured (rms_error_steady after t = 4 s, seed 1; doc 01 s6's independent simulation:
   // x 0.045 vs 0.084 m, y 0.050 vs 0.097 m):
-  //   sampled:    x 0.04449 (IAOBS) vs 0.08358 m (BS), y 0.04996 vs 0.09649 m
-  //   continuous: x 0.04445 (IAOBS) vs 0.08361 m (BS), y 0.04994 vs 0.09648 m
-  // i.e. BS/IAOBS = 1.88 (x) and 1.93 (y); "about half" is checked as a ratio above 1.5.
+  //   sampled:    x 0.04449 (IAOBS_PAPER) vs 0.08358 m (BS), y 0.04996 vs 0.09649 m
+  //   continuous: x 0.04445 (IAOBS_PAPER) vs 0.08361 m (BS), y 0.04994 vs 0.09648 m
+  // i.e. BS/IAOBS_PAPER = 1.88 (x) and 1.93 (y); "about half" is checked as a ratio above 1.5.
   // GIVEN Case 1
   const Scenario s = LoadScenario(kCase1);
   for (Mode mode : {Mode::kSampled, Mode::kContinuous}) {
     SCOPED_TRACE(ModeName(mode));
     // WHEN it is flown with both gain sets
-    const auto ia = Fly(s, "IAOBS", mode);
+    const auto ia = Fly(s, "IAOBS_PAPER", mode);
     const auto bs = Fly(s, "BS", mode);
     ASSERT_TRUE(ia.integration_ok && bs.integration_ok);
-    // THEN IAOBS has the smaller steady RMS position error in x and y
+    // THEN IAOBS_PAPER has the smaller steady RMS position error in x and y
     for (int ch : {model::kX, model::kY}) {
       SCOPED_TRACE(model::ChannelName(ch));
       const double e_ia = ia.channels[ch].rms_error_steady.value();
       const double e_bs = bs.channels[ch].rms_error_steady.value();
-      std::printf("[ measured ] %s %s rms_error_steady: IAOBS %.5f m, BS %.5f m\n", ModeName(mode),
+      std::printf("[ measured ] %s %s rms_error_steady: IAOBS_PAPER %.5f m, BS %.5f m\n", ModeName(mode),
                   model::ChannelName(ch), e_ia, e_bs);
       EXPECT_GT(e_ia, 0.0);
       EXPECT_LT(e_ia, e_bs);
@@ -189,7 +197,7 @@ double PredictedObserverRms(const std::vector<SinusoidTerm>& terms, double l, do
 }
 
 TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
-  // Observer RMS estimate error |dhat - d| after t = 2 s, IAOBS (l = 10), seed 1 (doc 01 s7:
+  // Observer RMS estimate error |dhat - d| after t = 2 s, IAOBS_PAPER (l = 10), seed 1 (doc 01 s7:
   // an independent simulation without noise reached 0.06-0.08 m/s^2). Measured here:
   //   without noise, sampled:    altitude 0.0578, x 0.0782, y 0.0636 m/s^2
   //   without noise, continuous: altitude 0.0608, x 0.0823, y 0.0668 m/s^2
@@ -201,15 +209,15 @@ TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
   constexpr double kBoundWithNoise = 0.15;
   constexpr double kPredictionRelTol = 1e-5;  // measured: <= 1.2e-7
   // GIVEN Case 2 without its noise
-  std::string text = ReadText(kCase2);
+  std::string text = ScenarioText(kCase2);
   ASSERT_TRUE(WithoutNoiseTable(&text));
   const Scenario quiet = LoadScenarioFromString(text, "paper_case2_no_noise.toml");
   ASSERT_FALSE(quiet.noise.Any());
   ASSERT_EQ(quiet.noise.position_bias_m, 0.0);
   for (Mode mode : {Mode::kSampled, Mode::kContinuous}) {
     SCOPED_TRACE(ModeName(mode));
-    // WHEN it is flown with IAOBS
-    const auto r = Fly(quiet, "IAOBS", mode);
+    // WHEN it is flown with IAOBS_PAPER
+    const auto r = Fly(quiet, "IAOBS_PAPER", mode);
     ASSERT_TRUE(r.integration_ok) << r.integration_message;
     for (int i = 0; i < r.num_channels; ++i) EXPECT_FALSE(r.channels[i].first_violation_s) << i;
     // THEN the observer's estimate error is below the bound in altitude, x and y
@@ -220,7 +228,7 @@ TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
       EXPECT_GT(e, 0.0) << model::ChannelName(ch);
       EXPECT_LT(e, kBoundNoNoise) << model::ChannelName(ch);
       const double predicted =
-          PredictedObserverRms(quiet.disturbance.terms[ch], quiet.Gains("IAOBS").channel[ch].l,
+          PredictedObserverRms(quiet.disturbance.terms[ch], quiet.Gains("IAOBS_PAPER").channel[ch].l,
                                quiet.observer_after_s, quiet.duration_s, quiet.integration.sample_period_s);
       std::printf("[ measured ] predicted by the first-order lag: %.4f m/s^2\n", predicted);
       if (mode == Mode::kContinuous) {
@@ -234,7 +242,7 @@ TEST(SimulateTest, Case2ObserverTracksTheInjectedDisturbances) {
   const Scenario noisy = LoadScenario(kCase2);
   ASSERT_TRUE(noisy.noise.Any());
   // WHEN it is flown sampled (the file's mode) THEN the estimate stays below the looser bound
-  const auto r = Fly(noisy, "IAOBS", Mode::kSampled);
+  const auto r = Fly(noisy, "IAOBS_PAPER", Mode::kSampled);
   ASSERT_TRUE(r.integration_ok) << r.integration_message;
   for (int ch : {model::kAltitude, model::kX, model::kY}) {
     const double e = r.channels[ch].observer_rms_vs_injected.value();
@@ -329,13 +337,13 @@ TEST(SimulateTest, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
 
 TEST(SimulateTest, ContinuousAndSampledCase1AgreeOnBarrierUse) {
   // Measured |max ratio (continuous) - max ratio (sampled)|, seed 1: the largest is pitch,
-  // 0.0213 (IAOBS: 0.3098 vs 0.3311) and 0.0230 (BS: 0.3336 vs 0.3566; doc 01 s6's
+  // 0.0213 (IAOBS_PAPER: 0.3098 vs 0.3311) and 0.0230 (BS: 0.3336 vs 0.3566; doc 01 s6's
   // independent simulation: 0.31 vs 0.33 and 0.34 vs 0.36); yaw 0.011 and 0.012; altitude
   // and x 0 (their initial values). Bound 0.05.
   constexpr double kAgreement = 0.05;
   // GIVEN Case 1
   const Scenario s = LoadScenario(kCase1);
-  for (const char* gains : {"IAOBS", "BS"}) {
+  for (const char* gains : {"IAOBS_PAPER", "BS"}) {
     SCOPED_TRACE(gains);
     // WHEN it is flown in both modes
     const auto c = Fly(s, gains, Mode::kContinuous);
@@ -364,7 +372,7 @@ TEST(SimulateTest, IntegrationFailureIsReportedNotThrown) {
     SCOPED_TRACE(ModeName(mode));
     // WHEN it is flown
     SimulationResult r;
-    EXPECT_NO_THROW(r = Fly(s, "IAOBS", mode));
+    EXPECT_NO_THROW(r = Fly(s, "IAOBS_PAPER", mode));
     // THEN the result says the integration failed, with SUNDIALS' text and the time
     EXPECT_FALSE(r.integration_ok);
     EXPECT_LT(r.t_end, s.duration_s);
@@ -376,7 +384,7 @@ TEST(SimulateTest, IntegrationFailureIsReportedNotThrown) {
     c.integration_budget = false;
     c.attainability = false;
     sim::RunOptions o;
-    o.gains = "IAOBS";
+    o.gains = "IAOBS_PAPER";
     o.mode = mode;
     const verify::CheckedFlight f = verify::CheckFlight(s, o, c);
     EXPECT_EQ(verify::BarrierVerdict(f), verify::Verdict::kInconclusive);
@@ -391,7 +399,7 @@ TEST(SimulateTest, IntegrationFailureKeepsTheIntegratorStatistics) {
   const Scenario s = CaseOneWithOneStepPerSample();
   // WHEN it fails THEN the statistics say what the integrator did before failing (it
   // evaluated the right-hand side at least to choose its first step)
-  const auto r = Fly(s, "IAOBS", Mode::kSampled);
+  const auto r = Fly(s, "IAOBS_PAPER", Mode::kSampled);
   ASSERT_FALSE(r.integration_ok);
   EXPECT_EQ(r.integrator, "ARKODE ERK dormand_prince");
   // (the statistics are copied after the try block, so a failed run keeps them)
@@ -411,7 +419,7 @@ TEST(SimulateTest, UnknownGainSetThrowsConfigErrorListingTheKnownSets) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("\"NOPE\""), std::string::npos) << msg;
     EXPECT_NE(msg.find("expected one of"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("IAOBS"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("IAOBS_PAPER"), std::string::npos) << msg;
     EXPECT_NE(msg.find("BS"), std::string::npos) << msg;
   }
 }
@@ -419,12 +427,12 @@ TEST(SimulateTest, UnknownGainSetThrowsConfigErrorListingTheKnownSets) {
 // ---------------------------------------------------------------------------------------
 // Reference answer (house style: SUNDIALS examples' .out files).
 //
-// tests/sim/data/paper_case1_iaobs_sampled.json holds the per-channel summaries and the
-// actuator peaks of scenarios/paper_case1.toml flown with IAOBS, sampled, seed 1. To
+// tests/sim/data/paper_case1_iaobs_paper_sampled.json holds the per-channel summaries and the
+// actuator peaks of scenarios/paper_case1.toml flown with IAOBS_PAPER, sampled, seed 1. To
 // regenerate it after an intended change of the results (say why in the commit):
 //
 //   TRICERT_REGENERATE_REFERENCE=1 build/tests/verify/verify_simulate_test
-//       --gtest_filter='SimulateTest.Case1IaobsSampledMatchesReferenceAnswer'
+//       --gtest_filter='SimulateTest.Case1IaobsPaperSampledMatchesReferenceAnswer'
 //
 // (one command line; the test then writes the file into the source tree and skips), and
 // review the diff.
@@ -449,7 +457,7 @@ nlohmann::ordered_json Summaries(const Scenario& s, const SimulationResult& r) {
                                  {"rms_error", c.rms_error},
                                  {"rms_error_steady", c.rms_error_steady.value()}};
   }
-  return {{"about", "Reference answer of tests/sim/simulate_test.cc (Case1IaobsSampledMatchesReferenceAnswer); "
+  return {{"about", "Reference answer of tests/sim/simulate_test.cc (Case1IaobsPaperSampledMatchesReferenceAnswer); "
                     "regenerate as described there"},
           {"scenario", "scenarios/paper_case1.toml"},
           {"gains", r.gains},
@@ -462,11 +470,11 @@ nlohmann::ordered_json Summaries(const Scenario& s, const SimulationResult& r) {
           {"peak_moment_Nm", r.peak_moment_Nm}};
 }
 
-TEST(SimulateTest, Case1IaobsSampledMatchesReferenceAnswer) {
-  // GIVEN Case 1 WHEN flown with IAOBS, sampled, seed 1
+TEST(SimulateTest, Case1IaobsPaperSampledMatchesReferenceAnswer) {
+  // GIVEN Case 1 WHEN flown with IAOBS_PAPER, sampled, seed 1
   const Scenario s = LoadScenario(kCase1);
   RunOptions opt;
-  opt.gains = "IAOBS";
+  opt.gains = "IAOBS_PAPER";
   opt.mode = Mode::kSampled;
   opt.seed = 1;
   opt.record = false;
@@ -484,7 +492,7 @@ TEST(SimulateTest, Case1IaobsSampledMatchesReferenceAnswer) {
   std::ifstream in(kReferenceAnswer);
   ASSERT_TRUE(in.good()) << "missing " << kReferenceAnswer;
   const auto want = nlohmann::json::parse(in);
-  EXPECT_EQ(want["gains"], "IAOBS");
+  EXPECT_EQ(want["gains"], "IAOBS_PAPER");
   EXPECT_EQ(want["mode"], "sampled");
   EXPECT_EQ(want["seed"], 1);
   ASSERT_EQ(want["channels"].size(), 6u);

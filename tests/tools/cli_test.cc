@@ -28,6 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using tricert::testing::CompareNear;
 using tricert::testing::ReadText;
+using tricert::testing::ScenarioText;
 
 const char* const kChannels[6] = {"altitude", "x", "y", "roll", "pitch", "yaw"};
 const std::string kCase1 = "scenarios/paper_case1.toml";
@@ -84,7 +85,7 @@ std::string Describe(const CliRun& r) {
 
 /// The text of paper_case1.toml with `from` (which must occur exactly once) replaced.
 ::testing::AssertionResult Edited(const std::string& from, const std::string& to, std::string* text) {
-  *text = ReadText(kCase1);
+  *text = ScenarioText(kCase1);
   const auto at = text->find(from);
   if (at == std::string::npos || text->find(from, at + 1) != std::string::npos) {
     return ::testing::AssertionFailure() << "\"" << from << "\" does not occur exactly once in " << kCase1;
@@ -226,7 +227,7 @@ TEST(CliTest, RequireChoosesTheRequirementsThatDecide) {
 TEST(CliTest, ReportedBarrierRatiosAreTheTrajectorysForEveryController) {
   // GIVEN Case 1 WHEN flown with each controller (the PID's status bits once collided with
   // the "released" mask and switched its attitude checks off)
-  for (const char* gains : {"IAOBS", "BS", "PID"}) {
+  for (const char* gains : {"IAOBS", "IAOBS_PAPER", "BS", "PID"}) {
     SCOPED_TRACE(gains);
     const fs::path dir = FreshDir();
     const CliRun r = Tricert({"simulate", kCase1, "--gains", gains, "--out", (dir / "o").string()}, dir);
@@ -349,11 +350,11 @@ TEST(CliTest, CheckGainsBsFailsWithRhoZeroInEveryChannel) {
   EXPECT_NE(r.out.find("verdict: fail"), std::string::npos) << Describe(r);
 }
 
-TEST(CliTest, CheckGainsIaobsPasses) {
+TEST(CliTest, CheckGainsIaobsPaperPasses) {
   const fs::path dir = FreshDir();
-  // GIVEN Case 1's IAOBS set WHEN check-gains runs THEN exit 0 and rho > 0 everywhere:
-  // attitude rho = l - 1 = 0.3285, position rho = c_a = 1
-  const CliRun r = Tricert({"check-gains", kCase1, "--gains", "IAOBS"}, dir);
+  // GIVEN Case 1's IAOBS_PAPER set (Table 3 "after") WHEN check-gains runs THEN exit 0 and
+  // rho > 0 everywhere: attitude rho = l - 1 = 0.3285, position rho = c_a = 1
+  const CliRun r = Tricert({"check-gains", kCase1, "--gains", "IAOBS_PAPER"}, dir);
   EXPECT_EQ(r.exit_code, 0) << Describe(r);
   const auto rows = RhoColumn(r.out);
   ASSERT_EQ(rows.size(), 6u) << Describe(r);
@@ -405,10 +406,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadFile{"toml_syntax", "name = \"paper_case1\"\n", "name = \"paper_case1\n", "TOML syntax error"},
         BadFile{"wrong_type", "duration_s = 12.0", "duration_s = \"twelve\"", "scenario.duration_s"},
-        BadFile{"negative_tau", "tau_s = 0.2265 }", "tau_s = -0.5 }", "gains.IAOBS.attitude.tau_s"},
+        BadFile{"negative_tau", "tau_s = 0.2265 }", "tau_s = -0.5 }", "gains.IAOBS_PAPER.attitude.tau_s"},
         BadFile{"kb_zero", "altitude_m = 0.5", "altitude_m = 0", "barrier.altitude_m"},
         BadFile{"initial_outside_barrier", "h_m = 9.7", "h_m = 9.0", "initial.h_m"},
-        BadFile{"unknown_field", "{ c_a = 7.4261", "{ c_aa = 7.4261", "gains.IAOBS.attitude.c_aa"}),
+        BadFile{"unknown_field", "{ c_a = 7.4261", "{ c_aa = 7.4261", "gains.IAOBS_PAPER.attitude.c_aa"}),
     [](const ::testing::TestParamInfo<BadFile>& info) { return std::string(info.param.label); });
 
 TEST(CliTest, UnknownGainSetExitsTwo) {
@@ -476,24 +477,24 @@ TEST(CliTest, IntegrationFailureExitsThree) {
   EXPECT_NE(j["integration"]["message"].get<std::string>().find("mxstep"), std::string::npos);
 }
 
-TEST(CliTest, CompareWritesTheThreeControllerTable) {
-  // GIVEN Case 1 (IAOBS, BS and [pid])
+TEST(CliTest, CompareWritesTheControllerTable) {
+  // GIVEN Case 1 (IAOBS_PAPER, BS inline, IAOBS from its gain file, and [pid])
   const fs::path dir = FreshDir();
   // WHEN compared over the steady state
   const CliRun r = Tricert({"compare", kCase1, "--from", "4", "--out", (dir / "cmp").string()}, dir);
   // THEN it exits 0, prints a row per controller and channel, and writes the CSV (header +
-  // 3 x 6 rows), the JSON and one result folder per controller
+  // 4 x 6 rows), the JSON and one result folder per controller
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
-  for (const char* c : {"IAOBS", "BS", "PID"}) {
+  for (const char* c : {"IAOBS_PAPER", "BS", "IAOBS", "PID"}) {
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
     EXPECT_TRUE(fs::exists(dir / "cmp" / c / "result.json")) << c;
   }
   const std::string csv = ReadText(dir / "cmp" / "compare.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 6) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 * 6) << csv;
   EXPECT_EQ(csv.rfind("controller,channel,unit,e0,iae,itae,rms,max_abs,overshoot", 0), 0u) << csv;
   const auto j = nlohmann::json::parse(ReadText(dir / "cmp" / "compare.json"));
   EXPECT_EQ(j["schema"], "tricert.compare/1");
-  EXPECT_EQ(j["rows"].size(), 18u);
+  EXPECT_EQ(j["rows"].size(), 24u);
 }
 
 TEST(CliTest, TrimReportsHoverAndLevelTrimsOrTheBindingLimit) {
@@ -510,9 +511,12 @@ TEST(CliTest, TrimReportsHoverAndLevelTrimsOrTheBindingLimit) {
 
 TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
   const fs::path dir = FreshDir();
-  // GIVEN Case 1's IAOBS roll channel WHEN proved with the paper's rho and M THEN exit 0 and
-  // proof.json says proved, with every box proved and the largest closing rho above the paper's
-  const CliRun ok = Tricert({"prove", kCase1, "--channel", "roll", "--search-iterations", "4", "--out", (dir / "ok").string()}, dir);
+  // GIVEN Case 1's IAOBS_PAPER roll channel (Table 3) WHEN proved with the paper's rho and M
+  // THEN exit 0 and proof.json says proved, with every box proved and the largest closing rho
+  // above the paper's
+  const CliRun ok = Tricert({"prove", kCase1, "--channel", "roll", "--gains", "IAOBS_PAPER", "--search-iterations", "4",
+                             "--out", (dir / "ok").string()},
+                            dir);
   ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
   const auto j = nlohmann::json::parse(ReadText(dir / "ok" / "proof.json"));
   EXPECT_EQ(j["verdict"], "proved");
@@ -535,7 +539,9 @@ TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
   EXPECT_EQ(j["m_search"]["closing"], j["smallest_closing_m"]);
   EXPECT_EQ(j["m_search"]["open"][1], j["smallest_closing_m"]);
   // WHEN rho is set to 3 c_a THEN a counterexample is reported and the exit code is 1
-  const CliRun bad = Tricert({"prove", kCase1, "--channel", "roll", "--rho", "22.3", "--search-iterations", "2", "--out", (dir / "bad").string()}, dir);
+  const CliRun bad = Tricert({"prove", kCase1, "--channel", "roll", "--gains", "IAOBS_PAPER", "--rho", "22.3", "--search-iterations", "2",
+                              "--out", (dir / "bad").string()},
+                             dir);
   EXPECT_EQ(bad.exit_code, 1) << Describe(bad);
   const auto jb = nlohmann::json::parse(ReadText(dir / "bad" / "proof.json"));
   EXPECT_EQ(jb["verdict"], "refuted");
@@ -549,12 +555,15 @@ TEST(CliTest, ProveClosesForIaobsRollAndRefutesRhoAboveWhatTheGainsAllow) {
 }
 
 TEST(CliTest, ProveCertifiesTheHoverFlightsRollBound) {
-  // GIVEN the smooth hover of hover_certify.toml WHEN its roll channel is proved THEN the
+  // GIVEN the smooth hover of hover_certify.toml with the paper's set (IAOBS_PAPER, Table 3)
+  // WHEN its roll channel is proved THEN the
   // largest-rho certificate holds: {V <= c} inside the box, |e1| <= bound < kb for all t, and
   // the flight kept |d'| <= xi, |alpha''| <= r_d
   const fs::path dir = FreshDir();
   const std::string hover = std::string(TRICERT_SOURCE_DIR) + "/scenarios/hover_certify.toml";
-  const CliRun ok = Tricert({"prove", hover, "--channel", "roll", "--search-iterations", "5", "--out", dir.string()}, dir);
+  const CliRun ok = Tricert({"prove", hover, "--channel", "roll", "--gains", "IAOBS_PAPER", "--search-iterations", "5", "--out",
+                             dir.string()},
+                            dir);
   ASSERT_EQ(ok.exit_code, 0) << Describe(ok);
   const auto j = nlohmann::json::parse(ReadText(dir / "proof.json"));
   const auto& c = j["certificate"];
@@ -604,7 +613,7 @@ TEST(CliTest, AKilledFlightLeavesTheOldSetOrTheNewNeverAMix) {
   const fs::path out = dir / "flight";
   // GIVEN two flights of Case 2 that differ (seeds 1 and 2), shortened to 6 s, each written
   // once for reference
-  std::string text = ReadText("scenarios/paper_case2.toml");
+  std::string text = ScenarioText("scenarios/paper_case2.toml");
   const std::string from = "duration_s = 12.0";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "duration_s = 6.0");
@@ -658,7 +667,7 @@ TEST(CliTest, SigintEndsAFlightCleanlyAndWritesNothing) {
   const fs::path out = dir / "flight";
   // GIVEN a long flight (the full-vehicle hover circle for 600 s, continuous, with its
   // budget reruns: tens of seconds)
-  std::string text = ReadText(tricert::testing::kSourceDir + "/scenarios/paper_case1_full_hover.toml");
+  std::string text = ScenarioText(tricert::testing::kSourceDir + "/scenarios/paper_case1_full_hover.toml");
   const std::string from = "duration_s = 12.0";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "duration_s = 600.0");
@@ -691,7 +700,7 @@ TEST(CliTest, SigintEndsAFlightCleanlyAndWritesNothing) {
 
 TEST(CliTest, RunRefusesTwoScenariosThatWouldShareAFolder) {
   const fs::path dir = FreshDir();
-  fs::copy_file(kCase1, dir / "copy.toml");
+  WriteText(dir / "copy.toml", ScenarioText(kCase1));
   const CliRun r = Tricert({"run", kCase1, (dir / "copy.toml").string(), "--out", (dir / "o").string()}, dir);
   EXPECT_EQ(r.exit_code, 2) << Describe(r);
   EXPECT_NE(r.err.find("expected distinct names"), std::string::npos) << Describe(r);
@@ -699,7 +708,7 @@ TEST(CliTest, RunRefusesTwoScenariosThatWouldShareAFolder) {
 }
 
 TEST(CliTest, RunGivesTheSameFlightsWhateverTheJobs) {
-  // GIVEN the transition scenario (two gain sets, four flights) run one at a time and two at
+  // GIVEN the transition scenario (three gain sets, six flights) run one at a time and two at
   // a time
   const fs::path dir = FreshDir();
   const std::string scenario = "scenarios/transition.toml";
@@ -716,7 +725,7 @@ TEST(CliTest, RunGivesTheSameFlightsWhateverTheJobs) {
     EXPECT_EQ(ReadText(e.path()), ReadText(other)) << other;
     ++compared;
   }
-  EXPECT_EQ(compared, 4);
+  EXPECT_EQ(compared, 6);
   const auto table = [](const std::string& out) {
     const auto at = out.find("scenario ");
     return out.substr(at, out.find("wrote", at) - at);
@@ -787,8 +796,8 @@ TEST(CliTest, AFolderTricertDidNotWriteIsNotOverwritten) {
 
 /// scenarios/transition.toml with a [pid] table (paper_case1_full.toml's), in `dir`.
 fs::path TransitionWithPid(const fs::path& dir) {
-  std::string text = ReadText("scenarios/transition.toml");
-  const std::string full = ReadText("scenarios/paper_case1_full.toml");
+  std::string text = ScenarioText("scenarios/transition.toml");
+  const std::string full = ScenarioText("scenarios/paper_case1_full.toml");
   const auto at = full.find("[pid]");
   EXPECT_NE(at, std::string::npos);
   text += "\n" + full.substr(at);
@@ -820,12 +829,12 @@ TEST(CliTest, CompareSkipsPidOnATransitionScenarioAndSaysWhy) {
   // compare.json), and it has no folder
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_NE(r.out.find("PID: skipped (the transition manager flies the BLF channels; " + kNoTransitionPid + ")"), std::string::npos) << Describe(r);
-  for (const char* c : {"IAOBS", "BS"}) EXPECT_TRUE(fs::exists(cmp / c / "result.json")) << c;
+  for (const char* c : {"IAOBS_PAPER", "BS", "IAOBS"}) EXPECT_TRUE(fs::exists(cmp / c / "result.json")) << c;
   EXPECT_FALSE(fs::exists(cmp / "PID"));
   const auto j = nlohmann::json::parse(ReadText(cmp / "compare.json"));
   ASSERT_TRUE(j["skipped"].contains("PID")) << j.dump(2);
   EXPECT_NE(j["skipped"]["PID"].get<std::string>().find(kNoTransitionPid), std::string::npos);
-  EXPECT_EQ(j["verdicts"].size(), 2u);
+  EXPECT_EQ(j["verdicts"].size(), 3u);
 }
 
 TEST(CliTest, RunSkipsPidOnATransitionScenarioAndSaysWhy) {
@@ -833,10 +842,11 @@ TEST(CliTest, RunSkipsPidOnATransitionScenarioAndSaysWhy) {
   // GIVEN the transition scenario with a [pid] table WHEN run (every controller, both modes)
   const fs::path out = dir / "run";
   const CliRun r = Tricert({"run", TransitionWithPid(dir).string(), "--jobs", "2", "--out", out.string()}, dir);
-  // THEN the four BLF flights fly, the PID is skipped with the reason, and has no folder
+  // THEN the six BLF flights fly, the PID is skipped with the reason, and has no folder
   ASSERT_EQ(r.exit_code, 0) << Describe(r);
   EXPECT_NE(r.out.find("transition: PID skipped (the transition manager flies the BLF channels; " + kNoTransitionPid + ")"), std::string::npos) << Describe(r);
-  for (const char* f : {"IAOBS-continuous", "IAOBS-sampled", "BS-continuous", "BS-sampled"}) {
+  for (const char* f : {"IAOBS-continuous", "IAOBS-sampled", "IAOBS_PAPER-continuous", "IAOBS_PAPER-sampled",
+                        "BS-continuous", "BS-sampled"}) {
     EXPECT_TRUE(fs::exists(out / "transition" / f / "result.json")) << f;
   }
   EXPECT_FALSE(fs::exists(out / "transition" / "PID-sampled"));

@@ -55,7 +55,7 @@ TEST(NumericsCli, WritesItsFilesAndTheSameJsonForTheSameSeed) {
   ASSERT_EQ(j["types"].size(), 2u);
   EXPECT_EQ(j["types"][0]["type"], "float32");
   EXPECT_EQ(j["types"][1]["type"], "q15_16");
-  EXPECT_EQ(j["types"][0]["closed_loop"].size(), 3u);  // IAOBS, BS, PID
+  EXPECT_EQ(j["types"][0]["closed_loop"].size(), 4u);  // IAOBS_PAPER, BS, IAOBS, PID
   EXPECT_NE(ReadText(dir / "a.log").find("| moments |"), std::string::npos);  // the summary is printed
 }
 

@@ -101,7 +101,8 @@ TEST(AttackTest, CertifiedBoundIsAboveEveryAttackOverRandomGains) {
 }
 
 TEST(AttackTest, BangBangAttainsTheL1BoundOnANearlyLinearChannel) {
-  // GIVEN the IAOBS roll gains with a far barrier (kb = 20: the sector term is ~1e-13 of E)
+  // GIVEN the paper's IAOBS_PAPER roll gains (Table 3) with a far barrier (kb = 20: the
+  // sector term is ~1e-13 of E)
   const DecayProblem p = Problem({7.4261, 4.2764, 1.3285, 0.2265}, 20.0, 0.5, 0.5);
   const PeakGainBound b = TightChannelBound(p, DecayPoint{});
   ASSERT_TRUE(b.certified) << b.why;
@@ -118,7 +119,8 @@ TEST(AttackTest, BangBangAttainsTheL1BoundOnANearlyLinearChannel) {
 }
 
 TEST(AttackTest, PositionChannelsBangBangSwitchesAndStaysBelow) {
-  // GIVEN the IAOBS position gains (complex poles: the impulse responses change sign)
+  // GIVEN the paper's IAOBS_PAPER position gains (complex poles: the impulse responses
+  // change sign)
   const DecayProblem p = Problem({1.0, 2.0, 10.0, 0.2}, 1.0, 0.5, 0.5);
   const PeakGainBound b = TightChannelBound(p, DecayPoint{});
   ASSERT_TRUE(b.certified) << b.why;
@@ -161,9 +163,10 @@ TEST(AttackTest, InvalidOptionsNameTheField) {
 }
 
 TEST(AttackTest, ProveReportsTheTightBoundAndTheAttackForHoverRoll) {
-  // GIVEN tricert prove's pipeline on hover_certify.toml roll (a short proof: the searches off)
+  // GIVEN tricert prove's pipeline on hover_certify.toml roll (a short proof: the searches off),
+  // with the tool-tuned IAOBS, the paper's IAOBS_PAPER and BS
   const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/hover_certify.toml");
-  for (const char* gains : {"IAOBS", "BS"}) {
+  for (const char* gains : {"IAOBS", "IAOBS_PAPER", "BS"}) {
     SCOPED_TRACE(gains);
     ProveRequest q;
     q.channel = "roll";

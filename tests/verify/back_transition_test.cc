@@ -24,10 +24,14 @@ using tricert::testing::kSourceDir;
 
 const std::string kBack = kSourceDir + "/scenarios/back_transition.toml";
 
-/// The flight checked on its barriers and its transition, samples recorded.
-CheckedFlight Fly(const sim::Scenario& s, std::optional<sim::Mode> mode = std::nullopt) {
+/// The flight checked on its barriers and its transition, samples recorded, with the paper's
+/// set (IAOBS_PAPER): the numbers below are its; the scenario's default, the full-vehicle
+/// tuning (IAOBS), is BackTransitionTest.ToolTunedSet*'s.
+CheckedFlight Fly(const sim::Scenario& s, std::optional<sim::Mode> mode = std::nullopt,
+                  const std::string& gains = "IAOBS_PAPER") {
   sim::RunOptions opt;
   opt.mode = mode;
+  opt.gains = gains;
   opt.record = true;
   CheckOptions c;
   c.integration_budget = false;
@@ -113,6 +117,21 @@ TEST(BackTransitionTest, EndsInAHoverHeldInsideEveryBarrier) {
 TEST(BackTransitionTest, EndsInAHoverHeldInsideEveryBarrierInContinuousMode) {
   const sim::Scenario s = sim::LoadScenario(kBack);
   ExpectBackInHoverInsideEveryBarrier(s, Fly(s, sim::Mode::kContinuous));
+}
+
+TEST(BackTransitionTest, ToolTunedSetEndsInAHoverInsideEveryBarrierSampledButIsNotIntegrableContinuously) {
+  // GIVEN the shipped back-transition with its default, the full-vehicle tuning (IAOBS)
+  const sim::Scenario s = sim::LoadScenario(kBack);
+  // WHEN flown sampled (the file's mode) THEN it is back in hover inside every barrier
+  ExpectBackInHoverInsideEveryBarrier(s, Fly(s, std::nullopt, "IAOBS"));
+  // WHEN flown continuously THEN the integration fails as the back-transition starts (12 s:
+  // the tuned observers, l up to 15.6, and the 0.013 s y filter make the loop stiff for the
+  // method "auto" chose), so the barriers are inconclusive, not passed: a finding (README,
+  // "What the shipped scenarios show"), where the paper's set passes
+  const CheckedFlight c = Fly(s, sim::Mode::kContinuous, "IAOBS");
+  EXPECT_FALSE(c.result.integration_ok);
+  EXPECT_NEAR(c.result.t_end, 12.0, 0.1);
+  EXPECT_EQ(BarrierVerdict(c), Verdict::kInconclusive);
 }
 
 TEST(BackTransitionTest, AStatedTimeTheBackTransitionExceedsFailsIt) {

@@ -22,9 +22,13 @@ const std::string kCase1 = std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_c
 const std::string kCase2 = std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case2.toml";
 const std::string kFullHover = std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case1_full_hover.toml";
 
+/// The paper's set (IAOBS_PAPER): the tolerances and failures below were measured with it
+/// (with the tool-tuned IAOBS, say, the hover circle's replaced loop of
+/// AFailureThatEveryRerunConfirmsStands keeps its attitude).
 sim::RunOptions Opts(sim::Mode m) {
   sim::RunOptions o;
   o.mode = m;
+  o.gains = "IAOBS_PAPER";
   return o;
 }
 

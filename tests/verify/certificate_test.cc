@@ -14,7 +14,7 @@ namespace {
 
 using tricert::testing::CompareNear;
 
-/// IAOBS roll on the stated box (kb 0.35, |e1| <= 0.95 kb, E2 = D = F = 1, xi = r_d = 0.5).
+/// IAOBS_PAPER (Table 3) roll on the stated box (kb 0.35, |e1| <= 0.95 kb, E2 = D = F = 1, xi = r_d = 0.5).
 DecayProblem Stated(double rho) {
   DecayProblem p;
   p.gains = {7.4261, 4.2764, 1.3285, 0.2265};

@@ -34,10 +34,13 @@ sim::RunOptions Sampled(const std::string& gains) {
 }
 
 TEST(CheckFlightTest, Case1IaobsFailsOnAttainabilityUnlessTheUserRequiresOnlyTheBarriers) {
-  // GIVEN Case 1 with IAOBS (its first second asks for moments beyond the rotors, doc 01 s8)
+  // GIVEN Case 1 with the tool-tuned IAOBS or the paper's IAOBS_PAPER (with either, the first
+  // second asks for moments beyond the rotors, doc 01 s8: the start is off the reference)
   const sim::Scenario s = sim::LoadScenario(kCase1);
+  for (const char* gains : {"IAOBS", "IAOBS_PAPER"}) {
+  SCOPED_TRACE(gains);
   // WHEN checked with every requirement THEN the flight's verdict is fail, from ATTAIN
-  const CheckedFlight all = CheckFlight(s, Sampled("IAOBS"));
+  const CheckedFlight all = CheckFlight(s, Sampled(gains));
   EXPECT_EQ(all.verdict, Verdict::kFail);
   ASSERT_NE(Find(all, "ATTAIN"), nullptr);
   EXPECT_EQ(Find(all, "ATTAIN")->verdict, Verdict::kFail);
@@ -49,22 +52,26 @@ TEST(CheckFlightTest, Case1IaobsFailsOnAttainabilityUnlessTheUserRequiresOnlyThe
   // WHEN only the barriers and the budget decide THEN it passes, ATTAIN still reported
   CheckOptions c;
   c.require = RequirementFilter::Parse("BLF,INT-BUDGET");
-  const CheckedFlight some = CheckFlight(s, Sampled("IAOBS"), c);
+  const CheckedFlight some = CheckFlight(s, Sampled(gains), c);
   EXPECT_EQ(some.verdict, Verdict::kPass);
   EXPECT_EQ(ExitCode(some.verdict), 0);
   EXPECT_EQ(Find(some, "ATTAIN")->verdict, Verdict::kFail);
   EXPECT_FALSE(Find(some, "ATTAIN")->required);
+  }
 }
 
 TEST(CheckFlightTest, Case2PassesEveryRequirement) {
   const sim::Scenario s = sim::LoadScenario(kCase2);
   CheckOptions c;
   c.compare_modes = false;
-  const CheckedFlight f = CheckFlight(s, Sampled("IAOBS"), c);
-  for (const Requirement& q : f.requirements) EXPECT_EQ(q.verdict, Verdict::kPass) << q.id << ": " << q.summary;
-  EXPECT_EQ(f.verdict, Verdict::kPass);
-  EXPECT_EQ(f.envelopes.size(), 3u);
-  EXPECT_EQ(Find(f, "TRANS"), nullptr);  // no transition: not applicable, absent
+  for (const char* gains : {"IAOBS", "IAOBS_PAPER"}) {
+    SCOPED_TRACE(gains);
+    const CheckedFlight f = CheckFlight(s, Sampled(gains), c);
+    for (const Requirement& q : f.requirements) EXPECT_EQ(q.verdict, Verdict::kPass) << q.id << ": " << q.summary;
+    EXPECT_EQ(f.verdict, Verdict::kPass);
+    EXPECT_EQ(f.envelopes.size(), 3u);
+    EXPECT_EQ(Find(f, "TRANS"), nullptr);  // no transition: not applicable, absent
+  }
 }
 
 TEST(CheckFlightTest, SwitchedOffChecksAreNotRunAndNotApplicableOnesAbsent) {
@@ -90,7 +97,7 @@ TEST(CheckFlightTest, TheBarrierVerdictIsTheWorstBlfAndCrossingsAreFailures) {
   CheckOptions c;
   c.integration_budget = false;
   c.attainability = false;
-  const CheckedFlight f = CheckFlight(s, Sampled("IAOBS"), c);
+  const CheckedFlight f = CheckFlight(s, Sampled("IAOBS_PAPER"), c);
   EXPECT_TRUE(AnyBarrierCrossed(f.result));
   EXPECT_EQ(Find(f, "BLF-pitch")->verdict, Verdict::kFail);
   EXPECT_EQ(BarrierVerdict(f), Verdict::kFail);

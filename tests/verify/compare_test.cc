@@ -17,10 +17,11 @@ namespace {
 using tricert::testing::kCase1;
 
 TEST(CompareTest, FliesEveryControllerOfTheScenarioInOrder) {
-  // GIVEN Case 1, which defines IAOBS, BS and a [pid] table
+  // GIVEN Case 1, which defines IAOBS_PAPER and BS inline, IAOBS in its gain file and a
+  // [pid] table
   const sim::Scenario s = sim::LoadScenario(kCase1);
-  ASSERT_EQ(s.ControllerNames(), (std::vector<std::string>{"IAOBS", "BS", "PID"}));
-  // WHEN the three are compared in sampled-data mode over the steady state (t >= 4 s)
+  ASSERT_EQ(s.ControllerNames(), (std::vector<std::string>{"IAOBS_PAPER", "BS", "IAOBS", "PID"}));
+  // WHEN the four are compared in sampled-data mode over the steady state (t >= 4 s)
   sim::RunOptions opt;
   opt.mode = sim::Mode::kSampled;
   CheckOptions check;
@@ -29,20 +30,23 @@ TEST(CompareTest, FliesEveryControllerOfTheScenarioInOrder) {
   const Comparison c = CompareControllers(s, opt, {}, 4.0, check);
   // THEN there is one flight and one metrics row set per controller, in order, all inside
   // their barriers, with the metrics window starting at 4 s
-  ASSERT_EQ(c.flights.size(), 3u);
-  ASSERT_EQ(c.metrics.size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(c.flights.size(), 4u);
+  ASSERT_EQ(c.metrics.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(c.flights[i].result.gains, s.ControllerNames()[i]);
     EXPECT_EQ(c.metrics[i].controller, s.ControllerNames()[i]);
     EXPECT_EQ(BarrierVerdict(c.flights[i]), Verdict::kPass) << c.flights[i].result.gains;
     EXPECT_NEAR(c.metrics[i].t0, 4.0, 1e-9);
   }
-  // AND the paper's steady-state claim holds on this model: IAOBS has the smallest x and y
-  // RMS (measured: x 0.0445 IAOBS, 0.0836 BS, 0.079 PID; y 0.050, 0.0965, 0.084 m)
-  for (int ch : {model::kX, model::kY}) {
-    const double ia = c.metrics[0].channels[ch].rms;
-    EXPECT_LT(ia, c.metrics[1].channels[ch].rms) << model::ChannelName(ch);
-    EXPECT_LT(ia, c.metrics[2].channels[ch].rms) << model::ChannelName(ch);
+  // AND the paper's steady-state claim holds on this model: its IAOBS_PAPER has a smaller x
+  // and y RMS than BS and PID (measured: x 0.0445 IAOBS_PAPER, 0.0836 BS, 0.079 PID; y 0.050,
+  // 0.0965, 0.084 m), and so has the tool-tuned IAOBS
+  for (std::size_t tuned : {0u, 2u}) {
+    for (int ch : {model::kX, model::kY}) {
+      const double ia = c.metrics[tuned].channels[ch].rms;
+      EXPECT_LT(ia, c.metrics[1].channels[ch].rms) << c.metrics[tuned].controller << " " << model::ChannelName(ch);
+      EXPECT_LT(ia, c.metrics[3].channels[ch].rms) << c.metrics[tuned].controller << " " << model::ChannelName(ch);
+    }
   }
 }
 

@@ -167,11 +167,11 @@ TEST(EnvelopeTest, BadSeriesAreRefused) {
 }
 
 TEST(EnvelopeTest, PaperCase1EnvelopesHoldAndBoundTheError) {
-  // GIVEN the paper's Case 1 with its IAOBS gains, in both modes
+  // GIVEN the paper's Case 1 with its own gains (IAOBS_PAPER, Table 3), in both modes
   const sim::Scenario sc = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/paper_case1.toml");
   for (sim::Mode m : {sim::Mode::kContinuous, sim::Mode::kSampled}) {
     sim::RunOptions o;
-    o.gains = "IAOBS";
+    o.gains = "IAOBS_PAPER";
     o.mode = m;
     const sim::SimulationResult r = sim::Simulate(sc, o);
     const std::vector<EnvelopeReport> envelopes = MonitorFlightEnvelopes(sc, r);

@@ -16,6 +16,7 @@ sim::SimulationResult Fly(const std::string& name) {
   const sim::Scenario s = sim::LoadScenario(std::string(TRICERT_SOURCE_DIR) + "/scenarios/" + name);
   sim::RunOptions o;
   o.mode = sim::Mode::kSampled;
+  o.gains = "IAOBS_PAPER";  // the paper's set; the full-vehicle tuning (IAOBS) stays inside the set from the start
   return sim::Simulate(s, o);
 }
 

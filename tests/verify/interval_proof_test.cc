@@ -118,7 +118,7 @@ TEST(IntervalProofTest, IaobsRollProvesWithPaperRhoAndM) {
   const double rho = controller::AnalyzeGains(IaobsRoll()).rho;
   EXPECT_TRUE(CompareNear(rho, 0.3285, 1e-12, 1e-12));
   const ProofResult r = ProveDecay(StatedProblem(IaobsRoll(), rho));
-  Print("IAOBS roll, rho 0.3285, M 0.1875", r);
+  Print("IAOBS_PAPER roll, rho 0.3285, M 0.1875", r);
   EXPECT_TRUE(r.Proved());
   EXPECT_FALSE(r.counterexample.has_value());
   EXPECT_EQ(r.boxes.size(), r.proved);
@@ -176,12 +176,12 @@ TEST(IntervalProofTest, LargestClosingRho) {
   EXPECT_TRUE(bs.any_proved);
   EXPECT_GT(bs.value, 0.0);
   EXPECT_TRUE(bs.at_value.Proved());
-  // A 25^4 grid of plain values has F > 0 for rho > 0.963 (BS) and 1.749 (IAOBS): above
+  // A 25^4 grid of plain values has F > 0 for rho > 0.963 (BS) and 1.749 (IAOBS_PAPER): above
   // those the proof must not close, and it finds the counterexample.
   EXPECT_LT(bs.value, 0.963);
   EXPECT_TRUE(ProveDecay(StatedProblem(BsRoll(), 1.0)).counterexample.has_value());
   const ProofSearch ia = LargestClosingRho(StatedProblem(IaobsRoll(), 0.0), 0.0, 20.0, 14, limits);
-  std::cout << "IAOBS roll (paper rho 0.3285): largest closing rho " << ia.value << " at M 0.1875\n";
+  std::cout << "IAOBS_PAPER roll (paper rho 0.3285): largest closing rho " << ia.value << " at M 0.1875\n";
   Print("  proof at it", ia.at_value);
   EXPECT_GT(ia.value, 0.3285);  // the paper's rho is conservative (doc 02 s2)
   EXPECT_LT(ia.value, 1.749);
@@ -415,7 +415,7 @@ void ExpectConsistent(const ProofSearch& s, double safe, double bold, const Proo
 }
 
 TEST(IntervalProofTest, EarlyStoppingSearchesCloseWhereTheFullBudgetOnesDo) {
-  // GIVEN the IAOBS roll problem with a 20,000-box cap and 14 bisections of rho in [0, 20]
+  // GIVEN the IAOBS_PAPER roll problem with a 20,000-box cap and 14 bisections of rho in [0, 20]
   // and of M in [0, 0.1875]: fine enough that the last steps lie within 0.1% of the closing
   // value, where the rule truncates them
   ProofLimits lim;

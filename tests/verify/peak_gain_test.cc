@@ -127,7 +127,7 @@ Mp FineGridLowerBound(const SquareMatrix& a, const std::vector<double>& c, const
 }
 
 TEST(PeakGainTest, ExpEnclosuresContainTheMpfrExponential) {
-  // GIVEN the IAOBS roll channel's A, a random 5x5 and a random 8x8 Hurwitz matrix
+  // GIVEN the IAOBS_PAPER roll channel's A, a random 5x5 and a random 8x8 Hurwitz matrix
   const std::vector<SquareMatrix> matrices{ChannelErrorMatrix(kIaobsAttitude), RandomHurwitz(5, 1.0, 2.0, 1),
                                            RandomHurwitz(8, 2.0, 1.5, 2)};
   for (const SquareMatrix& a : matrices) {
@@ -275,7 +275,7 @@ TEST(PeakGainTest, SecondOrderSystemsMatchTheirClosedFormL1Norms) {
 }
 
 TEST(PeakGainTest, ChannelL1NormsBoundTheMpfrFineGridFromAboveTightly) {
-  // GIVEN the IAOBS attitude channel (real poles) and position channel (complex poles, sign
+  // GIVEN the IAOBS_PAPER attitude channel (real poles) and position channel (complex poles, sign
   // changes), each input column and the e1 and e2 rows
   for (const auto& g : {kIaobsAttitude, kIaobsPosition}) {
     const SquareMatrix a = ChannelErrorMatrix(g);
@@ -304,7 +304,7 @@ TEST(PeakGainTest, ChannelL1NormsBoundTheMpfrFineGridFromAboveTightly) {
 }
 
 TEST(PeakGainTest, EightStateCascadeLikeSystemIsBounded) {
-  // GIVEN an 8-state system: the IAOBS attitude channel feeding the position channel's e2 row
+  // GIVEN an 8-state system: the IAOBS_PAPER attitude channel feeding the position channel's e2 row
   // (the shape of issue 16 part 2), c = the position e1 row, b = the attitude d' column
   SquareMatrix a(8);
   const SquareMatrix att = ChannelErrorMatrix(kIaobsAttitude), pos = ChannelErrorMatrix(kIaobsPosition);
@@ -368,7 +368,8 @@ DecayProblem Problem(const controller::ChannelGains& g, double kb, double xi, do
 }
 
 TEST(PeakGainTest, HoverRollBoundIsTwentyTimesTighterThanTheInvariantSet) {
-  // GIVEN the IAOBS roll channel of hover_certify.toml (kb 0.35, |d'|, |alpha''| <= 0.5), at rest
+  // GIVEN the IAOBS_PAPER (Table 3) roll channel of hover_certify.toml (kb 0.35, |d'|,
+  // |alpha''| <= 0.5), at rest
   const PeakGainBound b = TightChannelBound(Problem(kIaobsAttitude, 0.35, 0.5, 0.5), DecayPoint{});
   ASSERT_TRUE(b.certified) << b.why;
   // THEN E = 0.0149469 (checked-in answer, 5 digits) with E* < E < kb, E/kb = 0.0427

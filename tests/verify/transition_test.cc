@@ -214,10 +214,32 @@ void ExpectCoordinatedTurn(const sim::Scenario& s, const CheckedFlight& f) {
 TEST(TransitionTest, CoordinatedTurnInCruiseReachesTheFinalCourse) {
   const sim::Scenario s = sim::LoadScenario(kTransition);
   ASSERT_NE(s.reference.turn_angle_rad, 0.0);
+  // (the paper's set: the full-vehicle tuning, IAOBS, completes the turn inside every barrier
+  // but its bank swings by 6-7 deg on the arc and it ends 0.4 deg off the course; see
+  // ToolTunedSetFliesTheTurnLessSteadily)
   for (const auto mode : {sim::Mode::kSampled, sim::Mode::kContinuous}) {
-    const CheckedFlight f = Fly(s, "", mode);
+    const CheckedFlight f = Fly(s, "IAOBS_PAPER", mode);
     ExpectCompletedInsideEveryBarrier(s, f);
     ExpectCoordinatedTurn(s, f);
+  }
+}
+
+TEST(TransitionTest, ToolTunedSetFliesTheTurnLessSteadily) {
+  // GIVEN the shipped transition with its default, the full-vehicle tuning (IAOBS), which
+  // never flew a turn in its objective
+  const sim::Scenario s = sim::LoadScenario(kTransition);
+  for (const auto mode : {sim::Mode::kSampled, sim::Mode::kContinuous}) {
+    const CheckedFlight f = Fly(s, "IAOBS", mode);
+    // THEN it completes the transition and the turn inside every barrier, on the arc at the
+    // coordinated bank on average, but its bank swings by more than the paper's set's 1 deg
+    // (measured 6.1-6.9 deg) and it ends 0.38-0.41 deg off the final course (a finding: the
+    // README's "What the shipped scenarios show")
+    ExpectCompletedInsideEveryBarrier(s, f);
+    const sim::TurnSummary& u = *f.result.transition->turn;
+    ASSERT_TRUE(u.mean_bank_rad.has_value());
+    EXPECT_NEAR(*u.mean_bank_rad, u.coordinated_bank_rad, 1.5 * std::numbers::pi / 180);
+    EXPECT_GT(*u.max_bank_rad - *u.min_bank_rad, 1.0 * std::numbers::pi / 180);
+    EXPECT_LT(u.max_cross_track_m, 0.25 * s.kb[model::kY]);
   }
 }
 
@@ -225,7 +247,7 @@ TEST(TransitionTest, LeftTurnMirrorsTheRightTurn) {
   // GIVEN the same path turning left
   const sim::Scenario r = sim::LoadScenario(kTransition);
   const sim::Scenario l = sim::LoadScenarioFromString(WithLine("turn_angle_deg = 90.0", "turn_angle_deg = -90.0"), "l.toml");
-  const CheckedFlight fr = Fly(r), fl = Fly(l);
+  const CheckedFlight fr = Fly(r, "IAOBS_PAPER"), fl = Fly(l, "IAOBS_PAPER");
   ExpectCompletedInsideEveryBarrier(l, fl);
   ExpectCoordinatedTurn(l, fl);
   // THEN it ends on course -90 deg, having banked left by about as much as right
