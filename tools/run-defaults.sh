@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job: `tricert report` on the shipped default
-# (scenarios/default_report.toml): the paper's Case 1 (IAOBS, BS, PID; control-oriented
+# (scenarios/default_report.toml): the paper's Case 1 (IAOBS tool-tuned, IAOBS_PAPER, BS, PID; control-oriented
 # plant and full vehicle) and Case 2, the transition and the back-transition, the gain
 # conditions, the roll-channel interval proof and the 10,000-run Case 2 campaign, written
 # to out/ (or $1): result.json (the verdicts and their evidence), index.html, junit.xml,

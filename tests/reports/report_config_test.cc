@@ -37,6 +37,32 @@ TEST(ReportConfigTest, TheShippedDefaultLoadsWithEveryStageKind) {
   EXPECT_EQ(c.hash.rfind("fnv1a64:", 0), 0u);
 }
 
+TEST(ReportConfigTest, TheShippedDefaultFliesThePapersSetBesideTheToolTunedOneAsABaseline) {
+  // GIVEN the main job WHEN loaded THEN every flight, gains and prove stage of the candidate
+  // (IAOBS, the tool-tuned set) has a twin on the same scenario with the paper's IAOBS_PAPER,
+  // reported but not deciding, and the candidate's stages decide
+  const auto c = LoadReportConfig(kSource + "/scenarios/default_report.toml");
+  int twins = 0;
+  for (const auto& s : c.stages) {
+    if (s.kind != StageKind::kFlight && s.kind != StageKind::kGains && s.kind != StageKind::kProve) continue;
+    if (s.gains != "IAOBS") continue;
+    EXPECT_TRUE(s.required) << s.id;
+    bool twin = false;
+    for (const auto& p : c.stages) {
+      twin = twin || (p.kind == s.kind && p.scenario == s.scenario && p.gains == "IAOBS_PAPER" && !p.required &&
+                      p.channel == s.channel);
+    }
+    EXPECT_TRUE(twin) << s.id;
+    ++twins;
+  }
+  EXPECT_EQ(twins, 6);  // case1_full, case2, transition, back_transition, gains_iaobs, prove_roll
+  // AND the comparisons keep IAOBS as the candidate (the scenarios' own IAOBS_PAPER, BS and
+  // PID fly beside it)
+  for (const auto& s : c.stages) {
+    if (s.kind == StageKind::kCompare) EXPECT_EQ(s.candidate, "IAOBS") << s.id;
+  }
+}
+
 TEST(ReportConfigTest, AFlightStageMayBeABaselineThatDoesNotDecide) {
   const auto c = LoadReportConfigFromString(
       "name = \"r\"\n[[stage]]\nid = \"a\"\nkind = \"flight\"\nscenario = \"paper_case2.toml\"\nrequired = false\n", kFile);

@@ -585,13 +585,14 @@ std::optional<double> DisturbanceRms(const sim::SimulationResult& r, int ch, dou
 
 std::vector<Claim> Claims(const std::vector<const StageConfig*>& cfgs, const std::vector<StageOutcome>& st) {
   std::vector<Claim> claims;
-  // Case 1: IAOBS vs BS vs PID, the steady position error of each controller.
+  // Case 1: the candidate (IAOBS) vs IAOBS_PAPER, BS and PID, the steady position error of each controller.
   for (std::size_t k = 0; k < st.size(); ++k) {
     if (cfgs[k]->kind != StageKind::kCompare || !st[k].run) continue;
     Claim c;
     c.id = "CASE1-" + cfgs[k]->id;
-    c.paper = "Case 1 (section 6.1): the improved controller (IAOBS) tracks with a smaller error than the original "
-              "backstepping gains (BS) and the PID baseline";
+    c.paper = "Case 1 (section 6.1): the improved controller (IAO-tuned gains) tracks with a smaller error than the "
+              "original backstepping gains (BS) and the PID baseline; here the candidate, the tool's own tuning, is also "
+              "compared with the paper's tuned set (IAOBS_PAPER)";
     c.rule = "the candidate's steady RMS error (after steady_state_after_s) is the smallest in x and in y";
     std::string cand;
     bool smallest = true, any = false;
@@ -701,7 +702,8 @@ std::vector<Claim> Claims(const std::vector<const StageConfig*>& cfgs, const std
     const bool expect = cfgs[k]->required;  // the candidate's gains must satisfy them; the baseline's are shown
     c.id = "TABLE3-" + cfgs[k]->id;
     c.paper = expect ? "Table 3: the optimised gains satisfy Theorem 1's conditions (rho > 0 in every channel)"
-                     : "Table 3: the gains before optimisation, for contrast (the paper lists them beside the optimised ones)";
+                     : "Table 3, for contrast: a baseline gain set (the paper lists its gains before and after its "
+                       "optimisation; the report's candidate is the tool's own tuning)";
     c.rule = expect ? "rho > 0 in every channel" : "reported: rho per channel (rho = 0 means no guaranteed decay)";
     bool all = true;
     for (std::size_t i = 0; i < st[k].gains.size(); ++i) {
