@@ -44,7 +44,6 @@ struct LinearPart {
   std::vector<std::vector<double>> gain, estimate;  ///< [output][input]
   std::vector<double> init;        ///< sup_t |c_o e^(At) x0|
   std::vector<double> init_extra;  ///< sup_t |c_o e^(At) extra_x0|
-  double certified_seconds{0};
 
   int Out(std::string_view name) const { return Index(out, name); }
   int In(std::string_view name) const { return Index(in, name); }

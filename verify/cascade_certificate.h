@@ -84,10 +84,13 @@ namespace tricert::verify {
 struct CertifyRequest {
   std::string gains;          ///< a BLF gain set ("" = the scenario's default)
   double noise_sigmas{6.0};   ///< Gaussian noise bound in standard deviations, in [1, 20]
-  /// Resolution of the L1 norms. The attitude parts are stiff (the command filter's wn^2 in
-  /// A): a coarser step than the per-channel bound's (about 5e-5 s instead of 5e-6 s at wn =
-  /// 20 rad/s) and a looser stopping rule for the tail (which is added to the bound either way).
-  PeakGainOptions peak_gain{.step_scale = 2e-2, .taylor_order = 12, .tail_fraction = 1e-4, .max_steps = 20000000};
+  /// Resolution of the L1 norms. The attitude parts and the joint loops are stiff (the
+  /// command filter's wn^2 and the position filters' 1/tau in A): a coarser step than the
+  /// per-channel bound's (dt = 0.05 / ||A||_inf, 1e-4 s at wn = 20 rad/s; measured on the
+  /// shipped sets, the bounds move by less than 2e-4 relative from 0.02 / ||A||_inf, at a
+  /// third of the cost) and a looser stopping rule for the tail (which is added to the
+  /// bound either way: it loosens a gain by at most 1e-3).
+  PeakGainOptions peak_gain{.step_scale = 5e-2, .taylor_order = 12, .tail_fraction = 1e-3, .max_steps = 20000000};
   int max_iterations{20000};  ///< of H_(n+1) = F(H_n), in [1, 10^6]
 };
 

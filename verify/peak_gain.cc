@@ -454,8 +454,12 @@ std::vector<ResponseBound> BoundResponses(const SquareMatrix& a, const Contracti
           if (row.done) continue;
           const double tail_sup = MulUp(row.cn, AddUp(xp, err));
           const double tail = MulUp(tail_sup, inv_mu);
-          if ((tail <= o.tail_fraction * row.sum || tail <= 1e-12 * row.apriori) &&
-              (tail_sup <= row.sup || tail <= 1e-12 * row.apriori)) {
+          // Stop when the tail is a small part of the sum, or negligible, or when the state has
+          // decayed below its own error bound (the tail then stays at cn err / mu however long
+          // the propagation runs: a stiff A's small verified mu). The tail is added either way.
+          const bool small = tail <= o.tail_fraction * row.sum || tail <= 1e-12 * row.apriori;
+          const bool at_floor = xp <= err && row.sum > 0.0;
+          if ((small || at_floor) && (tail_sup <= row.sup || tail <= 1e-12 * row.apriori || at_floor)) {
             out[ri].tail = tail;
             out[ri].tail_sup = tail_sup;
             row.sup = std::max(row.sup, tail_sup);

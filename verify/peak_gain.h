@@ -54,7 +54,8 @@
 ///     integral is at most ||c||_(P^-1) (||x_T||_P + err_T) / mu (||x_T||_P of the computed
 ///     point, in interval arithmetic). T is the first check time (every 64 steps) at which the
 ///     tail is below tail_fraction of the sum (or negligible against the a-priori bound
-///     ||c||_(P^-1) ||x_0||_P / mu, for a response that is identically 0). sup |h| is bounded
+///     ||c||_(P^-1) ||x_0||_P / mu, for a response that is identically 0), or at which ||x_T||_P
+///     has fallen below err_T (the tail cannot fall further: a stiff A's small mu). sup |h| is bounded
 ///     the same way (max over the steps and the tail's sup).
 /// A plain double trapezoid of |c x_k| over the same grid is reported beside each bound, so
 /// the rigorous bound's gap is visible.
