@@ -1079,8 +1079,11 @@ CascadeCertificate CertifyCascade(const sim::Scenario& s, const CertifyRequest& 
       c.summary = out.not_covered.empty() ? "not certified: " + why : "not certified: the scenario is outside the model";
     } else if (out.closed) {
       c.verdict = c.e1_bound < c.kb ? Verdict::kPass : Verdict::kFail;
-      c.summary = "|e1| <= " + Num(c.e1_bound) + " " + unit + " (" + Num(c.e1_bound / c.kb, 3) +
-                  " kb) for all t, in the composite loop (" + out.method + ")";
+      // Below 1e-12 kb a bound is the rounding of a channel no input reaches.
+      c.summary = c.e1_bound < 1e-12 * c.kb
+                      ? "|e1| <= " + Num(c.e1_bound) + " " + unit + " (below 1e-12 kb: no input reaches it) for all t, in the composite loop (" + out.method + ")"
+                      : "|e1| <= " + Num(c.e1_bound) + " " + unit + " (" + Num(c.e1_bound / c.kb, 3) +
+                            " kb) for all t, in the composite loop (" + out.method + ")";
     } else {
       c.verdict = Verdict::kInconclusive;
       c.summary = "not certified: the cascade certificate failed";

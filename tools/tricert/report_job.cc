@@ -754,7 +754,7 @@ std::vector<Claim> Claims(const std::vector<const StageConfig*>& cfgs, const std
     std::string bounds;
     for (const verify::ChannelCertificate& ch : cc.channels) {
       bounds += std::string(bounds.empty() ? "" : ", ") + model::ChannelName(ch.channel) + " " +
-                FormatMeasured(ch.e1_bound / ch.kb, 3) + " kb";
+                (ch.e1_bound < 1e-12 * ch.kb ? std::string("< 1e-12") : FormatMeasured(ch.e1_bound / ch.kb, 3)) + " kb";
     }
     c.found = std::string(cc.closed ? "certified by the " + cc.method + ": " + bounds : cc.why);
     // A certificate that does not close does not contradict the claim (it may be the method's
