@@ -297,6 +297,71 @@ struct FResult {
 /// asin of an upper bound of a sine magnitude, upward (s < 1).
 double AsinUp(double s) { return Up(bn::asin(I(std::min(s, 1.0)))); }
 
+/// The thrust and the attitude references from H (step 4), shared by both forms: the
+/// references' range with their saturation checked, the attitude box, the tilt guard and the
+/// thrust limits and floor. False, with r->why, when a limit may act.
+struct ThrustBounds {
+  I g_lo, ux_b, uy_b, t_b, c_phid, c_min, u1m_lo, u1m_hi;
+  double angd_phi{0}, angd_theta{0}, phi_max{0}, theta_max{0};
+};
+
+bool Fail(FResult* r, std::string why) {
+  r->ok = false;
+  r->why = std::move(why);
+  return false;
+}
+
+bool BoundThrust(const Model& md, const std::array<double, kH>& h, ThrustBounds* t, FResult* r) {
+  const I g(md.g), m(md.m);
+  // psi_d is exact data; its sine and cosine enclosed by MPFR:
+  const I sy = bn::abs(bn::sin(I(md.psi_d))), cy = bn::abs(bn::cos(I(md.psi_d)));
+
+  // The thrust and the attitude references, from |v_h|, |v_x|, |v_y| (H).
+  const I vh(h[kV + 0]), vx(h[kV + 1]), vy(h[kV + 2]);
+  const I g_lo = g - vh;  // v_h + g >= g - |v_h|
+  if (!(Lo(g_lo) > 0.0)) return Fail(r, "the thrust may reach 0: |v_h| = " + Num(h[kV]) + " m/s^2 reaches g");
+  const I ux_b = vx / g_lo, uy_b = vy / g_lo;  // |ux_cmd| = |v_x| c / (v_h + g) <= |v_x| / (g - |v_h|)
+  const I s_phi = ux_b * sy + uy_b * cy;
+  if (!(Up(s_phi) < md.sin_limit)) {
+    return Fail(r, "the roll reference may saturate: |sin(phi_d)| <= " + Num(Up(s_phi)) + " reaches sin(limit) = " +
+                Num(md.sin_limit));
+  }
+  const double angd_phi = AsinUp(Up(s_phi));
+  const I c_phid = bn::cos(I(0.0, angd_phi));
+  const I t_b = ux_b * cy + uy_b * sy;
+  const I s_theta = t_b / I(Lo(c_phid));
+  if (!(Up(s_theta) < md.sin_limit)) {
+    return Fail(r, "the pitch reference may saturate: |sin(theta_d)| <= " + Num(Up(s_theta)) + " reaches sin(limit) = " +
+                Num(md.sin_limit));
+  }
+  const double angd_theta = AsinUp(Up(s_theta));
+  r->h[kAngd + 0] = angd_phi;
+  r->h[kAngd + 1] = angd_theta;
+
+  // The attitude box: the references' hypotheses plus the errors (cascade), or the
+  // references alone (ideal attitude).
+  const double phi_max = md.position_only ? h[kAngd] : Up(I(h[kAngd]) + I(h[kDang]));
+  const double theta_max = md.position_only ? h[kAngd + 1] : Up(I(h[kAngd + 1]) + I(h[kDang + 1]));
+  if (!(phi_max < 1.5 && theta_max < 1.5)) return Fail(r, "the attitude box reaches pi/2");
+  const I c_min = I(Lo(bn::cos(I(0.0, phi_max)))) * I(Lo(bn::cos(I(0.0, theta_max))));
+  r->d.tilt_cos_min = Lo(c_min);
+  if (!md.position_only && !(Lo(c_min) > md.tilt_guard)) {
+    return Fail(r, "the tilt guard may act: cos(phi) cos(theta) >= " + Num(Lo(c_min)) + " is not above " +
+                Num(md.tilt_guard));
+  }
+  const I u1m_lo = g_lo, u1m_hi = (g + vh) / I(Lo(c_min));  // u1/m = (v_h + g) / (cos cos)
+  r->d.u1_min_N = Lo(m * u1m_lo);
+  r->d.u1_max_N = Up(m * u1m_hi);
+  if (!(r->d.u1_min_N > md.thrust_floor && r->d.u1_min_N > md.thrust_min)) {
+    return Fail(r, "the thrust floor may act: u1 >= " + Num(r->d.u1_min_N) + " N");
+  }
+  if (!(r->d.u1_max_N < md.thrust_max)) {
+    return Fail(r, "the thrust limit may act: u1 <= " + Num(r->d.u1_max_N) + " N reaches " + Num(md.thrust_max) + " N");
+  }
+  *t = {g_lo, ux_b, uy_b, t_b, c_phid, c_min, u1m_lo, u1m_hi, angd_phi, angd_theta, phi_max, theta_max};
+  return true;
+}
+
 FResult F(const Model& md, const std::array<double, kH>& h) {
   FResult r;
   const auto fail = [&r](std::string why) {
@@ -305,51 +370,13 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
     return r;
   };
   const I g(md.g), m(md.m);
+  ThrustBounds tb;
+  if (!BoundThrust(md, h, &tb, &r)) return r;
+  const I g_lo = tb.g_lo, ux_b = tb.ux_b, uy_b = tb.uy_b, t_b = tb.t_b, c_phid = tb.c_phid, u1m_hi = tb.u1m_hi;
+  const double angd_phi = tb.angd_phi, angd_theta = tb.angd_theta, phi_max = tb.phi_max, theta_max = tb.theta_max;
+  const I vh(h[kV + 0]), vx(h[kV + 1]), vy(h[kV + 2]);
   // psi_d is exact data; its sine and cosine enclosed by MPFR:
   const I sy = bn::abs(bn::sin(I(md.psi_d))), cy = bn::abs(bn::cos(I(md.psi_d)));
-
-  // The thrust and the attitude references, from |v_h|, |v_x|, |v_y| (H).
-  const I vh(h[kV + 0]), vx(h[kV + 1]), vy(h[kV + 2]);
-  const I g_lo = g - vh;  // v_h + g >= g - |v_h|
-  if (!(Lo(g_lo) > 0.0)) return fail("the thrust may reach 0: |v_h| = " + Num(h[kV]) + " m/s^2 reaches g");
-  const I ux_b = vx / g_lo, uy_b = vy / g_lo;  // |ux_cmd| = |v_x| c / (v_h + g) <= |v_x| / (g - |v_h|)
-  const I s_phi = ux_b * sy + uy_b * cy;
-  if (!(Up(s_phi) < md.sin_limit)) {
-    return fail("the roll reference may saturate: |sin(phi_d)| <= " + Num(Up(s_phi)) + " reaches sin(limit) = " +
-                Num(md.sin_limit));
-  }
-  const double angd_phi = AsinUp(Up(s_phi));
-  const I c_phid = bn::cos(I(0.0, angd_phi));
-  const I t_b = ux_b * cy + uy_b * sy;
-  const I s_theta = t_b / I(Lo(c_phid));
-  if (!(Up(s_theta) < md.sin_limit)) {
-    return fail("the pitch reference may saturate: |sin(theta_d)| <= " + Num(Up(s_theta)) + " reaches sin(limit) = " +
-                Num(md.sin_limit));
-  }
-  const double angd_theta = AsinUp(Up(s_theta));
-  r.h[kAngd + 0] = angd_phi;
-  r.h[kAngd + 1] = angd_theta;
-
-  // The attitude box: the references' hypotheses plus the errors (cascade), or the
-  // references alone (ideal attitude).
-  const double phi_max = md.position_only ? h[kAngd] : Up(I(h[kAngd]) + I(h[kDang]));
-  const double theta_max = md.position_only ? h[kAngd + 1] : Up(I(h[kAngd + 1]) + I(h[kDang + 1]));
-  if (!(phi_max < 1.5 && theta_max < 1.5)) return fail("the attitude box reaches pi/2");
-  const I c_min = I(Lo(bn::cos(I(0.0, phi_max)))) * I(Lo(bn::cos(I(0.0, theta_max))));
-  r.d.tilt_cos_min = Lo(c_min);
-  if (!md.position_only && !(Lo(c_min) > md.tilt_guard)) {
-    return fail("the tilt guard may act: cos(phi) cos(theta) >= " + Num(Lo(c_min)) + " is not above " +
-                Num(md.tilt_guard));
-  }
-  const I u1m_lo = g_lo, u1m_hi = (g + vh) / I(Lo(c_min));  // u1/m = (v_h + g) / (cos cos)
-  r.d.u1_min_N = Lo(m * u1m_lo);
-  r.d.u1_max_N = Up(m * u1m_hi);
-  if (!(r.d.u1_min_N > md.thrust_floor && r.d.u1_min_N > md.thrust_min)) {
-    return fail("the thrust floor may act: u1 >= " + Num(r.d.u1_min_N) + " N");
-  }
-  if (!(r.d.u1_max_N < md.thrust_max)) {
-    return fail("the thrust limit may act: u1 <= " + Num(r.d.u1_max_N) + " N reaches " + Num(md.thrust_max) + " N");
-  }
   const I sin_phi_max = bn::sin(I(phi_max)), sin_theta_max = bn::sin(I(theta_max));
 
   // Input errors of the position channels.
@@ -477,44 +504,14 @@ FResult FJoint(const Model& md, const std::array<double, kH>& h) {
     return r;
   };
   const I g(md.g), m(md.m);
+  ThrustBounds tb;
+  if (!BoundThrust(md, h, &tb, &r)) return r;
   const I vh(h[kV + 0]), vx(h[kV + 1]), vy(h[kV + 2]);
-  const I g_lo = g - vh;
-  if (!(Lo(g_lo) > 0.0)) return fail("the thrust may reach 0: |v_h| = " + Num(h[kV]) + " m/s^2 reaches g");
-  // psi_d = 0: sin(phi_d) = uy_cmd, sin(theta_d) = -ux_cmd / cos(phi_d).
-  const I ux_b = vx / g_lo, uy_b = vy / g_lo;
-  if (!(Up(uy_b) < md.sin_limit)) {
-    return fail("the roll reference may saturate: |sin(phi_d)| <= " + Num(Up(uy_b)) + " reaches sin(limit) = " +
-                Num(md.sin_limit));
-  }
-  const double angd_phi = AsinUp(Up(uy_b));
-  const I c_phid(Lo(bn::cos(I(0.0, angd_phi))), 1.0);
-  const I s_theta = ux_b / I(Lo(c_phid));
-  if (!(Up(s_theta) < md.sin_limit)) {
-    return fail("the pitch reference may saturate: |sin(theta_d)| <= " + Num(Up(s_theta)) + " reaches sin(limit) = " +
-                Num(md.sin_limit));
-  }
-  const double angd_theta = AsinUp(Up(s_theta));
-  r.h[kAngd + 0] = angd_phi;
-  r.h[kAngd + 1] = angd_theta;
-  const double phi_max = Up(I(h[kAngd]) + I(h[kDang]));
-  const double theta_max = Up(I(h[kAngd + 1]) + I(h[kDang + 1]));
-  const double psi_max = h[kDang + 2];
-  if (!(phi_max < 1.5 && theta_max < 1.5 && psi_max < 1.5)) return fail("the attitude box reaches pi/2");
-  const I c_min = I(Lo(bn::cos(I(0.0, phi_max)))) * I(Lo(bn::cos(I(0.0, theta_max))));
-  r.d.tilt_cos_min = Lo(c_min);
-  if (!(Lo(c_min) > md.tilt_guard)) {
-    return fail("the tilt guard may act: cos(phi) cos(theta) >= " + Num(Lo(c_min)) + " is not above " +
-                Num(md.tilt_guard));
-  }
-  const I mu(Lo(g_lo), Up((g + vh) / I(Lo(c_min))));  // u1 / m = (v_h + g) / (cos phi cos theta)
-  r.d.u1_min_N = Lo(m * mu);
-  r.d.u1_max_N = Up(m * mu);
-  if (!(r.d.u1_min_N > md.thrust_floor && r.d.u1_min_N > md.thrust_min)) {
-    return fail("the thrust floor may act: u1 >= " + Num(r.d.u1_min_N) + " N");
-  }
-  if (!(r.d.u1_max_N < md.thrust_max)) {
-    return fail("the thrust limit may act: u1 <= " + Num(r.d.u1_max_N) + " N reaches " + Num(md.thrust_max) + " N");
-  }
+  const I g_lo = tb.g_lo, uy_b = tb.uy_b, c_phid = tb.c_phid, c_min = tb.c_min;
+  const I s_theta = tb.t_b / I(Lo(c_phid));  // psi_d = 0: sin(theta_d) = -ux_cmd / cos(phi_d)
+  const double phi_max = tb.phi_max, theta_max = tb.theta_max, psi_max = h[kDang + 2];
+  if (!(psi_max < 1.5)) return fail("the attitude box reaches pi/2");
+  const I mu(Lo(tb.u1m_lo), Up(tb.u1m_hi));  // u1 / m = (v_h + g) / (cos phi cos theta)
   // The box of the actual attitude and the partial derivatives of h_y = uy - phi and h_x =
   // ux + theta (both 0 at phi = theta = psi = 0), for the mean-value bounds of rho2.
   const I phi(-phi_max, phi_max), theta(-theta_max, theta_max), psi(-psi_max, psi_max);
@@ -532,8 +529,7 @@ FResult FJoint(const Model& md, const std::array<double, kH>& h) {
   const I cm(Lo(c_min), 1.0), vhg(Lo(g_lo), Up(g + vh));
   const I asin_rest_y = bn::asin(I(Up(uy_b))) - I(Up(uy_b));
   const I rho1_y = I(Up(asin_rest_y)) + vy * I(MagUp(cm / vhg - I(1.0) / g));
-  const I tb = s_theta;
-  const I asin_rest_x = bn::asin(I(Up(tb))) - I(Up(tb));
+  const I asin_rest_x = bn::asin(I(Up(s_theta))) - I(Up(s_theta));
   const I rho1_x = I(Up(asin_rest_x)) + vx * I(MagUp(cm / (vhg * c_phid) - I(1.0) / g));
   const double n1 = Up(I(md.x.u1_noise_N) / m);
   const I dir = Min(I(1.0), bn::sin(I(phi_max)) + bn::sin(I(theta_max)));
