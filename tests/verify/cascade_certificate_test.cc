@@ -277,6 +277,16 @@ TEST(ThrustDirectionSlopes, ContainSampledDerivatives) {
   }
 }
 
+/// The certificates of the tests at a coarse step (dt = 0.25 / ||A||_inf instead of 0.05):
+/// every bound stays rigorous, only looser by the rectangle rule's share, and a test costs a
+/// fifth (under ASan the joint loops at the default step take 3 minutes). The default
+/// resolution is the CLI test's and the report's.
+CertifyRequest Coarse() {
+  CertifyRequest q;
+  q.peak_gain.step_scale = 0.25;
+  return q;
+}
+
 sim::Scenario HoverWith(const controller::ChannelGains& attitude, const controller::ChannelGains& position) {
   sim::Scenario s = sim::LoadScenario(kDir + "/scenarios/hover_certify.toml");
   for (sim::GainSet& g : s.gain_sets) {
@@ -318,7 +328,7 @@ void ExpectContainsTheFlight(const sim::Scenario& s, const CascadeCertificate& c
 // small-gain form closes the loop on hover_certify, and its bounds contain the flight.
 TEST(CertifyCascade, PerChannelFormClosesWithTimeScaleSeparation) {
   const sim::Scenario s = HoverWith({12.0, 12.0, 3.0, 0.05}, {0.5, 1.0, 2.0, 0.5});
-  const CascadeCertificate c = CertifyCascade(s, {});
+  const CascadeCertificate c = CertifyCascade(s, Coarse());
   ASSERT_TRUE(c.closed) << c.why;
   EXPECT_EQ(c.method, "per-channel small gain");
   EXPECT_EQ(c.verdict, Verdict::kPass);
@@ -338,7 +348,7 @@ TEST(CertifyCascade, PerChannelFormClosesWithTimeScaleSeparation) {
 // closed exactly in their linear parts, certify, and contain the flight.
 TEST(CertifyCascade, PerChannelFormRefusesTable3GainsTheJointLoopsCertifyThem) {
   const sim::Scenario s = HoverWith(kAttitude, kPosition);
-  const CascadeCertificate c = CertifyCascade(s, {});
+  const CascadeCertificate c = CertifyCascade(s, Coarse());
   ASSERT_EQ(c.methods.size(), 2u);
   EXPECT_EQ(c.methods[0].name, "per-channel small gain");
   EXPECT_FALSE(c.methods[0].closed);
@@ -356,7 +366,7 @@ TEST(CertifyCascade, PerChannelFormRefusesTable3GainsTheJointLoopsCertifyThem) {
 // Hurwitz (the cascade is unstable at hover) and the per-channel gain is far above 1: refuted.
 TEST(CertifyCascade, RefusesAPlantedUnstablePair) {
   const sim::Scenario s = HoverWith({1.0, 0.6, 1.1, 1.0}, {5.0, 10.0, 20.0, 0.05});
-  const CascadeCertificate c = CertifyCascade(s, {});
+  const CascadeCertificate c = CertifyCascade(s, Coarse());
   EXPECT_FALSE(c.closed);
   EXPECT_EQ(c.verdict, Verdict::kFail);
   EXPECT_EQ(Decide(c.requirements), Verdict::kFail);
