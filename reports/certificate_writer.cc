@@ -104,13 +104,7 @@ json CertificateJson(const sim::Scenario& s, const verify::CascadeCertificate& c
     } else {
       ev = CascadeEvidence(c);
     }
-    req.push_back({{"id", q.id},
-                   {"requires", q.requires_},
-                   {"source", q.source},
-                   {"verdict", verify::VerdictName(q.verdict)},
-                   {"required", q.required},
-                   {"summary", q.summary},
-                   {"evidence", ev}});
+    req.push_back(RequirementEntryJson(q, std::move(ev)));
   }
   json j;
   j["schema"] = kVerdictSchema;

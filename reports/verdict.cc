@@ -93,17 +93,21 @@ json EvidenceJson(const sim::Scenario& s, const verify::CheckedFlight& f, const 
   return json::object();
 }
 
+json RequirementEntryJson(const verify::Requirement& q, json evidence) {
+  return {{"id", q.id},
+          {"requires", q.requires_},
+          {"source", q.source},
+          {"verdict", verify::VerdictName(q.verdict)},
+          {"required", q.required},
+          {"summary", q.summary},
+          {"evidence", std::move(evidence)}};
+}
+
 json VerdictJson(const sim::Scenario& s, const verify::CheckedFlight& f) {
   const sim::SimulationResult& r = f.result;
   json req = json::array();
   for (const verify::Requirement& q : f.requirements) {
-    req.push_back({{"id", q.id},
-                   {"requires", q.requires_},
-                   {"source", q.source},
-                   {"verdict", verify::VerdictName(q.verdict)},
-                   {"required", q.required},
-                   {"summary", q.summary},
-                   {"evidence", EvidenceJson(s, f, q)}});
+    req.push_back(RequirementEntryJson(q, EvidenceJson(s, f, q)));
   }
   json j;
   j["schema"] = kVerdictSchema;

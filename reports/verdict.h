@@ -19,6 +19,10 @@ inline constexpr const char* kVerdictSchema = "tricert.verdict/2";
 
 nlohmann::ordered_json VerdictJson(const sim::Scenario& scenario, const verify::CheckedFlight& f);
 
+/// One entry of a verdict document's `requirements` (id, requires, source, verdict,
+/// required, summary, evidence): verdict.json's and certificate.json's.
+nlohmann::ordered_json RequirementEntryJson(const verify::Requirement& q, nlohmann::ordered_json evidence);
+
 /// The evidence object of one requirement, from the flight's typed results.
 nlohmann::ordered_json EvidenceJson(const sim::Scenario& scenario, const verify::CheckedFlight& f,
                                     const verify::Requirement& q);

@@ -311,6 +311,18 @@ bool Fail(FResult* r, std::string why) {
   return false;
 }
 
+/// Why the barrier clamp (doc 01 s5) may act in channel ch at the bound e of |e1|.
+std::string ClampWhy(const Model& md, int ch, double e) {
+  return std::string("the barrier clamp may act in ") + model::ChannelName(ch) + ": |e1| <= " + Num(e) + " reaches " +
+         Num(md.clamp[static_cast<std::size_t>(ch)]) + " kb";
+}
+
+/// The same, for a map that returns its result: F refused, with why.
+FResult Refused(FResult* r, std::string why) {
+  Fail(r, std::move(why));
+  return *r;
+}
+
 bool BoundThrust(const Model& md, const std::array<double, kH>& h, ThrustBounds* t, FResult* r) {
   const I g(md.g), m(md.m);
   // psi_d is exact data; its sine and cosine enclosed by MPFR:
@@ -364,11 +376,6 @@ bool BoundThrust(const Model& md, const std::array<double, kH>& h, ThrustBounds*
 
 FResult F(const Model& md, const std::array<double, kH>& h) {
   FResult r;
-  const auto fail = [&r](std::string why) {
-    r.ok = false;
-    r.why = std::move(why);
-    return r;
-  };
   const I g(md.g), m(md.m);
   ThrustBounds tb;
   if (!BoundThrust(md, h, &tb, &r)) return r;
@@ -396,7 +403,7 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
     const I nx(md.x.ux_noise), ny(md.x.uy_noise);
     const I uxa = ux_b + nx, uya = uy_b + ny;
     const I c_app2 = I(1.0) - uxa * uxa - uya * uya;
-    if (!(Lo(c_app2) > 0.0)) return fail("the noisy thrust direction may reach the horizontal");
+    if (!(Lo(c_app2) > 0.0)) return Refused(&r, "the noisy thrust direction may reach the horizontal");
     const I c_app = bn::sqrt(c_app2);
     const I dc = (uxa * nx + uya * ny) / I(Lo(c_app));
     dn[0] = n1 + (u1m_hi + n1) * dc;
@@ -412,8 +419,7 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
     const double noise = md.x.meas_noise[static_cast<std::size_t>(i)];
     const double e_in = Up(I(h[kE + i]) + I(noise));
     if (!(e_in < md.clamp[static_cast<std::size_t>(i)] * md.kb[static_cast<std::size_t>(i)])) {
-      return fail(std::string("the barrier clamp may act in ") + model::ChannelName(i) + ": |e1| <= " + Num(e_in) +
-                  " reaches " + Num(md.clamp[static_cast<std::size_t>(i)]) + " kb");
+      return Refused(&r, ClampWhy(md, i, e_in));
     }
     const double delta = SectorBoundUpper(e_in, md.kb[static_cast<std::size_t>(i)]);
     r.d.delta[static_cast<std::size_t>(i)] = delta;
@@ -469,8 +475,7 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
     const LinearPart& p = md.parts[static_cast<std::size_t>(ch)];
     const double e_in = h[kE + ch];
     if (!(e_in < md.clamp[static_cast<std::size_t>(ch)] * md.kb[static_cast<std::size_t>(ch)])) {
-      return fail(std::string("the barrier clamp may act in ") + model::ChannelName(ch) + ": |e1| <= " + Num(e_in) +
-                  " reaches " + Num(md.clamp[static_cast<std::size_t>(ch)]) + " kb");
+      return Refused(&r, ClampWhy(md, ch, e_in));
     }
     const double delta = SectorBoundUpper(e_in, md.kb[static_cast<std::size_t>(ch)]);
     const double dnk = Up(I(md.x.moment_noise_Nm[static_cast<std::size_t>(k)]) / I(md.inertia[static_cast<std::size_t>(k)]));
@@ -484,7 +489,7 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
     r.d.v_att[static_cast<std::size_t>(ch)] = v_att;
     const double moment = Up(I(md.inertia[static_cast<std::size_t>(k)]) * I(v_att));
     if (!(moment < md.moment_limit[static_cast<std::size_t>(k)])) {
-      return fail(std::string("the moment limit may act in ") + model::ChannelName(ch) + ": |M| <= " + Num(moment) +
+      return Refused(&r, std::string("the moment limit may act in ") + model::ChannelName(ch) + ": |M| <= " + Num(moment) +
                   " N m reaches " + Num(md.moment_limit[static_cast<std::size_t>(k)]) + " N m");
     }
   }
@@ -498,11 +503,6 @@ FResult F(const Model& md, const std::array<double, kH>& h) {
 /// altitude's u1) bounded from H.
 FResult FJoint(const Model& md, const std::array<double, kH>& h) {
   FResult r;
-  const auto fail = [&r](std::string why) {
-    r.ok = false;
-    r.why = std::move(why);
-    return r;
-  };
   const I g(md.g), m(md.m);
   ThrustBounds tb;
   if (!BoundThrust(md, h, &tb, &r)) return r;
@@ -510,7 +510,7 @@ FResult FJoint(const Model& md, const std::array<double, kH>& h) {
   const I g_lo = tb.g_lo, uy_b = tb.uy_b, c_phid = tb.c_phid, c_min = tb.c_min;
   const I s_theta = tb.t_b / I(Lo(c_phid));  // psi_d = 0: sin(theta_d) = -ux_cmd / cos(phi_d)
   const double phi_max = tb.phi_max, theta_max = tb.theta_max, psi_max = h[kDang + 2];
-  if (!(psi_max < 1.5)) return fail("the attitude box reaches pi/2");
+  if (!(psi_max < 1.5)) return Refused(&r, "the attitude box reaches pi/2");
   const I mu(Lo(tb.u1m_lo), Up(tb.u1m_hi));  // u1 / m = (v_h + g) / (cos phi cos theta)
   // The box of the actual attitude and the partial derivatives of h_y = uy - phi and h_x =
   // ux + theta (both 0 at phi = theta = psi = 0), for the mean-value bounds of rho2.
@@ -538,12 +538,8 @@ FResult FJoint(const Model& md, const std::array<double, kH>& h) {
   const auto clamp_check = [&](int ch, double e) -> bool {
     return e < md.clamp[static_cast<std::size_t>(ch)] * md.kb[static_cast<std::size_t>(ch)];
   };
-  const auto clamp_fail = [&](int ch, double e) {
-    return fail(std::string("the barrier clamp may act in ") + model::ChannelName(ch) + ": |e1| <= " + Num(e) +
-                " reaches " + Num(md.clamp[static_cast<std::size_t>(ch)]) + " kb");
-  };
   for (int ch = 0; ch < 6; ++ch) {
-    if (!clamp_check(ch, h[kE + ch])) return clamp_fail(ch, h[kE + ch]);
+    if (!clamp_check(ch, h[kE + ch])) return Refused(&r, ClampWhy(md, ch, h[kE + ch]));
     r.d.delta[static_cast<std::size_t>(ch)] = SectorBoundUpper(h[kE + ch], md.kb[static_cast<std::size_t>(ch)]);
   }
   const auto dnk = [&](int k) {
@@ -588,7 +584,7 @@ FResult FJoint(const Model& md, const std::array<double, kH>& h) {
     r.h[kDang + ac - 3] = Up(I(OutputBound(p, p.Out(kOutDang), w, 0.0)) + (I(dp) + I(f)) / g + I(rho1));
     const double v_att = Up(I(OutputBound(p, p.Out(kOutVA), w, 0.0)) + I(da) + I(md.x.d_max[static_cast<std::size_t>(ac)]));
     r.d.v_att[static_cast<std::size_t>(ac)] = v_att;
-    if (const std::string why = moment_check(ac, v_att); !why.empty()) return fail(why);
+    if (const std::string why = moment_check(ac, v_att); !why.empty()) return Refused(&r, why);
   }
   // Yaw: its own part with the filter (psi_d constant: no input through it).
   {
@@ -599,7 +595,7 @@ FResult FJoint(const Model& md, const std::array<double, kH>& h) {
     r.h[kDang + 2] = OutputBound(p, p.Out(kOutDang), w, 0.0);
     const double v_att = Up(I(OutputBound(p, p.Out(kOutV), w, 0.0)) + I(r.d.delta[5]) + I(md.x.d_max[5]));
     r.d.v_att[5] = v_att;
-    if (const std::string why = moment_check(5, v_att); !why.empty()) return fail(why);
+    if (const std::string why = moment_check(5, v_att); !why.empty()) return Refused(&r, why);
   }
   r.ok = true;
   return r;
